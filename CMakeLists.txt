@@ -1,0 +1,99 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(torso_tracker)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+add_compile_options(-Wall -Wextra)
+
+option(TORSO_TRACKER_SANITIZE "Build the core and its tests with ASan + UBSan" OFF)
+if(TORSO_TRACKER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib image_transport cv_bridge sensor_msgs geometry_msgs std_msgs
+  dynamic_reconfigure message_generation rosbag)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio tracking)
+find_package(CGAL REQUIRED)
+find_package(Eigen3 REQUIRED)
+
+add_message_files(FILES Segment.msg TorsoStamped.msg)
+generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+generate_dynamic_reconfigure_options(cfg/TorsoTracker.cfg)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES torso_tracker_core torso_tracker_ros
+  CATKIN_DEPENDS roscpp nodelet image_transport cv_bridge sensor_msgs geometry_msgs std_msgs
+                 dynamic_reconfigure message_runtime rosbag
+  DEPENDS OpenCV)
+
+# ---- ROS-free core: OpenCV, CGAL, Eigen only ------------------------------------------------------
+add_library(torso_tracker_core
+  src/core/preprocessing.cpp
+  src/core/contour_sampling.cpp
+  src/core/curve_reconstruction.cpp
+  src/core/flow_segmentation.cpp
+  src/core/torso_model.cpp
+  src/core/matching.cpp
+  src/core/pipeline.cpp
+  src/core/debug_drawing.cpp)
+target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(torso_tracker_core PUBLIC ${OpenCV_LIBS} PRIVATE CGAL::CGAL Eigen3::Eigen)
+
+# ---- ROS layer -----------------------------------------------------------------------------------
+include_directories(include ${catkin_INCLUDE_DIRS})
+
+add_library(torso_tracker_ros src/ros/conversions.cpp src/ros/parameters.cpp src/ros/image_input.cpp)
+target_link_libraries(torso_tracker_ros torso_tracker_core ${catkin_LIBRARIES})
+add_dependencies(torso_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
+add_library(torso_tracker_nodelet src/ros/torso_tracker_nodelet.cpp)
+target_link_libraries(torso_tracker_nodelet torso_tracker_ros ${catkin_LIBRARIES})
+
+add_executable(torso_tracker_node src/ros/torso_tracker_node.cpp)
+target_link_libraries(torso_tracker_node ${catkin_LIBRARIES})
+
+add_executable(track_bag src/ros/track_bag.cpp)
+target_link_libraries(track_bag torso_tracker_ros ${catkin_LIBRARIES})
+
+install(TARGETS torso_tracker_core torso_tracker_ros torso_tracker_nodelet
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS torso_tracker_node track_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch cfg config rviz rosbag DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(PROGRAMS scripts/generate_sequences.py scripts/evaluate
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION} OPTIONAL)
+
+# ---- Benchmarks (make bench) ---------------------------------------------------------------------
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_pipeline EXCLUDE_FROM_ALL bench/bench_pipeline.cpp)
+  target_link_libraries(bench_pipeline torso_tracker_core benchmark::benchmark)
+endif()
+
+# ---- Tests ---------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  file(GLOB CORE_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/test_*.cpp)
+  catkin_add_gtest(test_core ${CORE_TESTS})
+  target_link_libraries(test_core torso_tracker_core)  # the core only: no ROS
+
+  catkin_add_gtest(test_conversions test/ros/test_conversions.cpp)
+  target_link_libraries(test_conversions torso_tracker_ros)
+
+  add_rostest_gtest(test_nodelet test/ros/nodelet.test test/ros/test_nodelet.cpp)
+  target_link_libraries(test_nodelet torso_tracker_ros ${catkin_LIBRARIES})
+  add_rostest(test/ros/bag_playback.test)
+  add_rostest(test/ros/track_bag.test)
+  add_dependencies(tests torso_tracker_nodelet torso_tracker_node track_bag)
+endif()

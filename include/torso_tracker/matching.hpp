@@ -1,0 +1,49 @@
+// Torso matching (thesis 3.5.3.2, 4.4.3.2): partial Hausdorff distance read from a distance transform
+// of the current contour, over a translation search with early rejection and early acceptance.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+namespace torso_tracker
+{
+
+/// Distance to the nearest contour pixel, over a region of the image.
+class DistanceMap
+{
+public:
+  DistanceMap() = default;
+  /// Rasterises the closed contours into `roi` (image coordinates) and takes their distance transform.
+  void build(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect& roi);
+  /// Distance at an image pixel; +infinity outside the region.
+  float at(int x, int y) const;
+  const cv::Rect& roi() const { return roi_; }
+  bool empty() const { return dist_.empty(); }
+
+private:
+  cv::Mat edges_;
+  cv::Mat dist_;
+  cv::Rect roi_;
+};
+
+/// K-th ranked distance of the shifted model points, K = ceil(fraction * |model|), equation 3.10.
+double partialHausdorff(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point shift,
+                        double fraction);
+
+struct MatchResult
+{
+  cv::Point shift;          ///< best translation
+  double distance = -1.0;   ///< its partial Hausdorff distance [px]; -1 when nothing was evaluated
+  int evaluated = 0;        ///< translations fully evaluated
+  int rejected = 0;         ///< translations rejected early
+  bool early_accepted = false;
+};
+
+/// Searches translations within `radius` of `predicted`, nearest first. Early rejection prunes a
+/// candidate once it cannot beat the best; with `early_accept`, a distance <= accept_distance ends the
+/// search. Ties are broken by distance to `predicted`, then by (y, x).
+MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point predicted,
+                              int radius, double fraction, double accept_distance, bool early_accept = true);
+
+}  // namespace torso_tracker

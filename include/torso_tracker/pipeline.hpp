@@ -1,0 +1,63 @@
+// The pipeline facade: cv::Mat silhouette in, segments and tracked torso out. ROS-free.
+#pragma once
+
+#include <torso_tracker/contour_sampling.hpp>
+#include <torso_tracker/flow_segmentation.hpp>
+#include <torso_tracker/preprocessing.hpp>
+#include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/types.hpp>
+
+#include <string>
+
+namespace torso_tracker
+{
+
+struct PipelineParams
+{
+  PreprocessParams preprocess;
+  SamplingParams sampling;
+  SegmentationParams segmentation;
+  TrackerParams tracker;
+  int max_image_side = 8192;        ///< larger images are refused (documented size limit) [px]
+  long max_image_pixels = 25000000; ///< larger images are refused [px]
+};
+
+/// Empty when the parameters are usable; otherwise what is wrong with them.
+std::string validateParams(const PipelineParams& params);
+
+struct FrameResult
+{
+  bool ok = false;               ///< false: the frame was refused (error says why); nothing else is set
+  std::string error;
+  PreprocessResult preprocess;
+  Segmentation segmentation;
+  TorsoEstimate torso;
+};
+
+class Pipeline
+{
+public:
+  explicit Pipeline(const PipelineParams& params = PipelineParams());
+
+  /// Applies new parameters (validated first; returns the error and keeps the old ones if invalid).
+  /// Changes that make the back window meaningless (pre-processing, sampling, segmentation, window size)
+  /// reset the tracker.
+  std::string setParams(const PipelineParams& params);
+  const PipelineParams& params() const { return params_; }
+
+  /// One frame: a CV_8UC1 silhouette (non-zero = figure) taken at `stamp` seconds.
+  /// Never throws: bad input gives ok = false and an error.
+  FrameResult process(const cv::Mat& silhouette, double stamp);
+
+  /// Segmentation only (no tracking state touched).
+  Segmentation segment(const cv::Mat& silhouette, PreprocessResult* preprocessed = nullptr) const;
+
+  void reset();
+  const TorsoTracker& tracker() const { return tracker_; }
+
+private:
+  PipelineParams params_;
+  TorsoTracker tracker_;
+};
+
+}  // namespace torso_tracker

@@ -1,0 +1,41 @@
+// Pre-processing (thesis 3.5.1, 4.4.1): silhouette image -> clean mask -> figure contour or edge sample.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+namespace torso_tracker
+{
+
+enum class PreprocessMode
+{
+  Contour = 0,    ///< close, fill holes, findContours on the largest component (ordered contour)
+  ThesisDoG = 1,  ///< the thesis path: smooth, close, threshold, difference of Gaussians (unordered edge pixels)
+};
+
+struct PreprocessParams
+{
+  PreprocessMode mode = PreprocessMode::Contour;
+  double sigma = 1.5;         ///< Gaussian smoothing [px]; >= 1.0 also closes first (thesis 4.4.1.4)
+  int morph_size = 5;         ///< W_m, side of the square closing element [px]; 0 or 1 = none
+  int threshold = 80;         ///< t, intensity threshold after smoothing (0..255)
+  double dog_delta = 0.5;     ///< second Gaussian of the DoG has sigma + delta (thesis 4.4.1.4)
+  double min_figure_area = 60.0;  ///< components smaller than this are noise [px^2]
+  int roi_margin = 8;         ///< margin around the figure's bounding box that later stages work in [px]
+};
+
+struct PreprocessResult
+{
+  cv::Mat mask;                         ///< binary figure mask (0/255), same size as the input
+  std::vector<cv::Point> outer_contour; ///< Contour mode: the largest component's outer boundary, ordered
+  std::vector<cv::Point2f> edge_points; ///< ThesisDoG mode: edge pixels (unordered point sample)
+  cv::Rect figure_box;                  ///< bounding box of the figure; empty when none
+  bool has_figure() const { return figure_box.area() > 0; }
+};
+
+/// Turns an 8-bit single-channel silhouette (non-zero = figure after thresholding) into the figure's
+/// mask and boundary sample. Never throws for a valid CV_8UC1 image; an empty result means no figure.
+PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& params);
+
+}  // namespace torso_tracker

@@ -1,0 +1,71 @@
+// Torso identification over time (thesis 3.5.3, 4.4.3, 4.6.2-4.6.3): back window, area confidence,
+// confidence-weighted model update, drift correction, matching and output smoothing.
+#pragma once
+
+#include <torso_tracker/types.hpp>
+
+#include <deque>
+#include <vector>
+
+namespace torso_tracker
+{
+
+struct TrackerParams
+{
+  int window_size = 7;            ///< W_s, frames in the back window (thesis 4.5)
+  double tolerance = 1.0;         ///< t, in standard deviations (thesis 4.5)
+  bool use_matching = true;       ///< partial-Hausdorff matching of the updated model (3.5.3.2)
+  double hausdorff_fraction = 0.8;///< K as a fraction of the model points
+  int search_radius = 12;         ///< translation search half-width [px]
+  double accept_distance = 1.0;   ///< early acceptance: a match within this ends the search [px]
+  double max_match_distance = 4.0;///< a best match worse than this lowers the confidence [px]
+  bool drift_correction = true;   ///< shift the box by half its distance to the contour (4.6.3)
+  bool regression = true;         ///< smooth the output by linear regression over the window (4.4.3.2)
+  int max_missed_frames = 10;     ///< frames without a figure before the tracker resets
+};
+
+/// SEM = sigma_a / sqrt(m), equation 3.5 (population standard deviation over the m window areas).
+double standardErrorOfMean(const std::vector<double>& areas);
+
+/// Area confidence of one area against the window's areas, equation 3.6.
+double areaConfidence(double area, const std::vector<double>& window_areas, double tolerance);
+
+/// Confidence-weighted mean box, equation 3.7 (weights normalised to sum to one).
+/// Returns an empty rect when all weights are zero.
+cv::Rect2f weightedBox(const std::vector<cv::Rect2f>& boxes, const std::vector<double>& weights);
+
+/// One frame of the back window.
+struct WindowEntry
+{
+  double stamp = 0.0;
+  double area = 0.0;
+  double confidence = 0.0;
+  cv::Rect2f box;
+};
+
+class TorsoTracker
+{
+public:
+  explicit TorsoTracker(const TrackerParams& params = TrackerParams());
+
+  /// Changes parameters; a change of the window size resets the window.
+  void setParams(const TrackerParams& params);
+  const TrackerParams& params() const { return params_; }
+
+  /// One frame: the segmentation of the current frame (segments sorted by area) at time `stamp` [s].
+  /// A stamp earlier than the previous one resets the tracker first (estimate.reset = true).
+  TorsoEstimate update(const Segmentation& segmentation, double stamp);
+
+  void reset();
+  const std::deque<WindowEntry>& window() const { return window_; }
+
+private:
+  TrackerParams params_;
+  std::deque<WindowEntry> window_;
+  double last_stamp_ = 0.0;
+  bool has_stamp_ = false;
+  int missed_frames_ = 0;
+  std::vector<cv::Point2f> model_vertices_;  ///< the torso vertices of the last accepted frame
+};
+
+}  // namespace torso_tracker

@@ -1,0 +1,52 @@
+// Value types passed between the stages of the ROS-free core:
+// image -> mask -> contour -> segments -> torso. Each stage returns one of these.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <string>
+#include <vector>
+
+namespace torso_tracker
+{
+
+/// One flow-discretization segment (a union of stable manifolds), in input-image pixels.
+struct Segment
+{
+  double area = 0.0;                    ///< sum of its inside triangles' areas [px^2]
+  std::vector<cv::Point2f> outline;     ///< boundary of its triangles, ordered, closed implicitly (last->first)
+  std::vector<cv::Point2f> samples;     ///< the contour samples that belong to it
+  cv::Point2f centroid;                 ///< area-weighted centroid of its triangles
+  cv::Rect2f box;                       ///< axis-aligned bounding box of its triangles
+  cv::Point2f ball_center;              ///< centre of its maximal Delaunay ball (the segment's maximum)
+  float ball_radius = 0.f;              ///< radius of that ball [px]
+  std::string label;                    ///< "torso", "" when not known
+};
+
+/// Result of segmenting one figure. Segments are sorted by area, largest first.
+struct Segmentation
+{
+  std::vector<Segment> segments;
+  std::vector<std::vector<cv::Point2f>> contours;  ///< the sampled closed contours (outer first)
+  double figure_area = 0.0;     ///< area of the figure's polygon(s) [px^2]
+  cv::Rect figure_box;          ///< bounding box of the figure (empty when no figure)
+  int raw_segments = 0;         ///< number of stable manifolds before merging
+  int missing_delaunay_edges = 0;  ///< contour edges that were not Delaunay edges after resampling
+  bool has_figure() const { return !segments.empty(); }
+};
+
+/// The tracker's answer for one frame.
+struct TorsoEstimate
+{
+  bool valid = false;           ///< false: no torso this frame (box empty, confidence 0)
+  cv::Rect2f box;               ///< torso box in input pixels
+  float confidence = 0.f;       ///< 0..1
+  int segment_index = -1;       ///< index into Segmentation::segments, -1 when combined or synthesised
+  std::vector<cv::Point2f> vertices;  ///< the torso's contour vertices (inside the box)
+  std::string source;           ///< "init", "largest", "combined", "matched", "held", "none"
+  double match_distance = -1.0; ///< partial Hausdorff distance of the accepted match [px], -1 if none
+  cv::Rect search_window;       ///< translations searched by the matcher, in image pixels (empty if none)
+  bool reset = false;           ///< the tracker was reset before this frame
+};
+
+}  // namespace torso_tracker
