@@ -1,1 +1,1 @@
-int main(){}
+// placeholder
