@@ -1,1 +1,83 @@
-// placeholder: being written
+#include <torso_tracker/contour_sampling.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace torso_tracker
+{
+namespace
+{
+// Circular 1-D Gaussian over the chain: removes the pixel staircase and most cocircular quadruples,
+// which would otherwise make many right-angled (degenerate) triangles.
+std::vector<cv::Point2f> smoothLoop(const std::vector<cv::Point2f>& pts, double sigma)
+{
+  const int n = static_cast<int>(pts.size());
+  if (sigma <= 0.0 || n < 5)
+    return pts;
+  const int half = std::min(static_cast<int>(std::ceil(3.0 * sigma)), (n - 1) / 2);
+  std::vector<float> w(2 * half + 1);
+  float sum = 0.f;
+  for (int k = -half; k <= half; ++k)
+    sum += w[k + half] = static_cast<float>(std::exp(-0.5 * k * k / (sigma * sigma)));
+  for (float& v : w)
+    v /= sum;
+  std::vector<cv::Point2f> out(n);
+  for (int i = 0; i < n; ++i)
+  {
+    cv::Point2f acc(0.f, 0.f);
+    for (int k = -half; k <= half; ++k)
+      acc += w[k + half] * pts[(i + k + n) % n];
+    out[i] = acc;
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<cv::Point2f> resampleLoop(const std::vector<cv::Point2f>& loop, double spacing, int max_samples)
+{
+  const int n = static_cast<int>(loop.size());
+  if (n < 3)
+    return loop;
+  std::vector<double> cum(n + 1, 0.0);
+  for (int i = 0; i < n; ++i)
+  {
+    const cv::Point2f d = loop[(i + 1) % n] - loop[i];
+    cum[i + 1] = cum[i] + std::sqrt(static_cast<double>(d.dot(d)));
+  }
+  const double length = cum[n];
+  if (!(length > 0.0) || !std::isfinite(length))
+    return {};
+  int count = static_cast<int>(std::lround(length / std::max(spacing, 1e-3)));
+  count = std::min(std::max(count, 3), std::max(max_samples, 3));
+  const double step = length / count;
+  std::vector<cv::Point2f> out;
+  out.reserve(count);
+  int seg = 0;
+  for (int k = 0; k < count; ++k)
+  {
+    const double s = k * step;
+    while (seg < n - 1 && cum[seg + 1] < s)
+      ++seg;
+    const double len = cum[seg + 1] - cum[seg];
+    const float t = len > 0.0 ? static_cast<float>((s - cum[seg]) / len) : 0.f;
+    const cv::Point2f p = loop[seg] + t * (loop[(seg + 1) % n] - loop[seg]);
+    if (out.empty() || cv::norm(p - out.back()) > 1e-4)
+      out.push_back(p);
+  }
+  if (out.size() > 1 && cv::norm(out.front() - out.back()) <= 1e-4)
+    out.pop_back();
+  return out;
+}
+
+std::vector<cv::Point2f> sampleContour(const std::vector<cv::Point>& contour, const SamplingParams& params)
+{
+  std::vector<cv::Point2f> pts;
+  pts.reserve(contour.size());
+  for (const cv::Point& p : contour)
+    pts.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  if (pts.size() < 3)
+    return pts;
+  return resampleLoop(smoothLoop(pts, params.smoothing_sigma), params.spacing, params.max_samples);
+}
+
+}  // namespace torso_tracker

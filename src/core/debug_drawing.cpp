@@ -1,1 +1,117 @@
-// placeholder: being written
+#include <torso_tracker/debug_drawing.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+
+namespace torso_tracker
+{
+namespace
+{
+const cv::Scalar kPalette[] = {{60, 180, 255}, {255, 160, 60}, {90, 220, 90}, {220, 90, 220},
+                               {80, 80, 240},  {240, 230, 80}, {160, 120, 60}, {200, 200, 200}};
+
+std::vector<cv::Point> scaled(const std::vector<cv::Point2f>& pts, double s)
+{
+  std::vector<cv::Point> out;
+  out.reserve(pts.size());
+  for (const auto& p : pts)
+    out.emplace_back(cvRound((p.x + 0.5) * s - 0.5), cvRound((p.y + 0.5) * s - 0.5));
+  return out;
+}
+
+cv::Rect scaledRect(const cv::Rect2f& r, double s)
+{
+  return cv::Rect(cvRound(r.x * s), cvRound(r.y * s), cvRound(r.width * s), cvRound(r.height * s));
+}
+
+void dashedRect(cv::Mat& img, const cv::Rect& r, const cv::Scalar& color)
+{
+  const cv::Point c[4] = {r.tl(), {r.x + r.width, r.y}, r.br(), {r.x, r.y + r.height}};
+  for (int k = 0; k < 4; ++k)
+  {
+    const cv::Point a = c[k], b = c[(k + 1) % 4];
+    const double len = cv::norm(b - a);
+    for (double t = 0; t < len; t += 8.0)
+    {
+      const cv::Point2d d = cv::Point2d(b - a) / std::max(len, 1.0);
+      cv::line(img, a + cv::Point(d * t), a + cv::Point(d * std::min(t + 4.0, len)), color, 1);
+    }
+  }
+}
+
+void label(cv::Mat& img, const std::string& text, cv::Point at, const cv::Scalar& color, double size = 0.4)
+{
+  cv::putText(img, text, at + cv::Point(1, 1), cv::FONT_HERSHEY_SIMPLEX, size, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
+  cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, size, color, 1, cv::LINE_AA);
+}
+}  // namespace
+
+cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
+{
+  if (silhouette.empty())
+    return cv::Mat();
+  // Scale small images up so text stays readable (x2 at 320x240).
+  const double s = silhouette.cols <= 320 ? 2.0 : (silhouette.cols < 640 ? 640.0 / silhouette.cols : 1.0);
+  cv::Mat grey;
+  if (silhouette.type() == CV_8UC1)
+    grey = silhouette;
+  else
+    grey = cv::Mat::zeros(silhouette.size(), CV_8UC1);
+  cv::Mat small;
+  cv::cvtColor(grey / 3, small, cv::COLOR_GRAY2BGR);  // dim silhouette as the backdrop
+  cv::Mat img;
+  cv::resize(small, img, cv::Size(), s, s, cv::INTER_NEAREST);
+
+  const auto& segs = result.segmentation.segments;
+  cv::Mat overlay = img.clone();
+  for (size_t i = 0; i < segs.size(); ++i)
+  {
+    if (segs[i].outline.size() < 3)
+      continue;
+    const std::vector<std::vector<cv::Point>> poly{scaled(segs[i].outline, s)};
+    cv::fillPoly(overlay, poly, kPalette[i % 8], cv::LINE_AA);
+  }
+  cv::addWeighted(overlay, 0.45, img, 0.55, 0.0, img);
+  for (size_t i = 0; i < segs.size(); ++i)
+    if (segs[i].outline.size() >= 3)
+      cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(segs[i].outline, s)}, true, kPalette[i % 8], 1,
+                    cv::LINE_AA);
+  for (const auto& c : result.segmentation.contours)
+    cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(c, s)}, true, cv::Scalar(255, 255, 255), 1,
+                  cv::LINE_AA);
+  for (size_t i = 0; i < segs.size(); ++i)
+  {
+    char text[64];
+    std::snprintf(text, sizeof(text), "%zu%s %.0f", i, segs[i].label.empty() ? "" : (" " + segs[i].label).c_str(),
+                  segs[i].area);
+    label(img, text, cv::Point(cvRound(segs[i].centroid.x * s) - 10, cvRound(segs[i].centroid.y * s)),
+          kPalette[i % 8], 0.35);
+  }
+
+  const TorsoEstimate& t = result.torso;
+  if (t.search_window.area() > 0)
+    dashedRect(img, scaledRect(cv::Rect2f(t.search_window), s), cv::Scalar(0, 200, 255));
+  for (const auto& v : scaled(t.vertices, s))
+    cv::circle(img, v, 2, cv::Scalar(0, 255, 255), cv::FILLED, cv::LINE_AA);
+  if (t.valid)
+  {
+    const cv::Rect box = scaledRect(t.box, s);
+    const cv::Scalar color = t.confidence >= 0.5 ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 140, 255);
+    cv::rectangle(img, box, color, 2);
+    char text[64];
+    std::snprintf(text, sizeof(text), "torso %.2f %s", t.confidence, t.source.c_str());
+    label(img, text, cv::Point(box.x, std::max(box.y - 4, 12)), color, 0.45);
+  }
+
+  // Legend.
+  const int y0 = img.rows - 44;
+  cv::rectangle(img, cv::Rect(4, y0 - 12, 230, 52), cv::Scalar(30, 30, 30), cv::FILLED);
+  label(img, result.ok ? (t.valid ? "torso box (conf. source)" : "no torso") : ("refused: " + result.error),
+        cv::Point(10, y0), t.valid ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 140, 255));
+  label(img, "white: contour  colours: segments", cv::Point(10, y0 + 14), cv::Scalar(255, 255, 255));
+  label(img, "dashed: match search  dots: torso vertices", cv::Point(10, y0 + 28), cv::Scalar(0, 200, 255));
+  return img;
+}
+
+}  // namespace torso_tracker

@@ -1,1 +1,194 @@
-// placeholder: being written
+#include <torso_tracker/pipeline.hpp>
+
+#include <torso_tracker/curve_reconstruction.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <exception>
+#include <sstream>
+
+namespace torso_tracker
+{
+namespace
+{
+bool segmentationChanged(const PipelineParams& a, const PipelineParams& b)
+{
+  const auto& pa = a.preprocess;
+  const auto& pb = b.preprocess;
+  const auto& sa = a.segmentation;
+  const auto& sb = b.segmentation;
+  return pa.mode != pb.mode || pa.sigma != pb.sigma || pa.morph_size != pb.morph_size ||
+         pa.threshold != pb.threshold || pa.dog_delta != pb.dog_delta || pa.min_figure_area != pb.min_figure_area ||
+         a.sampling.spacing != b.sampling.spacing || a.sampling.smoothing_sigma != b.sampling.smoothing_sigma ||
+         sa.num_segments != sb.num_segments || sa.merge_rule != sb.merge_rule || sa.merge_ratio != sb.merge_ratio ||
+         sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction;
+}
+
+std::vector<std::vector<cv::Point2f>> boundaryCurves(const PreprocessResult& pre, const PipelineParams& p,
+                                                     double spacing)
+{
+  std::vector<std::vector<cv::Point2f>> curves;
+  if (p.preprocess.mode == PreprocessMode::Contour)
+  {
+    SamplingParams s = p.sampling;
+    s.spacing = spacing;
+    auto loop = sampleContour(pre.outer_contour, s);
+    if (loop.size() >= 3)
+      curves.push_back(std::move(loop));
+  }
+  else
+  {
+    // Thesis path: the unordered DoG edge pixels are reconstructed into closed curves, then resampled so the
+    // triangulation sees the same spacing as on the contour path.
+    for (auto& c : reconstructCurves(pre.edge_points))
+    {
+      auto loop = resampleLoop(c, spacing, p.sampling.max_samples);
+      if (loop.size() >= 3)
+        curves.push_back(std::move(loop));
+    }
+    std::sort(curves.begin(), curves.end(), [](const auto& a, const auto& b) {
+      return std::abs(cv::contourArea(a)) > std::abs(cv::contourArea(b));
+    });
+  }
+  return curves;
+}
+}  // namespace
+
+std::string validateParams(const PipelineParams& p)
+{
+  std::ostringstream err;
+  const auto bad = [](double v, double lo, double hi) { return !std::isfinite(v) || v < lo || v > hi; };
+  if (bad(p.preprocess.sigma, 0.0, 50.0))
+    err << "sigma must be in [0, 50]; ";
+  if (p.preprocess.morph_size < 0 || p.preprocess.morph_size > 255)
+    err << "morph_size must be in [0, 255]; ";
+  if (p.preprocess.threshold < 0 || p.preprocess.threshold > 254)
+    err << "threshold must be in [0, 254]; ";
+  if (bad(p.preprocess.dog_delta, 0.01, 20.0))
+    err << "dog_delta must be in [0.01, 20]; ";
+  if (bad(p.preprocess.min_figure_area, 0.0, 1e12))
+    err << "min_figure_area must be >= 0; ";
+  if (bad(p.sampling.spacing, 0.5, 1000.0))
+    err << "sample_spacing must be in [0.5, 1000]; ";
+  if (bad(p.sampling.smoothing_sigma, 0.0, 100.0))
+    err << "contour_smoothing must be in [0, 100]; ";
+  if (p.sampling.max_samples < 3)
+    err << "max_samples must be >= 3; ";
+  if (p.segmentation.num_segments < 1 || p.segmentation.num_segments > 1000)
+    err << "num_segments must be in [1, 1000]; ";
+  if (bad(p.segmentation.merge_ratio, 0.0, 100.0) || bad(p.segmentation.persistence_ratio, 0.0, 100.0))
+    err << "merge ratios must be in [0, 100]; ";
+  if (bad(p.segmentation.min_area_fraction, 0.0, 1.0))
+    err << "min_area_fraction must be in [0, 1]; ";
+  if (p.tracker.window_size < 1 || p.tracker.window_size > 10000)
+    err << "window_size must be in [1, 10000]; ";
+  if (bad(p.tracker.tolerance, 0.0, 1000.0))
+    err << "tolerance must be in [0, 1000]; ";
+  if (bad(p.tracker.hausdorff_fraction, 1e-3, 1.0))
+    err << "hausdorff_fraction must be in (0, 1]; ";
+  if (p.tracker.search_radius < 0 || p.tracker.search_radius > 1000)
+    err << "search_radius must be in [0, 1000]; ";
+  if (bad(p.tracker.accept_distance, 0.0, 1e6) || bad(p.tracker.max_match_distance, 0.0, 1e6))
+    err << "match distances must be >= 0; ";
+  if (p.tracker.max_missed_frames < 0)
+    err << "max_missed_frames must be >= 0; ";
+  if (p.max_image_side < 1 || p.max_image_pixels < 1)
+    err << "image size limits must be positive; ";
+  std::string s = err.str();
+  if (!s.empty())
+    s.resize(s.size() - 2);
+  return s;
+}
+
+Pipeline::Pipeline(const PipelineParams& params) : params_(params), tracker_(params.tracker)
+{
+}
+
+std::string Pipeline::setParams(const PipelineParams& params)
+{
+  std::string err = validateParams(params);
+  if (!err.empty())
+    return err;
+  const bool reset_needed = segmentationChanged(params_, params);
+  params_ = params;
+  tracker_.setParams(params.tracker);
+  if (reset_needed)
+    tracker_.reset();
+  return {};
+}
+
+void Pipeline::reset()
+{
+  tracker_.reset();
+}
+
+Segmentation Pipeline::segment(const cv::Mat& silhouette, PreprocessResult* preprocessed) const
+{
+  PreprocessResult pre = preprocess(silhouette, params_.preprocess);
+  Segmentation seg;
+  if (pre.has_figure())
+  {
+    double spacing = params_.sampling.spacing;
+    auto curves = boundaryCurves(pre, params_, spacing);
+    seg = segmentCurves(curves, params_.segmentation);
+    // A boundary edge that is not a Delaunay edge means the sample is too sparse there: resample denser
+    // once; whatever is still missing is enforced as a constraint by the triangulation.
+    if (seg.missing_delaunay_edges > 0 && spacing > 1.0)
+    {
+      spacing = std::max(1.0, spacing / 2.0);
+      curves = boundaryCurves(pre, params_, spacing);
+      seg = segmentCurves(curves, params_.segmentation);
+    }
+    seg.figure_box = pre.figure_box;
+  }
+  if (preprocessed)
+    *preprocessed = std::move(pre);
+  return seg;
+}
+
+FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
+{
+  FrameResult r;
+  try
+  {
+    if (silhouette.empty())
+    {
+      r.error = "empty image";
+      return r;
+    }
+    if (silhouette.type() != CV_8UC1)
+    {
+      r.error = "image must be CV_8UC1 (got type " + std::to_string(silhouette.type()) + ")";
+      return r;
+    }
+    if (silhouette.cols > params_.max_image_side || silhouette.rows > params_.max_image_side ||
+        static_cast<long>(silhouette.cols) * silhouette.rows > params_.max_image_pixels)
+    {
+      r.error = "image " + std::to_string(silhouette.cols) + "x" + std::to_string(silhouette.rows) +
+                " exceeds the size limit (" + std::to_string(params_.max_image_side) + " px a side, " +
+                std::to_string(params_.max_image_pixels) + " px)";
+      return r;
+    }
+    if (!std::isfinite(stamp))
+    {
+      r.error = "stamp is not finite";
+      return r;
+    }
+    r.segmentation = segment(silhouette, &r.preprocess);
+    r.torso = tracker_.update(r.segmentation, stamp);
+    if (r.torso.valid && r.torso.segment_index >= 0 &&
+        r.torso.segment_index < static_cast<int>(r.segmentation.segments.size()))
+      r.segmentation.segments[r.torso.segment_index].label = "torso";
+    r.ok = true;
+  }
+  catch (const std::exception& e)
+  {
+    // CGAL and OpenCV report precondition failures as exceptions: the frame is refused, the tracker kept.
+    r = FrameResult();
+    r.error = std::string("internal error: ") + e.what();
+  }
+  return r;
+}
+
+}  // namespace torso_tracker

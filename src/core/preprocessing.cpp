@@ -1,1 +1,116 @@
-// placeholder: being written
+#include <torso_tracker/preprocessing.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+
+namespace torso_tracker
+{
+namespace
+{
+cv::Rect grow(const cv::Rect& r, int margin, const cv::Size& bounds)
+{
+  cv::Rect g(r.x - margin, r.y - margin, r.width + 2 * margin, r.height + 2 * margin);
+  return g & cv::Rect(0, 0, bounds.width, bounds.height);
+}
+
+// Thesis 4.4.1.4: sigma >= 1.0 means a corrupted silhouette: close with the W_m square, then smooth.
+// Then threshold at t. Works in `roi` only; returns the binary ROI.
+cv::Mat cleanRoi(const cv::Mat& silhouette, const cv::Rect& roi, const PreprocessParams& p)
+{
+  cv::Mat work = silhouette(roi).clone();
+  if (p.sigma >= 1.0 && p.morph_size > 1)
+  {
+    const cv::Mat element = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.morph_size, p.morph_size));
+    cv::morphologyEx(work, work, cv::MORPH_CLOSE, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  }
+  if (p.sigma > 0.0)
+  {
+    const int w = 1 + 2 * static_cast<int>(2.5 * p.sigma);  // kernel width, eq. 4.2
+    cv::GaussianBlur(work, work, cv::Size(w, w), p.sigma, p.sigma, cv::BORDER_CONSTANT);
+  }
+  cv::threshold(work, work, p.threshold, 255, cv::THRESH_BINARY);
+  return work;
+}
+
+// Difference of Gaussians, eq. 4.4, on the binary figure: the zero crossing is a 1-px contour.
+std::vector<cv::Point2f> dogEdgePixels(const cv::Mat& binary, const cv::Point& offset, const PreprocessParams& p)
+{
+  cv::Mat f;
+  binary.convertTo(f, CV_32F, 1.0 / 255.0);
+  const double s1 = std::max(p.sigma, 0.3);
+  const double s2 = s1 + std::max(p.dog_delta, 0.05);
+  cv::Mat g1, g2;
+  const int w2 = 1 + 2 * static_cast<int>(2.5 * s2 + 0.5);
+  cv::GaussianBlur(f, g1, cv::Size(w2, w2), s1, s1, cv::BORDER_CONSTANT);
+  cv::GaussianBlur(f, g2, cv::Size(w2, w2), s2, s2, cv::BORDER_CONSTANT);
+  const cv::Mat dog = g1 - g2;
+  std::vector<cv::Point2f> edges;
+  // An edge pixel is a figure pixel with DoG >= 0 next to a pixel with DoG < 0 (sign change), inside the
+  // figure so the sample lies on the silhouette.
+  for (int y = 0; y < dog.rows; ++y)
+  {
+    const float* row = dog.ptr<float>(y);
+    const uchar* in = binary.ptr<uchar>(y);
+    for (int x = 0; x < dog.cols; ++x)
+    {
+      if (!in[x] || row[x] < 0.f)
+        continue;
+      bool crossing = x == 0 || y == 0 || x == dog.cols - 1 || y == dog.rows - 1;
+      if (!crossing)
+        crossing = row[x - 1] < 0.f || row[x + 1] < 0.f || dog.ptr<float>(y - 1)[x] < 0.f ||
+                   dog.ptr<float>(y + 1)[x] < 0.f || !in[x - 1] || !in[x + 1] || !binary.ptr<uchar>(y - 1)[x] ||
+                   !binary.ptr<uchar>(y + 1)[x];
+      if (crossing)
+        edges.emplace_back(static_cast<float>(x + offset.x), static_cast<float>(y + offset.y));
+    }
+  }
+  return edges;
+}
+}  // namespace
+
+PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p)
+{
+  PreprocessResult result;
+  if (silhouette.empty() || silhouette.type() != CV_8UC1)
+    return result;
+  result.mask = cv::Mat::zeros(silhouette.size(), CV_8UC1);
+
+  // Work only around the non-zero pixels: everything below is local, and a margin keeps the closing and
+  // the blur from being cut at the ROI edge.
+  const cv::Rect nonzero = cv::boundingRect(silhouette);
+  if (nonzero.area() == 0)
+    return result;
+  const int margin = std::max(p.roi_margin, p.morph_size + static_cast<int>(3.0 * p.sigma + p.dog_delta) + 2);
+  const cv::Rect roi = grow(nonzero, margin, silhouette.size());
+  cv::Mat binary = cleanRoi(silhouette, roi, p);
+
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+  int best = -1;
+  double best_area = 0.0;
+  for (size_t i = 0; i < contours.size(); ++i)
+  {
+    const double a = cv::contourArea(contours[i]);
+    if (a > best_area)
+    {
+      best_area = a;
+      best = static_cast<int>(i);
+    }
+  }
+  if (best < 0 || best_area < std::max(p.min_figure_area, 1.0))
+    return result;
+
+  // The largest component with its holes filled is the figure (3.5.1: filling closes holes).
+  cv::drawContours(result.mask, contours, best, cv::Scalar(255), cv::FILLED);
+  result.figure_box = cv::boundingRect(contours[best]);
+  if (p.mode == PreprocessMode::ThesisDoG)
+  {
+    const cv::Rect box = grow(result.figure_box, 2, silhouette.size());
+    result.edge_points = dogEdgePixels(result.mask(box), box.tl(), p);
+  }
+  result.outer_contour = std::move(contours[best]);
+  return result;
+}
+
+}  // namespace torso_tracker
