@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""Render synthetic human silhouette sequences with torso ground truth, as bags and JSON.
+
+Examples:
+  generate_sequences.py --motion genie --corrupt standard --frames 90 --out-dir /tmp/seq
+  generate_sequences.py --all --out-dir /tmp/eval_data       # the standard evaluation set
+  generate_sequences.py --demo                               # rewrites rosbag/demo.bag
+"""
+import argparse
+import json
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+
+from torso_eval import corrupt, sequences  # noqa: E402
+from torso_eval.motions import MOTIONS  # noqa: E402
+
+PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+
+
+def write_sequence(spec, out_dir, bag=True, json_out=True, compression='bz2', log=print):
+    """Render one sequence; returns (bag path or None, json path or None)."""
+    os.makedirs(out_dir, exist_ok=True)
+    rendered = list(sequences.frames(spec))
+    bag_path = json_path = None
+    if bag:
+        from torso_eval import rosio
+        bag_path = os.path.join(out_dir, spec.name + '.bag')
+        rosio.write_bag(bag_path, rendered, compression=compression)
+    if json_out:
+        json_path = os.path.join(out_dir, spec.name + '.json')
+        doc = {'name': spec.name, 'motion': spec.motion, 'seed': spec.seed, 'corrupt': spec.corrupt,
+               'width': spec.width, 'height': spec.height, 'fps': 30,
+               'frames': [truth for _, _, truth in rendered]}
+        with open(json_path, 'w') as f:
+            json.dump(doc, f, separators=(',', ':'))
+    n_fig = sum(t['figure_present'] for _, _, t in rendered)
+    log('%-22s %4d frames (%d with a figure) -> %s' % (spec.name, spec.frames, n_fig,
+                                                         bag_path or json_path))
+    return bag_path, json_path
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument('--motion', choices=sorted(MOTIONS), default='walk_across')
+    p.add_argument('--frames', type=int, help='frame count (default: the motion\'s own length)')
+    p.add_argument('--seed', type=int, default=1)
+    p.add_argument('--corrupt', default='none', help=corrupt.HELP)
+    p.add_argument('--width', type=int, default=320)
+    p.add_argument('--height', type=int, default=240)
+    p.add_argument('--name', help='output base name (default: MOTION_sSEED)')
+    p.add_argument('--out-dir', default='.')
+    p.add_argument('--all', action='store_true', help='the standard evaluation set: each motion clean and noisy')
+    p.add_argument('--demo', action='store_true', help='write rosbag/demo.bag (%s, %d frames, corrupt=%s)'
+                   % (sequences.DEMO.motion, sequences.DEMO.frames, sequences.DEMO.corrupt))
+    p.add_argument('--list', action='store_true', help='list motions, corruptions and the standard set')
+    p.add_argument('--no-bag', action='store_true', help='JSON only (needs no ROS)')
+    p.add_argument('--no-json', action='store_true')
+    a = p.parse_args(argv)
+
+    if a.list:
+        for name, (_, n, desc) in MOTIONS.items():
+            print('%-13s %4d frames  %s' % (name, n, desc))
+        print('\ncorruptions: ' + corrupt.HELP)
+        print('\nstandard set (--all):')
+        for s in sequences.standard_set(a.width, a.height):
+            print('  %-20s motion=%-12s frames=%-4d seed=%-4d corrupt=%s' % (s.name, s.motion, s.frames, s.seed, s.corrupt))
+        return 0
+    if a.width < 16 or a.height < 16:
+        p.error('--width and --height must be at least 16')
+    try:
+        corrupt.parse(a.corrupt)
+    except ValueError as e:
+        p.error(str(e))
+
+    if a.demo:
+        d = sequences.DEMO
+        write_sequence(d, os.path.join(PACKAGE_DIR, 'rosbag'), json_out=False)
+        return 0
+    if a.all:
+        specs = sequences.standard_set(a.width, a.height)
+    else:
+        frames = a.frames if a.frames is not None else MOTIONS[a.motion][1]
+        if frames < 1:
+            p.error('--frames must be positive')
+        specs = [sequences.SequenceSpec(a.name or '%s_s%d' % (a.motion, a.seed), a.motion, frames, a.seed,
+                                        a.corrupt, a.width, a.height)]
+    for spec in specs:
+        write_sequence(spec, a.out_dir, bag=not a.no_bag, json_out=not a.no_json)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

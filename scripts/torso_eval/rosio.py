@@ -1,0 +1,101 @@
+"""Bag writing and reading. The only module that needs ROS (rosbag, genpy, the torso_tracker messages)."""
+import numpy as np
+
+try:
+    import genpy
+    import rosbag
+    from geometry_msgs.msg import Point32, Polygon
+    from sensor_msgs.msg import Image, RegionOfInterest
+    from std_msgs.msg import Header
+    from torso_tracker.msg import Segment, TorsoStamped
+except ImportError as e:                 # reported by require() with what to do about it
+    _IMPORT_ERROR = e
+else:
+    _IMPORT_ERROR = None
+
+IMAGE_TOPIC = '/silhouette'
+TRUTH_TOPIC = '/torso_ground_truth'
+TRACK_TOPIC = '/torso'
+DEBUG_TOPIC = '/debug_image'
+FRAME_ID = 'camera'
+PART_LABELS = (('head', 'head'), ('arm_r', 'arm'), ('arm_l', 'arm'), ('leg_r', 'leg'), ('leg_l', 'leg'))
+
+
+def require():
+    if _IMPORT_ERROR is not None:
+        raise SystemExit('error: cannot import the ROS python modules (%s).\n'
+                         'Use /usr/bin/python3 with python3-rosbag installed, and source the workspace that '
+                         'built torso_tracker\'s messages, e.g. `source build/devel/setup.bash`.' % _IMPORT_ERROR)
+
+
+def _polygon(points):
+    return Polygon(points=[Point32(x=float(x), y=float(y), z=0.0) for x, y in points])
+
+
+def _area(points):
+    p = np.asarray(points, dtype=np.float64)
+    if len(p) < 3:
+        return 0.0
+    return float(0.5 * abs(np.dot(p[:, 0], np.roll(p[:, 1], 1)) - np.dot(p[:, 1], np.roll(p[:, 0], 1))))
+
+
+def header(index, stamp_ns):
+    return Header(seq=index, stamp=genpy.Time(stamp_ns // 10 ** 9, stamp_ns % 10 ** 9), frame_id=FRAME_ID)
+
+
+def image_msg(img, hdr):
+    h, w = img.shape
+    return Image(header=hdr, height=h, width=w, encoding='mono8', is_bigendian=0, step=w,
+                 data=np.ascontiguousarray(img, dtype=np.uint8).tobytes())
+
+
+def truth_msg(truth, hdr):
+    """TorsoStamped ground truth: torso first (torso_segment 0), then head, arms, legs."""
+    msg = TorsoStamped(header=hdr, torso_segment=-1, confidence=0.0)
+    if truth['torso_present']:
+        x, y, w, h = truth['torso_box']
+        msg.box = RegionOfInterest(x_offset=x, y_offset=y, width=w, height=h)
+        msg.confidence = float(truth['visible_fraction'])
+        msg.torso_segment = 0
+        msg.segments.append(Segment(polygon=_polygon(truth['torso_polygon']),
+                                    area=_area(truth['torso_polygon']), label='torso'))
+    if truth['figure_present']:
+        for group, label in PART_LABELS:
+            poly = truth['parts'][group]['polygon']
+            if poly:
+                msg.segments.append(Segment(polygon=_polygon(poly), area=_area(poly), label=label))
+    return msg
+
+
+def write_bag(path, items, compression='bz2'):
+    """items: iterable of (index, image, truth). Writes /silhouette and /torso_ground_truth."""
+    require()
+    with rosbag.Bag(path, 'w', compression=compression) as bag:
+        for index, img, truth in items:
+            hdr = header(index, truth['stamp_ns'])
+            bag.write(IMAGE_TOPIC, image_msg(img, hdr), hdr.stamp)
+            bag.write(TRUTH_TOPIC, truth_msg(truth, hdr), hdr.stamp)
+
+
+def image_array(msg):
+    """sensor_msgs/Image (mono8/8UC1 or bgr8/rgb8) to a numpy array."""
+    channels = 3 if msg.encoding in ('bgr8', 'rgb8') else 1
+    a = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.step)[:, :msg.width * channels]
+    a = a.reshape(msg.height, msg.width, channels)
+    if msg.encoding == 'rgb8':
+        a = a[:, :, ::-1]
+    return a[:, :, 0] if channels == 1 else a
+
+
+def box_tuple(roi):
+    return (roi.x_offset, roi.y_offset, roi.width, roi.height)
+
+
+def read_topics(path, topics):
+    """{topic: [msg, ...]} in bag order."""
+    require()
+    out = {t: [] for t in topics}
+    with rosbag.Bag(path) as bag:
+        for topic, msg, _ in bag.read_messages(topics=list(topics)):
+            out[topic].append(msg)
+    return out
