@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstddef>
 #include <vector>
 
 namespace torso_tracker
@@ -20,12 +21,20 @@ public:
   float at(int x, int y) const;
   const cv::Rect& roi() const { return roi_; }
   bool empty() const { return dist_.empty(); }
+  /// The CV_32F distances over roi() (row r, column c = image pixel (roi.x + c, roi.y + r)).
+  const cv::Mat& distances() const { return dist_; }
 
 private:
   cv::Mat edges_;
   cv::Mat dist_;
   cv::Rect roi_;
+  cv::Mat edges_buf_;                 ///< backing storage reused across frames (grows, never shrinks)
+  cv::Mat dist_buf_;
+  std::vector<cv::Point> scratch_;    ///< one contour in ROI pixel coordinates
 };
+
+/// K = ceil(fraction * n), clamped to [1, n] (0 when n == 0).
+std::size_t hausdorffRank(double fraction, std::size_t n);
 
 /// K-th ranked distance of the shifted model points, K = ceil(fraction * |model|), equation 3.10.
 double partialHausdorff(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point shift,

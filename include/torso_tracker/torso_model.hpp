@@ -2,6 +2,7 @@
 // confidence-weighted model update, drift correction, matching and output smoothing.
 #pragma once
 
+#include <torso_tracker/matching.hpp>
 #include <torso_tracker/types.hpp>
 
 #include <deque>
@@ -30,9 +31,33 @@ double standardErrorOfMean(const std::vector<double>& areas);
 /// Area confidence of one area against the window's areas, equation 3.6.
 double areaConfidence(double area, const std::vector<double>& window_areas, double tolerance);
 
+/// Equation 3.6 with sigma_a floored at min_relative_sigma * mu_a (for both the tolerance band and the
+/// SEM), so that a window of one frame or of identical areas does not reject every new measurement.
+double areaConfidence(double area, const std::vector<double>& window_areas, double tolerance,
+                      double min_relative_sigma);
+
+/// The sigma floor the tracker uses: 10 % of the window's mean torso area.
+constexpr double kAreaSigmaFloor = 0.1;
+
 /// Confidence-weighted mean box, equation 3.7 (weights normalised to sum to one).
 /// Returns an empty rect when all weights are zero.
 cv::Rect2f weightedBox(const std::vector<cv::Rect2f>& boxes, const std::vector<double>& weights);
+
+/// The largest and second-largest segments as one (thesis 4.4.3.1, 4.6.2): area sum, union box, union of
+/// samples and outlines, area-weighted centroid; the ball of the larger one.
+Segment combineSegments(const Segment& a, const Segment& b);
+
+/// Contour vertices inside `box`, edges included.
+std::vector<cv::Point2f> verticesInBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect2f& box);
+
+/// Drift correction (4.6.3): the gaps between the box and the bounding box of the contour vertices inside
+/// it are measured on each side; the box is shifted in x and y by half of them (by the offset between the
+/// two boxes' centres). Unchanged when no vertex is inside.
+cv::Rect2f driftCorrection(const cv::Rect2f& box, const std::vector<std::vector<cv::Point2f>>& contours);
+
+/// Least-squares line through each box corner coordinate against time, evaluated at `at` (4.4.3.2).
+/// Fewer than two distinct stamps: the mean box.
+cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::Rect2f>& boxes, double at);
 
 /// One frame of the back window.
 struct WindowEntry
@@ -66,6 +91,12 @@ private:
   bool has_stamp_ = false;
   int missed_frames_ = 0;
   std::vector<cv::Point2f> model_vertices_;  ///< the torso vertices of the last accepted frame
+
+  TorsoEstimate initialise(const Segmentation& segmentation, int largest, double stamp);
+  std::deque<cv::Rect2f> aligned_;  ///< matched (pre-smoothing) box per window entry, for the regression
+  cv::Rect2f model_box_;            ///< the box model_vertices_ were cut with (last reported box)
+  DistanceMap map_;                 ///< reused every frame
+  std::vector<double> areas_scratch_;
 };
 
 }  // namespace torso_tracker

@@ -1,1 +1,224 @@
-// placeholder: being written
+// Partial Hausdorff matching (thesis 3.5.3.2, 4.4.3.2; algorithms.md section 3).
+#include <torso_tracker/matching.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace torso_tracker
+{
+namespace
+{
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// Coordinates beyond this are treated as invalid (cvRound would overflow long before).
+constexpr float kMaxCoord = 1e7f;
+
+bool usable(const cv::Point2f& p)
+{
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::abs(p.x) < kMaxCoord && std::abs(p.y) < kMaxCoord;
+}
+
+// Offsets of the square [-r, r]^2 sorted nearest first, then by (dy, dx): the tie-break order.
+const std::vector<cv::Point>& spiralOffsets(int radius)
+{
+  // Per thread, so that two trackers in two threads never share a cache under construction.
+  thread_local std::map<int, std::vector<cv::Point>> cache;
+  auto it = cache.find(radius);
+  if (it != cache.end())
+    return it->second;
+  std::vector<cv::Point> offsets;
+  offsets.reserve(static_cast<size_t>(2 * radius + 1) * (2 * radius + 1));
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx)
+      offsets.emplace_back(dx, dy);
+  std::sort(offsets.begin(), offsets.end(), [](const cv::Point& a, const cv::Point& b) {
+    const int da = a.x * a.x + a.y * a.y, db = b.x * b.x + b.y * b.y;
+    if (da != db)
+      return da < db;
+    if (a.y != b.y)
+      return a.y < b.y;
+    return a.x < b.x;
+  });
+  if (cache.size() > 16)  // radii come from parameters; keep the cache bounded
+    cache.clear();
+  return cache.emplace(radius, std::move(offsets)).first->second;
+}
+
+// Distance lookup without the per-call overhead of DistanceMap::at (same semantics).
+struct Lookup
+{
+  const cv::Mat& d;
+  cv::Rect roi;
+  float operator()(int x, int y) const
+  {
+    const int c = x - roi.x, r = y - roi.y;
+    if (c < 0 || r < 0 || c >= roi.width || r >= roi.height)
+      return kInf;
+    return d.ptr<float>(r)[c];
+  }
+};
+}  // namespace
+
+std::size_t hausdorffRank(double fraction, std::size_t n)
+{
+  if (n == 0)
+    return 0;
+  if (!(fraction > 0.0))  // also NaN
+    return 1;
+  // The epsilon keeps e.g. 0.7 * 10 = 7.000000000000001 from becoming 8.
+  const double k = std::ceil(std::min(fraction, 1.0) * static_cast<double>(n) - 1e-9);
+  return static_cast<std::size_t>(std::clamp(k, 1.0, static_cast<double>(n)));
+}
+
+void DistanceMap::build(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect& roi)
+{
+  roi_ = roi;
+  if (roi.width <= 0 || roi.height <= 0)
+  {
+    roi_ = cv::Rect();
+    edges_ = cv::Mat();
+    dist_ = cv::Mat();
+    return;
+  }
+  // Views into buffers that only grow: no allocation once the largest ROI has been seen.
+  if (edges_buf_.rows < roi.height || edges_buf_.cols < roi.width)
+  {
+    const int rows = std::max(edges_buf_.rows, roi.height), cols = std::max(edges_buf_.cols, roi.width);
+    edges_buf_.create(rows, cols, CV_8UC1);
+    dist_buf_.create(rows, cols, CV_32FC1);
+  }
+  const cv::Rect view(0, 0, roi.width, roi.height);
+  edges_ = edges_buf_(view);
+  dist_ = dist_buf_(view);
+  edges_.setTo(255);
+
+  // Edge pixels are 0: cv::distanceTransform measures the distance to the nearest zero pixel.
+  for (const auto& contour : contours)
+  {
+    scratch_.clear();
+    for (const auto& p : contour)
+      if (usable(p))
+        scratch_.emplace_back(cvRound(p.x) - roi.x, cvRound(p.y) - roi.y);
+    if (scratch_.size() == 1)
+    {
+      const cv::Point& q = scratch_[0];
+      if (q.x >= 0 && q.y >= 0 && q.x < roi.width && q.y < roi.height)
+        edges_.at<uchar>(q) = 0;
+    }
+    else if (scratch_.size() > 1)
+      cv::polylines(edges_, scratch_, true, cv::Scalar(0), 1, cv::LINE_8);
+  }
+  if (cv::countNonZero(edges_) == roi.area())
+  {
+    dist_.setTo(kInf);  // no contour in the region: every distance is unknown, i.e. a miss
+    return;
+  }
+  // PRECISE is exact L2 and was the fastest mask on this machine (84 us vs 108 us for mask 3 at 100x164).
+  cv::distanceTransform(edges_, dist_, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+}
+
+float DistanceMap::at(int x, int y) const
+{
+  if (dist_.empty())
+    return kInf;
+  return Lookup{dist_, roi_}(x, y);
+}
+
+double partialHausdorff(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point shift,
+                        double fraction)
+{
+  // Equation 3.10: the K-th ranked distance of the shifted model points to the current contour.
+  if (model.empty() || map.empty())
+    return std::numeric_limits<double>::infinity();
+  const Lookup lookup{map.distances(), map.roi()};
+  std::vector<float> values;
+  values.reserve(model.size());
+  for (const auto& p : model)
+    values.push_back(usable(p) ? lookup(cvRound(p.x) + shift.x, cvRound(p.y) + shift.y) : kInf);
+  const std::size_t k = hausdorffRank(fraction, model.size());
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(k - 1), values.end());
+  return values[k - 1];
+}
+
+MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point predicted,
+                              int radius, double fraction, double accept_distance, bool early_accept)
+{
+  MatchResult result;
+  result.shift = predicted;
+  if (model.empty() || map.empty())
+    return result;
+
+  thread_local std::vector<cv::Point> points;
+  thread_local std::vector<float> values;
+  points.clear();
+  int unusable = 0;  // non-finite model points are misses at every translation
+  for (const auto& p : model)
+  {
+    if (usable(p))
+      points.emplace_back(cvRound(p.x), cvRound(p.y));
+    else
+      ++unusable;
+  }
+  const std::size_t n = model.size();
+  const std::size_t k = hausdorffRank(fraction, n);
+  const long max_misses = static_cast<long>(n - k);
+  if (unusable > max_misses)
+  {
+    result.distance = std::numeric_limits<double>::infinity();
+    return result;
+  }
+
+  const Lookup lookup{map.distances(), map.roi()};
+  float best = kInf;
+  cv::Point best_shift = predicted;
+  values.reserve(points.size());
+  for (const cv::Point& offset : spiralOffsets(std::max(0, radius)))
+  {
+    const cv::Point s = predicted + offset;
+    values.clear();
+    long misses = unusable;
+    bool rejected = false;
+    for (const cv::Point& p : points)
+    {
+      const float v = lookup(p.x + s.x, p.y + s.y);
+      if (v > best)
+      {
+        // More than n - K points above the best: the K-th value exceeds it, so this cannot win.
+        if (++misses > max_misses)
+        {
+          rejected = true;
+          break;
+        }
+      }
+      else
+        values.push_back(v);
+    }
+    if (rejected)
+    {
+      ++result.rejected;
+      continue;
+    }
+    ++result.evaluated;
+    // Not rejected: at least K values are <= best, and every miss is larger, so the K-th is among them.
+    std::nth_element(values.begin(), values.begin() + static_cast<long>(k - 1), values.end());
+    const float d = values[k - 1];
+    if (d < best)  // strict: an earlier (nearer, then smaller (y, x)) candidate keeps a tie
+    {
+      best = d;
+      best_shift = s;
+    }
+    if (early_accept && best <= accept_distance)
+    {
+      result.early_accepted = true;
+      break;
+    }
+  }
+  result.shift = best_shift;
+  result.distance = best;
+  return result;
+}
+
+}  // namespace torso_tracker

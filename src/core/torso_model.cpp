@@ -1,1 +1,479 @@
-// placeholder: being written
+// Torso identification over time (thesis 3.5.3, 4.4.3, 4.6.2-4.6.3).
+#include <torso_tracker/torso_model.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace torso_tracker
+{
+namespace
+{
+// Confidence of a first frame: one observation, nothing to compare it with.
+constexpr float kInitConfidence = 0.5f;
+// 4.6.2: a combined segment is accepted at half the normal confidence.
+constexpr double kCombinedScale = 0.5;
+// Both candidates failed but the model matched the contour: a synthesised torso, below any combined one.
+constexpr float kMatchedConfidence = 0.25f;
+// Both candidates failed and no good match placed the model: the box is only the window's memory.
+constexpr float kHeldConfidence = 0.1f;
+// Lowest factor a bad match applies, so that a valid estimate keeps a non-zero confidence.
+constexpr double kMinMatchFactor = 0.1;
+// Margin of the distance map beyond the searched region: distances up to this many px are exact.
+constexpr int kDistanceMargin = 6;
+
+bool insideInclusive(const cv::Rect2f& box, const cv::Point2f& p)
+{
+  return p.x >= box.x && p.x <= box.x + box.width && p.y >= box.y && p.y <= box.y + box.height;
+}
+
+// The figure's contours carry the torso vertices and the distance map. Without them (a segmentation
+// that did not fill them in), the segments' outlines stand in: ordered loops, though with inner chords.
+const std::vector<std::vector<cv::Point2f>>& figureContours(const Segmentation& seg,
+                                                            std::vector<std::vector<cv::Point2f>>& fallback)
+{
+  if (!seg.contours.empty())
+    return seg.contours;
+  fallback.clear();
+  for (const auto& s : seg.segments)
+    fallback.push_back(s.outline);
+  return fallback;
+}
+
+cv::Point2f center(const cv::Rect2f& r) { return {r.x + 0.5f * r.width, r.y + 0.5f * r.height}; }
+
+cv::Rect2f unite(const cv::Rect2f& a, const cv::Rect2f& b)
+{
+  const float x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+  const float x1 = std::max(a.x + a.width, b.x + b.width), y1 = std::max(a.y + a.height, b.y + b.height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+// 1 for a perfect match, 1/2 at max_match_distance, falling further beyond it.
+double matchFactor(double distance, double max_distance)
+{
+  if (!(distance >= 0.0))
+    return 1.0;  // not evaluated: no evidence either way
+  if (!std::isfinite(distance))
+    return kMinMatchFactor;
+  if (max_distance <= 0.0)
+    return distance <= 0.0 ? 1.0 : kMinMatchFactor;
+  const double q = distance / max_distance;
+  return std::max(kMinMatchFactor, 1.0 / (1.0 + q * q));
+}
+
+void meanAndSigma(const std::vector<double>& v, double& mu, double& sigma)
+{
+  mu = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double a : v)
+    ss += (a - mu) * (a - mu);
+  sigma = std::sqrt(ss / static_cast<double>(v.size()));  // population deviation, as in 3.5
+}
+
+// Region of the distance map: where the shifted template can land, plus a margin, within the figure.
+cv::Rect matchRoi(const std::vector<cv::Point2f>& model, cv::Point predicted, int radius,
+                  const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect& figure_box)
+{
+  cv::Rect2f m = cv::boundingRect(model);
+  const int reach = radius + kDistanceMargin;
+  cv::Rect templ(cvFloor(m.x) + predicted.x - reach, cvFloor(m.y) + predicted.y - reach,
+                 cvCeil(m.width) + 2 * reach + 2, cvCeil(m.height) + 2 * reach + 2);
+  cv::Rect figure = figure_box;
+  for (const auto& c : contours)
+    if (!c.empty())
+    {
+      const cv::Rect2f b = cv::boundingRect(c);
+      const cv::Rect cb(cvFloor(b.x), cvFloor(b.y), cvCeil(b.width) + 2, cvCeil(b.height) + 2);
+      figure = figure.area() > 0 ? (figure | cb) : cb;
+    }
+  if (figure.area() <= 0)
+    return cv::Rect();
+  figure.x -= reach;
+  figure.y -= reach;
+  figure.width += 2 * reach;
+  figure.height += 2 * reach;
+  return templ & figure;
+}
+}  // namespace
+
+double standardErrorOfMean(const std::vector<double>& areas)
+{
+  if (areas.empty())
+    return 0.0;
+  double mu, sigma;
+  meanAndSigma(areas, mu, sigma);
+  return sigma / std::sqrt(static_cast<double>(areas.size()));  // equation 3.5
+}
+
+double areaConfidence(double area, const std::vector<double>& window_areas, double tolerance)
+{
+  return areaConfidence(area, window_areas, tolerance, 0.0);
+}
+
+double areaConfidence(double area, const std::vector<double>& window_areas, double tolerance,
+                      double min_relative_sigma)
+{
+  if (!std::isfinite(area) || area < 0.0)
+    return 0.0;
+  if (window_areas.empty())
+    return 1.0;  // no history to contradict the observation
+  double mu, sigma;
+  meanAndSigma(window_areas, mu, sigma);
+  if (!(mu > 0.0))
+    return 0.0;  // a window of zero-area torsos confirms nothing (and 1 - SEM/mu is undefined)
+  sigma = std::max(sigma, std::max(0.0, min_relative_sigma) * mu);
+  // Equation 3.6: inside mu +- t*sigma (boundary inclusive) the frame scores 1 - SEM/mu, else 0.
+  if (std::abs(area - mu) > std::max(0.0, tolerance) * sigma)
+    return 0.0;
+  const double sem = sigma / std::sqrt(static_cast<double>(window_areas.size()));  // equation 3.5
+  return std::clamp(1.0 - sem / mu, 0.0, 1.0);
+}
+
+cv::Rect2f weightedBox(const std::vector<cv::Rect2f>& boxes, const std::vector<double>& weights)
+{
+  if (boxes.size() != weights.size())
+    throw std::invalid_argument("weightedBox: boxes and weights differ in size");
+  double sum = 0.0;
+  for (double w : weights)
+    if (w > 0.0)  // negative (and NaN) weights count as zero
+      sum += w;
+  if (!(sum > 0.0))
+    return cv::Rect2f();
+  // Equation 3.7: mnx = s * sum(ac_j * mnx_j) with s = 1 / sum(ac_j); likewise mny, mxx, mxy.
+  const double s = 1.0 / sum;
+  double mnx = 0, mny = 0, mxx = 0, mxy = 0;
+  for (size_t j = 0; j < boxes.size(); ++j)
+  {
+    if (!(weights[j] > 0.0))
+      continue;
+    const double w = s * weights[j];
+    mnx += w * boxes[j].x;
+    mny += w * boxes[j].y;
+    mxx += w * (boxes[j].x + boxes[j].width);
+    mxy += w * (boxes[j].y + boxes[j].height);
+  }
+  return cv::Rect2f(static_cast<float>(mnx), static_cast<float>(mny), static_cast<float>(mxx - mnx),
+                    static_cast<float>(mxy - mny));
+}
+
+Segment combineSegments(const Segment& a, const Segment& b)
+{
+  Segment c;
+  c.area = a.area + b.area;
+  c.box = unite(a.box, b.box);
+  c.samples = a.samples;
+  c.samples.insert(c.samples.end(), b.samples.begin(), b.samples.end());
+  c.outline = a.outline;  // two loops concatenated: informative only, not a simple polygon
+  c.outline.insert(c.outline.end(), b.outline.begin(), b.outline.end());
+  if (c.area > 0.0)
+    c.centroid = (a.centroid * static_cast<float>(a.area) + b.centroid * static_cast<float>(b.area)) *
+                 static_cast<float>(1.0 / c.area);
+  else
+    c.centroid = (a.centroid + b.centroid) * 0.5f;
+  const Segment& big = a.area >= b.area ? a : b;
+  c.ball_center = big.ball_center;
+  c.ball_radius = big.ball_radius;
+  c.label = "";
+  return c;
+}
+
+std::vector<cv::Point2f> verticesInBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect2f& box)
+{
+  std::vector<cv::Point2f> out;
+  for (const auto& c : contours)
+    for (const auto& p : c)
+      if (insideInclusive(box, p))
+        out.push_back(p);
+  return out;
+}
+
+cv::Rect2f driftCorrection(const cv::Rect2f& box, const std::vector<std::vector<cv::Point2f>>& contours)
+{
+  // Tight bound of the contour vertices inside the box: the gaps to it are the box's distance to the
+  // contour on each side (4.6.3).
+  float x0 = std::numeric_limits<float>::max(), y0 = x0, x1 = std::numeric_limits<float>::lowest(), y1 = x1;
+  bool any = false;
+  for (const auto& c : contours)
+    for (const auto& p : c)
+      if (insideInclusive(box, p))
+      {
+        any = true;
+        x0 = std::min(x0, p.x);
+        y0 = std::min(y0, p.y);
+        x1 = std::max(x1, p.x);
+        y1 = std::max(y1, p.y);
+      }
+  if (!any)
+    return box;
+  // Half the sum of the two gaps on an axis = the offset between the centres of box and tight bound.
+  const float dx = 0.5f * ((x0 - box.x) + (x1 - (box.x + box.width)));
+  const float dy = 0.5f * ((y0 - box.y) + (y1 - (box.y + box.height)));
+  return {box.x + dx, box.y + dy, box.width, box.height};
+}
+
+cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::Rect2f>& boxes, double at)
+{
+  if (stamps.size() != boxes.size())
+    throw std::invalid_argument("regressBox: stamps and boxes differ in size");
+  if (boxes.empty())
+    return cv::Rect2f();
+  const double n = static_cast<double>(boxes.size());
+  const double tbar = std::accumulate(stamps.begin(), stamps.end(), 0.0) / n;
+  double stt = 0.0;
+  for (double t : stamps)
+    stt += (t - tbar) * (t - tbar);
+  // 4.4.3.2: a least-squares line per corner coordinate; evaluated at the current time it has no lag on
+  // a constant velocity.
+  double coef[4][2] = {};  // per coordinate: mean, slope numerator
+  for (size_t i = 0; i < boxes.size(); ++i)
+  {
+    const double v[4] = {boxes[i].x, boxes[i].y, boxes[i].x + boxes[i].width, boxes[i].y + boxes[i].height};
+    for (int c = 0; c < 4; ++c)
+      coef[c][0] += v[c] / n;
+  }
+  for (size_t i = 0; i < boxes.size(); ++i)
+  {
+    const double v[4] = {boxes[i].x, boxes[i].y, boxes[i].x + boxes[i].width, boxes[i].y + boxes[i].height};
+    for (int c = 0; c < 4; ++c)
+      coef[c][1] += (stamps[i] - tbar) * (v[c] - coef[c][0]);
+  }
+  // Relative threshold: stamps that are all (numerically) equal give the mean.
+  const bool has_slope = stt > 1e-12 * std::max(1.0, tbar * tbar);
+  double out[4];
+  for (int c = 0; c < 4; ++c)
+    out[c] = coef[c][0] + (has_slope ? coef[c][1] / stt * (at - tbar) : 0.0);
+  return cv::Rect2f(static_cast<float>(out[0]), static_cast<float>(out[1]),
+                    static_cast<float>(std::max(0.0, out[2] - out[0])),
+                    static_cast<float>(std::max(0.0, out[3] - out[1])));
+}
+
+TorsoTracker::TorsoTracker(const TrackerParams& params) : params_(params) {}
+
+void TorsoTracker::setParams(const TrackerParams& params)
+{
+  const bool window_changed = params.window_size != params_.window_size;
+  params_ = params;
+  if (window_changed)
+    reset();  // entries were weighed for another window length
+}
+
+void TorsoTracker::reset()
+{
+  window_.clear();
+  aligned_.clear();
+  has_stamp_ = false;
+  last_stamp_ = 0.0;
+  missed_frames_ = 0;
+  model_vertices_.clear();
+  model_box_ = cv::Rect2f();
+}
+
+TorsoEstimate TorsoTracker::initialise(const Segmentation& seg, int largest, double stamp)
+{
+  std::vector<std::vector<cv::Point2f>> fallback;
+  const auto& contours = figureContours(seg, fallback);
+  const Segment& s = seg.segments[static_cast<size_t>(largest)];
+  window_.clear();
+  aligned_.clear();
+  window_.push_back(WindowEntry{stamp, s.area, kInitConfidence, s.box});
+  aligned_.push_back(s.box);
+
+  TorsoEstimate est;
+  est.valid = true;
+  est.box = s.box;
+  est.confidence = kInitConfidence;
+  est.segment_index = largest;
+  est.source = "init";
+  est.vertices = verticesInBox(contours, s.box);
+  model_vertices_ = est.vertices;
+  model_box_ = est.box;
+  return est;
+}
+
+TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stamp)
+{
+  TorsoEstimate est;
+  est.source = "none";
+  if (!std::isfinite(stamp))
+    return est;  // an unusable stamp: refuse the frame, keep the state
+  if (has_stamp_ && stamp < last_stamp_)
+  {
+    reset();
+    est.reset = true;
+  }
+
+  if (!segmentation.has_figure())
+  {
+    ++missed_frames_;
+    if (!window_.empty() && missed_frames_ >= params_.max_missed_frames)
+    {
+      reset();
+      est.reset = true;
+    }
+    last_stamp_ = stamp;
+    has_stamp_ = true;
+    return est;  // valid = false, confidence 0; the window is kept (unless reset just now)
+  }
+  missed_frames_ = 0;
+  last_stamp_ = stamp;
+  has_stamp_ = true;
+
+  // Largest and second-largest by area (the input is documented as sorted; do not depend on it).
+  const auto& segs = segmentation.segments;
+  int first = 0, second = -1;
+  for (int i = 1; i < static_cast<int>(segs.size()); ++i)
+  {
+    if (segs[i].area > segs[first].area)
+    {
+      second = first;
+      first = i;
+    }
+    else if (second < 0 || segs[i].area > segs[second].area)
+      second = i;
+  }
+
+  if (window_.empty())
+  {
+    TorsoEstimate init = initialise(segmentation, first, stamp);
+    init.reset = est.reset;
+    return init;
+  }
+
+  std::vector<std::vector<cv::Point2f>> fallback;
+  const auto& contours = figureContours(segmentation, fallback);
+
+  // Area statistics over the accepted frames of the window (3.5, 3.6); rejected frames weigh nothing.
+  areas_scratch_.clear();
+  for (const auto& e : window_)
+    if (e.confidence > 0.0)
+      areas_scratch_.push_back(e.area);
+
+  const Segment& largest = segs[static_cast<size_t>(first)];
+  WindowEntry entry{stamp, largest.area, 0.0, largest.box};
+  double ac = areaConfidence(largest.area, areas_scratch_, params_.tolerance, kAreaSigmaFloor);
+  bool measured = ac > 0.0;
+  if (measured)
+  {
+    entry.confidence = ac;
+    est.source = "largest";
+    est.segment_index = first;
+  }
+  else if (second >= 0)
+  {
+    // 4.4.3.1 / 4.6.2: the torso is often split in two; a passing combination counts half.
+    const Segment combined = combineSegments(largest, segs[static_cast<size_t>(second)]);
+    const double acc = areaConfidence(combined.area, areas_scratch_, params_.tolerance, kAreaSigmaFloor);
+    if (acc > 0.0)
+    {
+      measured = true;
+      ac = kCombinedScale * acc;
+      entry = WindowEntry{stamp, combined.area, ac, combined.box};
+      est.source = "combined";
+      est.segment_index = -1;
+    }
+  }
+  if (!measured)
+  {
+    est.source = "held";  // this frame's box is not trusted: entry keeps confidence 0
+    est.segment_index = -1;
+  }
+
+  const size_t w = static_cast<size_t>(std::max(1, params_.window_size));
+  window_.push_back(entry);
+  while (window_.size() > w)
+    window_.pop_front();
+  while (aligned_.size() > w - 1)  // room for this frame's aligned box, pushed below
+    aligned_.pop_front();
+
+  // A whole window of rejected frames: the old evidence is gone, so start again from this frame.
+  const bool any_accepted =
+      std::any_of(window_.begin(), window_.end(), [](const WindowEntry& e) { return e.confidence > 0.0; });
+  if (!any_accepted)
+  {
+    TorsoEstimate init = initialise(segmentation, first, stamp);
+    init.reset = true;
+    return init;
+  }
+
+  // Model update, equation 3.7, then drift correction (4.6.3).
+  std::vector<cv::Rect2f> boxes;
+  std::vector<double> weights;
+  boxes.reserve(window_.size());
+  weights.reserve(window_.size());
+  for (const auto& e : window_)
+  {
+    boxes.push_back(e.box);
+    weights.push_back(e.confidence);
+  }
+  cv::Rect2f model = weightedBox(boxes, weights);
+  if (params_.drift_correction)
+    model = driftCorrection(model, contours);
+
+  // Matching (3.5.3.2): last frame's torso vertices against this frame's contour, searched around the
+  // translation that takes the last box to the updated model.
+  cv::Rect2f aligned = model;
+  double factor = 1.0;
+  bool good_match = false;
+  if (params_.use_matching && !model_vertices_.empty())
+  {
+    const cv::Point2f d = center(model) - center(model_box_);
+    const cv::Point predicted(cvRound(d.x), cvRound(d.y));
+    const int radius = std::max(0, params_.search_radius);
+    map_.build(contours, matchRoi(model_vertices_, predicted, radius, contours, segmentation.figure_box));
+    const MatchResult m = searchTranslation(map_, model_vertices_, predicted, radius, params_.hausdorff_fraction,
+                                            params_.accept_distance, true);
+    const cv::Point2f c = center(model_box_);
+    est.search_window = cv::Rect(cvFloor(model_box_.x) + predicted.x - radius, cvFloor(model_box_.y) + predicted.y - radius,
+                                 cvCeil(model_box_.width) + 2 * radius + 1, cvCeil(model_box_.height) + 2 * radius + 1);
+    if (m.distance >= 0.0)
+    {
+      factor = matchFactor(m.distance, params_.max_match_distance);
+      good_match = m.distance <= params_.max_match_distance;
+    }
+    if (good_match)
+    {
+      // The model's size, placed where the template fits the current contour.
+      const cv::Point2f mc = c + cv::Point2f(static_cast<float>(m.shift.x), static_cast<float>(m.shift.y));
+      aligned = cv::Rect2f(mc.x - 0.5f * model.width, mc.y - 0.5f * model.height, model.width, model.height);
+      est.match_distance = m.distance;
+    }
+  }
+
+  double confidence;
+  if (measured)
+    confidence = ac * factor;
+  else if (good_match)
+  {
+    est.source = "matched";
+    confidence = kMatchedConfidence * factor;
+  }
+  else
+    confidence = kHeldConfidence * factor;
+
+  aligned_.push_back(aligned);
+  cv::Rect2f out = aligned;
+  if (params_.regression && aligned_.size() >= 3)
+  {
+    // window_ and aligned_ end with the same frames (pushed together, both trimmed to w).
+    std::vector<double> stamps;
+    stamps.reserve(aligned_.size());
+    for (size_t i = window_.size() - aligned_.size(); i < window_.size(); ++i)
+      stamps.push_back(window_[i].stamp);
+    out = regressBox(stamps, std::vector<cv::Rect2f>(aligned_.begin(), aligned_.end()), stamp);
+  }
+
+  est.valid = true;
+  est.box = out;
+  est.confidence = static_cast<float>(std::clamp(confidence, 0.0, 1.0));
+  est.vertices = verticesInBox(contours, out);
+  model_vertices_ = est.vertices;
+  model_box_ = out;
+  return est;
+}
+
+}  // namespace torso_tracker
