@@ -2,6 +2,8 @@
 
 #include "cgal_types.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <map>
 #include <set>
@@ -35,6 +37,80 @@ void triangulate(const std::vector<cv::Point2f>& points, Delaunay& dt, std::vect
       if (it != by_pos.end())
         handles[i] = it->second;
     }
+}
+double dist2(const cv::Point2f& a, const cv::Point2f& b)
+{
+  const cv::Point2f d = a - b;
+  return d.dot(d);
+}
+
+void removeEdge(std::map<int, std::vector<int>>& adj, int a, int b)
+{
+  auto& na = adj[a];
+  na.erase(std::remove(na.begin(), na.end(), b), na.end());
+  auto& nb = adj[b];
+  nb.erase(std::remove(nb.begin(), nb.end(), a), nb.end());
+}
+
+// Where the sample is locally too sparse or noisy, NN-crust leaves a vertex of degree 3. Drop the longest
+// surplus edges (preferring ones between two such vertices), then close the gaps this opens by joining
+// mutually nearest open ends.
+void pruneBranches(const std::vector<cv::Point2f>& pts, std::map<int, std::vector<int>>& adj)
+{
+  for (int pass = 0; pass < 2; ++pass)
+    for (auto& [v, nb] : adj)
+      while (nb.size() > 2)
+      {
+        int worst = -1;
+        double worst_len = -1.0;
+        for (int w : nb)
+        {
+          if (pass == 0 && adj[w].size() <= 2)
+            continue;
+          const double l = dist2(pts[v], pts[w]);
+          if (l > worst_len)
+          {
+            worst_len = l;
+            worst = w;
+          }
+        }
+        if (worst < 0)
+          break;
+        removeEdge(adj, v, worst);
+      }
+  std::vector<int> ends;
+  for (const auto& [v, nb] : adj)
+    if (nb.size() == 1)
+      ends.push_back(v);
+  for (int a : ends)
+  {
+    if (adj[a].size() != 1)
+      continue;
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int b : ends)
+      if (b != a && adj[b].size() == 1 && adj[a][0] != b && dist2(pts[a], pts[b]) < best_d)
+      {
+        best_d = dist2(pts[a], pts[b]);
+        best = b;
+      }
+    if (best < 0)
+      continue;
+    // Mutual nearest open ends only, so distinct curves are not bridged.
+    int back = -1;
+    double back_d = std::numeric_limits<double>::infinity();
+    for (int c : ends)
+      if (c != best && adj[c].size() == 1 && adj[best][0] != c && dist2(pts[best], pts[c]) < back_d)
+      {
+        back_d = dist2(pts[best], pts[c]);
+        back = c;
+      }
+    if (back == a)
+    {
+      adj[a].push_back(best);
+      adj[best].push_back(a);
+    }
+  }
 }
 }  // namespace
 
@@ -100,6 +176,7 @@ std::vector<std::vector<cv::Point2f>> reconstructCurves(const std::vector<cv::Po
     adj[e.first].push_back(e.second);
     adj[e.second].push_back(e.first);
   }
+  pruneBranches(points, adj);
   std::vector<std::vector<cv::Point2f>> curves;
   std::set<int> seen;
   for (const auto& [start, nbrs] : adj)
@@ -131,7 +208,9 @@ std::vector<std::vector<cv::Point2f>> reconstructCurves(const std::vector<cv::Po
       prev = cur;
       cur = next;
     } while (cur != start && loop.size() <= component.size());
-    if (loop.size() == component.size())
+    // A loop with no area (a closed-up open chain, e.g. a line) encloses nothing.
+    if (loop.size() == component.size() &&
+        std::abs(cv::contourArea(loop)) > 1e-3 * std::pow(cv::arcLength(loop, true), 2))
       curves.push_back(std::move(loop));
   }
   return curves;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <exception>
+#include <map>
 #include <sstream>
 
 namespace torso_tracker
@@ -25,6 +26,24 @@ bool segmentationChanged(const PipelineParams& a, const PipelineParams& b)
          sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction;
 }
 
+// Raw edge pixels sit on a grid: ties between 1 px and sqrt(2) px neighbours make NN-crust branch at
+// staircase corners. One centroid per cell of the given size gives an irregular, well-spaced sample.
+std::vector<cv::Point2f> decimate(const std::vector<cv::Point2f>& pts, double cell)
+{
+  std::map<std::pair<int, int>, std::pair<cv::Point2f, int>> cells;
+  for (const auto& p : pts)
+  {
+    auto& c = cells[{static_cast<int>(std::floor(p.x / cell)), static_cast<int>(std::floor(p.y / cell))}];
+    c.first += p;
+    ++c.second;
+  }
+  std::vector<cv::Point2f> out;
+  out.reserve(cells.size());
+  for (const auto& [key, c] : cells)
+    out.push_back(c.first / static_cast<float>(c.second));
+  return out;
+}
+
 std::vector<std::vector<cv::Point2f>> boundaryCurves(const PreprocessResult& pre, const PipelineParams& p,
                                                      double spacing)
 {
@@ -41,7 +60,7 @@ std::vector<std::vector<cv::Point2f>> boundaryCurves(const PreprocessResult& pre
   {
     // Thesis path: the unordered DoG edge pixels are reconstructed into closed curves, then resampled so the
     // triangulation sees the same spacing as on the contour path.
-    for (auto& c : reconstructCurves(pre.edge_points))
+    for (auto& c : reconstructCurves(decimate(pre.edge_points, std::max(2.0, 0.75 * spacing))))
     {
       auto loop = resampleLoop(c, spacing, p.sampling.max_samples);
       if (loop.size() >= 3)

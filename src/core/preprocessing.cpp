@@ -46,6 +46,7 @@ std::vector<cv::Point2f> dogEdgePixels(const cv::Mat& binary, const cv::Point& o
   cv::GaussianBlur(f, g2, cv::Size(w2, w2), s2, s2, cv::BORDER_CONSTANT);
   const cv::Mat dog = g1 - g2;
   std::vector<cv::Point2f> edges;
+  constexpr float kEps = 1e-3f;  // flat regions give DoG ~ 0 with float noise: not a crossing
   // An edge pixel is a figure pixel with DoG >= 0 next to a pixel with DoG < 0 (sign change), inside the
   // figure so the sample lies on the silhouette.
   for (int y = 0; y < dog.rows; ++y)
@@ -54,12 +55,12 @@ std::vector<cv::Point2f> dogEdgePixels(const cv::Mat& binary, const cv::Point& o
     const uchar* in = binary.ptr<uchar>(y);
     for (int x = 0; x < dog.cols; ++x)
     {
-      if (!in[x] || row[x] < 0.f)
+      if (!in[x] || row[x] < kEps)
         continue;
       bool crossing = x == 0 || y == 0 || x == dog.cols - 1 || y == dog.rows - 1;
       if (!crossing)
-        crossing = row[x - 1] < 0.f || row[x + 1] < 0.f || dog.ptr<float>(y - 1)[x] < 0.f ||
-                   dog.ptr<float>(y + 1)[x] < 0.f || !in[x - 1] || !in[x + 1] || !binary.ptr<uchar>(y - 1)[x] ||
+        crossing = row[x - 1] < -kEps || row[x + 1] < -kEps || dog.ptr<float>(y - 1)[x] < -kEps ||
+                   dog.ptr<float>(y + 1)[x] < -kEps || !in[x - 1] || !in[x + 1] || !binary.ptr<uchar>(y - 1)[x] ||
                    !binary.ptr<uchar>(y + 1)[x];
       if (crossing)
         edges.emplace_back(static_cast<float>(x + offset.x), static_cast<float>(y + offset.y));
