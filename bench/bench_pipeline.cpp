@@ -1,0 +1,145 @@
+// Per-stage and end-to-end timings of the core, against the floor (one threshold + findContours pass).
+// Run: make bench   (numbers printed, not asserted)
+#include <torso_tracker/pipeline.hpp>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+
+#include <vector>
+
+using namespace torso_tracker;
+
+namespace
+{
+const cv::Size kSizes[] = {{160, 120}, {320, 240}, {640, 480}, {1280, 960}};
+
+// A stick figure drawn at the scale of the frame (the 320x240 one has a 56x90 torso), `dx` px to the right.
+cv::Mat figure(cv::Size size, int dx = 0)
+{
+  const double s = size.width / 320.0;
+  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+  const auto P = [&](double x, double y) { return cv::Point(cvRound((x + dx) * s), cvRound(y * s)); };
+  const auto T = [&](double t) { return std::max(1, cvRound(t * s)); };
+  cv::ellipse(m, P(160, 110), cv::Size(T(28), T(45)), 0, 0, 360, 255, cv::FILLED);
+  cv::circle(m, P(160, 50), T(14), 255, cv::FILLED);
+  cv::line(m, P(160, 60), P(160, 70), 255, T(10));
+  cv::line(m, P(138, 80), P(100, 120), 255, T(11));
+  cv::line(m, P(182, 80), P(220, 120), 255, T(11));
+  cv::line(m, P(148, 145), P(130, 215), 255, T(15));
+  cv::line(m, P(172, 145), P(190, 215), 255, T(15));
+  return m;
+}
+
+// 64 frames of a figure walking 1 px a frame (scaled), so the tracker sees motion.
+std::vector<cv::Mat> sequence(cv::Size size)
+{
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 64; ++i)
+    frames.push_back(figure(size, (i < 32 ? i : 64 - i) - 16));
+  return frames;
+}
+
+void BM_Floor_ThresholdFindContours(benchmark::State& state)
+{
+  const auto frames = sequence(kSizes[state.range(0)]);
+  cv::Mat bin;
+  std::vector<std::vector<cv::Point>> contours;
+  size_t i = 0;
+  for (auto _ : state)
+  {
+    cv::threshold(frames[i++ % frames.size()], bin, 80, 255, cv::THRESH_BINARY);
+    cv::findContours(bin, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    benchmark::DoNotOptimize(contours.data());
+  }
+}
+
+void BM_Preprocess(benchmark::State& state)
+{
+  const auto frames = sequence(kSizes[state.range(0)]);
+  PreprocessParams p;
+  size_t i = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(preprocess(frames[i++ % frames.size()], p));
+}
+
+void BM_ContourSampling(benchmark::State& state)
+{
+  const PreprocessResult pre = preprocess(figure(kSizes[state.range(0)]), PreprocessParams());
+  SamplingParams s;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sampleContour(pre.outer_contour, s));
+}
+
+void BM_TriangulationAndFlowSegmentation(benchmark::State& state)
+{
+  const PreprocessResult pre = preprocess(figure(kSizes[state.range(0)]), PreprocessParams());
+  const auto loop = sampleContour(pre.outer_contour, SamplingParams());
+  state.counters["samples"] = static_cast<double>(loop.size());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(segmentCurves({loop}, SegmentationParams()));
+}
+
+void BM_PreprocessPlusSegmentation(benchmark::State& state)
+{
+  const auto frames = sequence(kSizes[state.range(0)]);
+  Pipeline pipeline;
+  size_t i = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(pipeline.segment(frames[i++ % frames.size()]));
+}
+
+void BM_TrackingUpdateAndMatching(benchmark::State& state)
+{
+  const auto frames = sequence(kSizes[state.range(0)]);
+  Pipeline pipeline;
+  std::vector<Segmentation> segs;
+  for (const auto& f : frames)
+    segs.push_back(pipeline.segment(f));
+  TorsoTracker tracker;
+  double t = 0.0;
+  size_t i = 0;
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(tracker.update(segs[i++ % segs.size()], t));
+    t += 1.0 / 30.0;
+  }
+}
+
+void BM_EndToEnd(benchmark::State& state)
+{
+  const auto frames = sequence(kSizes[state.range(0)]);
+  Pipeline pipeline;
+  double t = 0.0;
+  size_t i = 0;
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(pipeline.process(frames[i++ % frames.size()], t));
+    t += 1.0 / 30.0;
+  }
+}
+
+void sizes(benchmark::internal::Benchmark* b)
+{
+  for (int i = 0; i < 4; ++i)
+    b->Arg(i);
+  b->ArgName("size_160x120_320x240_640x480_1280x960");
+  b->Unit(benchmark::kMicrosecond);
+  b->Repetitions(3)->ReportAggregatesOnly(true);
+}
+}  // namespace
+
+BENCHMARK(BM_Floor_ThresholdFindContours)->Apply(sizes);
+BENCHMARK(BM_Preprocess)->Apply(sizes);
+BENCHMARK(BM_ContourSampling)->Apply(sizes);
+BENCHMARK(BM_TriangulationAndFlowSegmentation)->Apply(sizes);
+BENCHMARK(BM_PreprocessPlusSegmentation)->Apply(sizes);
+BENCHMARK(BM_TrackingUpdateAndMatching)->Apply(sizes);
+BENCHMARK(BM_EndToEnd)->Apply(sizes);
+
+int main(int argc, char** argv)
+{
+  cv::setNumThreads(1);  // single-thread figures, as the targets are stated
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}
