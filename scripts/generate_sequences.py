@@ -27,7 +27,8 @@ def write_sequence(spec, out_dir, bag=True, json_out=True, compression='bz2', lo
     if bag:
         from torso_eval import rosio
         bag_path = os.path.join(out_dir, spec.name + '.bag')
-        rosio.write_bag(bag_path, rendered, compression=compression)
+        info = {'name': spec.name, 'motion': spec.motion, 'seed': spec.seed, 'corrupt': spec.corrupt}
+        rosio.write_bag(bag_path, rendered, info, compression=compression)
     if json_out:
         json_path = os.path.join(out_dir, spec.name + '.json')
         doc = {'name': spec.name, 'motion': spec.motion, 'seed': spec.seed, 'corrupt': spec.corrupt,

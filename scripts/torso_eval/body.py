@@ -26,6 +26,7 @@ LOWER_ARM, LOWER_ARM_R = 0.23, (0.024, 0.018)    # forearm and hand
 THIGH, THIGH_R = 0.245, (0.048, 0.035)
 SHANK, SHANK_R = 0.246, (0.034, 0.024)
 FOOT_FWD, FOOT_BACK, FOOT_R = 0.12, 0.03, 0.02
+ANKLE_HEIGHT = 0.039
 # Torso cross-sections: (fraction of TORSO_LEN above the hip line, half-width, half-depth).
 TORSO_LEVELS = ((0.0, 0.095, 0.06), (0.30, 0.08, 0.055), (0.65, 0.105, 0.065),
                 (0.90, 0.125, 0.06), (1.0, 0.10, 0.05))
@@ -131,7 +132,8 @@ class Figure:
         self.occluders.append(self.parts[-1][2])
         if foot:
             fwd = rot_lower @ FORWARD
-            toe, heel = self._proj(end + FOOT_FWD * fwd), self._proj(end - FOOT_BACK * fwd)
+            sole = end + (FOOT_R - ANKLE_HEIGHT) * (rot_lower @ UP)
+            toe, heel = self._proj(sole + FOOT_FWD * fwd), self._proj(sole - FOOT_BACK * fwd)
             poly = _capsule(heel, toe, FOOT_R * s, FOOT_R * 0.8 * s)
             self.parts.append((group + '_foot', group, poly))
             self.occluders.append(poly)
@@ -164,7 +166,7 @@ class Figure:
         r_head = r_torso @ _rx(pose.head_pitch)
         neck_top = neck_base + NECK_LEN * (r_head @ UP)
         self.parts.append(('neck', 'neck', _capsule(b2, self._proj(neck_top), NECK_R * s, NECK_R * s)))
-        head_c = neck_top + HEAD_HALF_H * 0.85 * (r_head @ UP)
+        head_c = neck_top + HEAD_HALF_H * (r_head @ UP)
         head_up2 = self._proj_dir(r_head @ UP)
         hn = np.linalg.norm(head_up2)
         head_up2 = head_up2 / hn if hn > 1e-9 else up2

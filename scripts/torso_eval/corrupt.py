@@ -76,7 +76,9 @@ def apply(sil, figure_box, spec, seed, frame):
             noise = rng.normal(0.0, 1.0, (max(2, h // 4), max(2, w // 4))).astype(np.float32)
             noise = cv2.resize(noise, (w, h), interpolation=cv2.INTER_LINEAR)
             soft = cv2.GaussianBlur(img.astype(np.float32) / 255.0, (0, 0), 1.2 * unit * s)
-            img = np.where(soft + 0.3 * s * noise > 0.5, 255, 0).astype(np.uint8)
+            # Only the band along the outline moves; elsewhere the noise would leave specks.
+            band = (soft > 0.01) & (soft < 0.99)
+            img = np.where(band, np.where(soft + 0.3 * s * noise > 0.5, 255, 0), img).astype(np.uint8)
         elif name == 'holes':
             inside = cv2.erode(img, np.ones((3, 3), np.uint8), iterations=max(1, int(3 * unit)))
             for _ in range(rng.integers(0, s + 1)):
@@ -87,18 +89,21 @@ def apply(sil, figure_box, spec, seed, frame):
                 cv2.ellipse(img, p, axes, float(rng.uniform(0, 180)), 0, 360, 0, -1)
         elif name in ('blobs', 'bars'):
             free = _away_from(figure_box, (h, w), int(15 * unit))
+            extra = np.zeros_like(img)
             for _ in range(rng.integers(0, s + 1)):
                 p = _random_point(rng, free)
                 if p is None:
                     break
                 if name == 'blobs':
                     axes = tuple(int(a) for a in rng.uniform(4, 14, 2) * unit)
-                    cv2.ellipse(img, p, axes, float(rng.uniform(0, 180)), 0, 360, 255, -1)
+                    cv2.ellipse(extra, p, axes, float(rng.uniform(0, 180)), 0, 360, 255, -1)
                 else:
                     length, thick = rng.uniform(0.15, 0.45) * w, rng.uniform(2, 5) * unit
                     horizontal = rng.random() < 0.5
                     dx, dy = (length, thick) if horizontal else (thick, length * h / w)
-                    cv2.rectangle(img, p, (int(p[0] + dx), int(p[1] + dy)), 255, -1)
+                    cv2.rectangle(extra, p, (int(p[0] + dx), int(p[1] + dy)), 255, -1)
+            # Shapes that would run into the figure are cut back to the margin.
+            img = cv2.bitwise_or(img, cv2.bitwise_and(extra, free))
         elif name == 'salt':
             flip = rng.random((h, w)) < s
             img[flip] = 255 - img[flip]

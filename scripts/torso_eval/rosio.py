@@ -1,4 +1,6 @@
 """Bag writing and reading. The only module that needs ROS (rosbag, genpy, the torso_tracker messages)."""
+import json
+
 import numpy as np
 
 try:
@@ -6,7 +8,7 @@ try:
     import rosbag
     from geometry_msgs.msg import Point32, Polygon
     from sensor_msgs.msg import Image, RegionOfInterest
-    from std_msgs.msg import Header
+    from std_msgs.msg import Header, String
     from torso_tracker.msg import Segment, TorsoStamped
 except ImportError as e:                 # reported by require() with what to do about it
     _IMPORT_ERROR = e
@@ -15,6 +17,7 @@ else:
 
 IMAGE_TOPIC = '/silhouette'
 TRUTH_TOPIC = '/torso_ground_truth'
+INFO_TOPIC = '/sequence_info'            # one std_msgs/String of JSON: name, motion, seed, corrupt
 TRACK_TOPIC = '/torso'
 DEBUG_TOPIC = '/debug_image'
 FRAME_ID = 'camera'
@@ -67,12 +70,15 @@ def truth_msg(truth, hdr):
     return msg
 
 
-def write_bag(path, items, compression='bz2'):
-    """items: iterable of (index, image, truth). Writes /silhouette and /torso_ground_truth."""
+def write_bag(path, items, info, compression='bz2'):
+    """items: iterable of (index, image, truth). Writes /silhouette, /torso_ground_truth and, at the
+    first stamp, /sequence_info (info as JSON)."""
     require()
     with rosbag.Bag(path, 'w', compression=compression) as bag:
         for index, img, truth in items:
             hdr = header(index, truth['stamp_ns'])
+            if index == 0:
+                bag.write(INFO_TOPIC, String(data=json.dumps(info, sort_keys=True)), hdr.stamp)
             bag.write(IMAGE_TOPIC, image_msg(img, hdr), hdr.stamp)
             bag.write(TRUTH_TOPIC, truth_msg(truth, hdr), hdr.stamp)
 

@@ -1,0 +1,96 @@
+"""Metrics against values worked out by hand."""
+import math
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'scripts'))
+from torso_eval import metrics  # noqa: E402
+from torso_eval.baselines import Anthropometric, largest_component_box, polygon_box  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+
+class IoU(unittest.TestCase):
+    def test_overlapping_boxes(self):
+        # 10x10 boxes offset by (5, 5): overlap 5x5 = 25, union 100 + 100 - 25 = 175.
+        self.assertAlmostEqual(metrics.iou((0, 0, 10, 10), (5, 5, 10, 10)), 25 / 175)
+
+    def test_contained_box(self):
+        # 4x4 inside 8x8: 16 / 64.
+        self.assertAlmostEqual(metrics.iou((2, 2, 4, 4), (0, 0, 8, 8)), 0.25)
+
+    def test_identical_disjoint_touching_empty(self):
+        self.assertEqual(metrics.iou((3, 4, 5, 6), (3, 4, 5, 6)), 1.0)
+        self.assertEqual(metrics.iou((0, 0, 5, 5), (20, 20, 5, 5)), 0.0)
+        self.assertEqual(metrics.iou((0, 0, 5, 5), (5, 0, 5, 5)), 0.0)   # shares an edge only
+        self.assertEqual(metrics.iou((0, 0, 0, 0), (0, 0, 5, 5)), 0.0)
+        self.assertEqual(metrics.iou(None, (0, 0, 5, 5)), 0.0)
+
+    def test_horizontal_shift(self):
+        # 40x60 box shifted by 10: overlap 30x60, union 2*2400 - 1800 = 3000.
+        self.assertAlmostEqual(metrics.iou((100, 50, 40, 60), (110, 50, 40, 60)), 0.6)
+
+
+class CentreError(unittest.TestCase):
+    def test_diagonal(self):
+        # centres (5, 5) and (10, 10): distance sqrt(50), over the true height 10.
+        self.assertAlmostEqual(metrics.centre_error((5, 5, 10, 10), (0, 0, 10, 10)), math.sqrt(50) / 10)
+
+    def test_uses_true_height(self):
+        # centres (12, 40) and (12, 25): 15 px, true height 30 -> 0.5.
+        self.assertAlmostEqual(metrics.centre_error((2, 30, 20, 20), (2, 10, 20, 30)), 0.5)
+
+
+class Score(unittest.TestCase):
+    def test_sequence(self):
+        truth = (0, 0, 10, 10)
+        recs = [metrics.frame_record(truth, 1.0, (0, 0, 10, 10)),          # IoU 1
+                metrics.frame_record(truth, 0.9, (5, 5, 10, 10)),          # IoU 25/175
+                metrics.frame_record(truth, 0.8, None),                    # missed: IoU 0, no centre error
+                metrics.frame_record(truth, 0.3, (0, 0, 10, 10)),          # hidden, IoU 1
+                metrics.frame_record((0, 0, 0, 0), 0.0, None),             # absent, nothing reported: ok
+                metrics.frame_record((0, 0, 0, 0), 0.0, (1, 1, 4, 4), 0.2),  # held box, low confidence: ok
+                metrics.frame_record((0, 0, 0, 0), 0.0, (1, 1, 4, 4), 0.9)]  # confident false box: wrong
+        s = metrics.score(recs)
+        self.assertEqual((s['visible_frames'], s['hidden_frames'], s['absent_frames']), (3, 1, 3))
+        self.assertAlmostEqual(s['mean_iou'], (1 + 25 / 175 + 0) / 3)
+        self.assertAlmostEqual(s['success'], 1 / 3)
+        self.assertAlmostEqual(s['centre_error'], (0 + math.sqrt(50) / 10) / 2)
+        self.assertAlmostEqual(s['reported'], 2 / 3)
+        self.assertAlmostEqual(s['absent_ok'], 2 / 3)
+        self.assertEqual(s['hidden_mean_iou'], 1.0)
+
+    def test_visibility_threshold(self):
+        self.assertEqual(metrics.frame_class((0, 0, 5, 5), 0.5), 'visible')
+        self.assertEqual(metrics.frame_class((0, 0, 5, 5), 0.49), 'hidden')
+        self.assertEqual(metrics.frame_class((0, 0, 0, 0), 1.0), 'absent')
+
+    def test_empty(self):
+        s = metrics.score([])
+        self.assertIsNone(s['mean_iou'])
+        self.assertIsNone(s['absent_ok'])
+
+
+class Baselines(unittest.TestCase):
+    def test_polygon_box(self):
+        self.assertEqual(polygon_box([(2.0, 3.0), (7.5, 3.0), (7.5, 9.9), (2.0, 9.9)]), (2, 3, 6, 7))
+        self.assertIsNone(polygon_box([]))
+
+    def test_largest_component(self):
+        img = np.zeros((100, 100), np.uint8)
+        img[10:20, 10:20] = 255        # 100 px
+        img[40:80, 50:70] = 255        # 800 px: the figure
+        self.assertEqual(largest_component_box(img), (50, 40, 20, 40))
+        self.assertIsNone(largest_component_box(np.zeros((100, 100), np.uint8)))
+
+    def test_anthropometric_fractions(self):
+        img = np.zeros((240, 320), np.uint8)
+        img[20:220, 100:200] = 255     # figure box 100 wide, 200 high
+        box = Anthropometric((0.25, 0.5, 0.2, 0.8))(img)
+        # rows 20 + 50 .. 20 + 100, columns 100 + 20 .. 100 + 80
+        self.assertEqual(box, (120, 70, 60, 50))
+
+
+if __name__ == '__main__':
+    unittest.main()
