@@ -21,7 +21,7 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure message_generation rosbag)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio tracking)
 find_package(CGAL REQUIRED)
-find_package(Eigen3 REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)  # the config file: CGAL's FindEigen3 module has no Eigen3::Eigen target
 
 add_message_files(FILES Segment.msg TorsoStamped.msg)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
@@ -50,7 +50,8 @@ target_link_libraries(torso_tracker_core PUBLIC ${OpenCV_LIBS} PRIVATE CGAL::CGA
 # ---- ROS layer -----------------------------------------------------------------------------------
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-add_library(torso_tracker_ros src/ros/conversions.cpp src/ros/parameters.cpp src/ros/image_input.cpp)
+add_library(torso_tracker_ros src/ros/conversions.cpp src/ros/parameters.cpp src/ros/image_input.cpp
+  src/ros/frame_processor.cpp)
 target_link_libraries(torso_tracker_ros torso_tracker_core ${catkin_LIBRARIES})
 add_dependencies(torso_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
@@ -76,7 +77,7 @@ install(PROGRAMS scripts/generate_sequences.py scripts/evaluate
 
 # ---- Benchmarks (make bench) ---------------------------------------------------------------------
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_pipeline.cpp)
   add_executable(bench_pipeline EXCLUDE_FROM_ALL bench/bench_pipeline.cpp)
   target_link_libraries(bench_pipeline torso_tracker_core benchmark::benchmark)
 endif()
@@ -85,14 +86,16 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   file(GLOB CORE_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/test_*.cpp)
-  catkin_add_gtest(test_core ${CORE_TESTS})
+  catkin_add_gtest(test_core test/core/main.cpp ${CORE_TESTS})
   target_link_libraries(test_core torso_tracker_core)  # the core only: no ROS
 
   catkin_add_gtest(test_conversions test/ros/test_conversions.cpp)
   target_link_libraries(test_conversions torso_tracker_ros)
+  target_compile_definitions(test_conversions PRIVATE TORSO_TRACKER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
   add_rostest_gtest(test_nodelet test/ros/nodelet.test test/ros/test_nodelet.cpp)
   target_link_libraries(test_nodelet torso_tracker_ros ${catkin_LIBRARIES})
+  add_dependencies(test_nodelet ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/bag_playback.test)
   add_rostest(test/ros/track_bag.test)
   add_dependencies(tests torso_tracker_nodelet torso_tracker_node track_bag)

@@ -1,1 +1,202 @@
-// placeholder: being written
+#include <torso_tracker/ros/parameters.hpp>
+
+#include <dynamic_reconfigure/Config.h>
+
+#include <opencv2/core/persistence.hpp>
+
+#include <boost/any.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace torso_tracker
+{
+
+PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
+{
+  PipelineParams params;
+  PreprocessParams& pre = params.preprocess;
+  pre.mode = config.preprocess_mode == 1 ? PreprocessMode::ThesisDoG : PreprocessMode::Contour;
+  pre.sigma = config.sigma;
+  pre.morph_size = config.morph_size;
+  pre.threshold = config.threshold;
+  pre.dog_delta = config.dog_delta;
+  pre.min_figure_area = config.min_figure_area;
+
+  params.sampling.spacing = config.sample_spacing;
+  params.sampling.smoothing_sigma = config.contour_smoothing;
+
+  SegmentationParams& seg = params.segmentation;
+  seg.num_segments = config.num_segments;
+  seg.merge_rule = config.merge_rule == 1 ? MergeRule::Persistence : MergeRule::BallDistance;
+  seg.merge_ratio = config.merge_ratio;
+  seg.persistence_ratio = config.persistence_ratio;
+  seg.min_area_fraction = config.min_area_fraction;
+
+  TrackerParams& tr = params.tracker;
+  tr.window_size = config.window_size;
+  tr.tolerance = config.tolerance;
+  tr.use_matching = config.use_matching;
+  tr.hausdorff_fraction = config.hausdorff_fraction;
+  tr.search_radius = config.search_radius;
+  tr.accept_distance = config.accept_distance;
+  tr.max_match_distance = config.max_match_distance;
+  tr.drift_correction = config.drift_correction;
+  tr.regression = config.regression;
+  tr.max_missed_frames = config.max_missed_frames;
+  return params;
+}
+
+void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
+{
+  const PreprocessParams& pre = params.preprocess;
+  config->preprocess_mode = pre.mode == PreprocessMode::ThesisDoG ? 1 : 0;
+  config->sigma = pre.sigma;
+  config->morph_size = pre.morph_size;
+  config->threshold = pre.threshold;
+  config->dog_delta = pre.dog_delta;
+  config->min_figure_area = pre.min_figure_area;
+
+  config->sample_spacing = params.sampling.spacing;
+  config->contour_smoothing = params.sampling.smoothing_sigma;
+
+  const SegmentationParams& seg = params.segmentation;
+  config->num_segments = seg.num_segments;
+  config->merge_rule = seg.merge_rule == MergeRule::Persistence ? 1 : 0;
+  config->merge_ratio = seg.merge_ratio;
+  config->persistence_ratio = seg.persistence_ratio;
+  config->min_area_fraction = seg.min_area_fraction;
+
+  const TrackerParams& tr = params.tracker;
+  config->window_size = tr.window_size;
+  config->tolerance = tr.tolerance;
+  config->use_matching = tr.use_matching;
+  config->hausdorff_fraction = tr.hausdorff_fraction;
+  config->search_radius = tr.search_radius;
+  config->accept_distance = tr.accept_distance;
+  config->max_match_distance = tr.max_match_distance;
+  config->drift_correction = tr.drift_correction;
+  config->regression = tr.regression;
+  config->max_missed_frames = tr.max_missed_frames;
+}
+
+TorsoTrackerConfig defaultConfig()
+{
+  return TorsoTrackerConfig::__getDefault__();
+}
+
+namespace
+{
+// Keys of config/default.yaml that only the nodelet reads.
+const std::set<std::string> kRosLayerKeys = {"queue_size", "lazy"};
+
+template <typename T>
+T describedValue(const TorsoTrackerConfig::AbstractParamDescriptionConstPtr& desc, const TorsoTrackerConfig& config)
+{
+  boost::any value;
+  desc->getValue(config, value);
+  return boost::any_cast<T>(value);
+}
+
+}  // namespace
+
+std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
+{
+  std::ifstream in(path);
+  if (!in)
+    return "cannot open parameter file '" + path + "'";
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  // OpenCV's YAML reader insists on its directive line; ROS YAML files do not have one.
+  if (text.compare(0, 5, "%YAML") != 0)
+    text = "%YAML:1.0\n" + text;
+
+  dynamic_reconfigure::Config update;
+  try
+  {
+    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+    if (!fs.isOpened())
+      return "cannot parse '" + path + "' as YAML";
+    const cv::FileNode root = fs.root();
+    if (!root.isMap())
+      return "'" + path + "' is not a YAML map of parameter: value";
+    const TorsoTrackerConfig min = TorsoTrackerConfig::__getMin__();
+    const TorsoTrackerConfig max = TorsoTrackerConfig::__getMax__();
+    const auto& descriptions = TorsoTrackerConfig::__getParamDescriptions__();
+    for (const std::string& key : root.keys())
+    {
+      if (kRosLayerKeys.count(key) != 0)
+        continue;
+      const cv::FileNode node = root[key];
+      auto it = std::find_if(descriptions.begin(), descriptions.end(),
+                             [&key](const TorsoTrackerConfig::AbstractParamDescriptionConstPtr& d) {
+                               return d->name == key;
+                             });
+      if (it == descriptions.end())
+        return "'" + path + "': unknown parameter '" + key + "'";
+      const auto& desc = *it;
+      std::ostringstream range;
+      if (desc->type == "double")
+      {
+        if (!node.isReal() && !node.isInt())
+          return "'" + path + "': " + key + " must be a number";
+        const double v = static_cast<double>(node);
+        const double lo = describedValue<double>(desc, min), hi = describedValue<double>(desc, max);
+        if (!std::isfinite(v) || v < lo || v > hi)
+        {
+          range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
+          return range.str();
+        }
+        dynamic_reconfigure::DoubleParameter p;
+        p.name = key;
+        p.value = v;
+        update.doubles.push_back(p);
+      }
+      else if (desc->type == "int")
+      {
+        if (!node.isInt())
+          return "'" + path + "': " + key + " must be an integer";
+        const int v = static_cast<int>(node);
+        const int lo = describedValue<int>(desc, min), hi = describedValue<int>(desc, max);
+        if (v < lo || v > hi)
+        {
+          range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
+          return range.str();
+        }
+        dynamic_reconfigure::IntParameter p;
+        p.name = key;
+        p.value = v;
+        update.ints.push_back(p);
+      }
+      else if (desc->type == "bool")
+      {
+        // OpenCV reads YAML booleans as strings.
+        const std::string s = node.isString() ? static_cast<std::string>(node) : std::string();
+        dynamic_reconfigure::BoolParameter p;
+        p.name = key;
+        if (s == "true" || s == "True" || s == "TRUE")
+          p.value = true;
+        else if (s == "false" || s == "False" || s == "FALSE")
+          p.value = false;
+        else
+          return "'" + path + "': " + key + " must be true or false";
+        update.bools.push_back(p);
+      }
+      else
+      {
+        return "'" + path + "': parameter '" + key + "' has unsupported type " + desc->type;
+      }
+    }
+  }
+  catch (const cv::Exception& e)
+  {
+    return "cannot parse '" + path + "': " + e.what();
+  }
+  config->__fromMessage__(update);
+  return std::string();
+}
+
+}  // namespace torso_tracker

@@ -1,1 +1,623 @@
-// placeholder: being written
+// ROS layer without a ROS graph: image input, message conversions, parameters, the frame processor.
+#include "test_images.hpp"
+
+#include <torso_tracker/ros/conversions.hpp>
+#include <torso_tracker/ros/frame_processor.hpp>
+#include <torso_tracker/ros/image_input.hpp>
+#include <torso_tracker/ros/parameters.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+
+using namespace torso_tracker;
+using torso_tracker::test::drawFigure;
+using torso_tracker::test::supportedEncodings;
+using torso_tracker::test::toImageMsg;
+namespace enc = sensor_msgs::image_encodings;
+
+namespace
+{
+cv::Mat binary(const cv::Mat& mask)
+{
+  return mask != 0;
+}
+
+int differingPixels(const cv::Mat& a, const cv::Mat& b)
+{
+  cv::Mat diff;
+  cv::compare(a, b, diff, cv::CMP_NE);
+  return cv::countNonZero(diff);
+}
+
+std::string writeTemp(const std::string& name, const std::string& text)
+{
+  const std::string path = "/tmp/torso_tracker_test_" + std::to_string(::getpid()) + "_" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+}  // namespace
+
+// ---- image input ---------------------------------------------------------------------------------
+
+TEST(ImageInput, EverySupportedEncodingGivesTheFigureAsMono8)
+{
+  const cv::Mat figure = drawFigure();
+  for (const std::string& encoding : supportedEncodings())
+  {
+    SCOPED_TRACE(encoding);
+    EXPECT_TRUE(isSupportedEncoding(encoding));
+    cv::Mat mask;
+    ASSERT_EQ(imageToMask(toImageMsg(figure, encoding), &mask), "");
+    ASSERT_EQ(mask.type(), CV_8UC1);
+    ASSERT_EQ(mask.size(), figure.size());
+    EXPECT_EQ(differingPixels(binary(mask), binary(figure)), 0);
+  }
+}
+
+TEST(ImageInput, Mono8And8UC1KeepTheirGreyValues)
+{
+  cv::Mat grey(4, 5, CV_8UC1);
+  for (int i = 0; i < 20; ++i)
+    grey.at<uint8_t>(i / 5, i % 5) = static_cast<uint8_t>(i * 13);
+  for (const std::string& encoding : {enc::MONO8, enc::TYPE_8UC1})
+  {
+    cv::Mat mask;
+    ASSERT_EQ(imageToMask(toImageMsg(grey, encoding), &mask), "");
+    EXPECT_EQ(differingPixels(mask, grey), 0) << encoding;
+  }
+}
+
+TEST(ImageInput, ColourIsFigureInAnyColourChannelButNotAlpha)
+{
+  const cv::Mat figure = drawFigure();
+  for (const std::string& encoding : {enc::BGR8, enc::RGB8, enc::BGRA8, enc::RGBA8})
+    for (int channel = 0; channel < 3; ++channel)
+    {
+      SCOPED_TRACE(encoding + " channel " + std::to_string(channel));
+      cv::Mat mask;
+      ASSERT_EQ(imageToMask(toImageMsg(figure, encoding, 0, channel), &mask), "");
+      EXPECT_EQ(differingPixels(mask, binary(figure)), 0);  // 0/255 and alpha (always 255) ignored
+    }
+}
+
+TEST(ImageInput, SixteenBitNonZeroIsFigureInEitherByteOrder)
+{
+  cv::Mat low = cv::Mat::zeros(3, 3, CV_8UC1);
+  low.at<uint8_t>(1, 1) = 1;  // 257 as 16 bit: both bytes non-zero
+  for (const std::string& encoding : {enc::MONO16, enc::TYPE_16UC1})
+    for (bool big_endian : {false, true})
+    {
+      cv::Mat mask;
+      ASSERT_EQ(imageToMask(toImageMsg(low, encoding, 0, 1, big_endian), &mask), "");
+      EXPECT_EQ(mask.at<uint8_t>(1, 1), 255);
+      EXPECT_EQ(cv::countNonZero(mask), 1);
+    }
+  // A value with only the low byte set must count in both byte orders.
+  sensor_msgs::Image one = toImageMsg(cv::Mat::zeros(1, 2, CV_8UC1), enc::MONO16);
+  one.data[2] = 1;  // pixel 1 = 1 (little endian) or 256 (big endian)
+  for (uint8_t big_endian : {0, 1})
+  {
+    one.is_bigendian = big_endian;
+    cv::Mat mask;
+    ASSERT_EQ(imageToMask(one, &mask), "");
+    EXPECT_EQ(mask.at<uint8_t>(0, 0), 0);
+    EXPECT_EQ(mask.at<uint8_t>(0, 1), 255);
+  }
+}
+
+TEST(ImageInput, RowPaddingIsSkipped)
+{
+  const cv::Mat figure = drawFigure(37, 29);
+  for (const std::string& encoding : supportedEncodings())
+  {
+    SCOPED_TRACE(encoding);
+    cv::Mat mask;
+    ASSERT_EQ(imageToMask(toImageMsg(figure, encoding, 6), &mask), "");  // padding filled with 0xAB
+    EXPECT_TRUE(mask.isContinuous());
+    EXPECT_EQ(differingPixels(binary(mask), binary(figure)), 0);
+  }
+}
+
+TEST(ImageInput, MaskOwnsItsDataAfterTheMessageIsGone)
+{
+  cv::Mat mask;
+  {
+    sensor_msgs::Image msg = toImageMsg(drawFigure(), enc::MONO8);
+    ASSERT_EQ(imageToMask(msg, &mask), "");
+    std::fill(msg.data.begin(), msg.data.end(), 0);
+  }
+  EXPECT_EQ(differingPixels(binary(mask), binary(drawFigure())), 0);
+}
+
+TEST(ImageInput, UnsupportedEncodingsAreRefusedByName)
+{
+  for (const std::string& encoding : {enc::TYPE_32FC1, enc::TYPE_64FC1, enc::BAYER_RGGB8, enc::YUV422,
+                                     enc::TYPE_8UC3, std::string("made-up"), std::string("")})
+  {
+    SCOPED_TRACE(encoding);
+    EXPECT_FALSE(isSupportedEncoding(encoding));
+    sensor_msgs::Image msg = toImageMsg(drawFigure(), enc::MONO8);
+    msg.encoding = encoding;
+    cv::Mat mask(2, 2, CV_8UC1);
+    const std::string error = imageToMask(msg, &mask);
+    EXPECT_NE(error.find("unsupported encoding '" + encoding + "'"), std::string::npos) << error;
+    EXPECT_TRUE(mask.empty());
+  }
+}
+
+struct MalformedCase
+{
+  const char* name;
+  std::function<void(sensor_msgs::Image&)> damage;
+  const char* reason;
+};
+
+TEST(ImageInput, MalformedImagesGiveAReasonNotAnException)
+{
+  const std::vector<MalformedCase> cases = {
+      {"zero width", [](sensor_msgs::Image& m) { m.width = 0; }, "empty image"},
+      {"zero height", [](sensor_msgs::Image& m) { m.height = 0; }, "empty image"},
+      {"step below width", [](sensor_msgs::Image& m) { m.step = m.width - 1; }, "step"},
+      {"step zero", [](sensor_msgs::Image& m) { m.step = 0; }, "step"},
+      {"data too short", [](sensor_msgs::Image& m) { m.data.resize(m.data.size() - 1); }, "data size"},
+      {"data too long", [](sensor_msgs::Image& m) { m.data.push_back(0); }, "data size"},
+      {"no data", [](sensor_msgs::Image& m) { m.data.clear(); }, "data size"},
+      {"height larger than data", [](sensor_msgs::Image& m) { m.height *= 2; }, "data size"},
+      {"over the side limit", [](sensor_msgs::Image& m) { m.width = 8193; m.step = 8193; }, "size limit"},
+      {"huge dimensions, tiny data",
+       [](sensor_msgs::Image& m) { m.width = 4000000000u; m.height = 4000000000u; m.step = 4000000000u; },
+       "size limit"},
+  };
+  for (const MalformedCase& c : cases)
+  {
+    SCOPED_TRACE(c.name);
+    sensor_msgs::Image msg = toImageMsg(drawFigure(), enc::MONO8);
+    c.damage(msg);
+    cv::Mat mask;
+    std::string error;
+    EXPECT_NO_THROW(error = imageToMask(msg, &mask));
+    EXPECT_NE(error.find(c.reason), std::string::npos) << error;
+    EXPECT_TRUE(mask.empty());
+  }
+}
+
+TEST(ImageInput, SixteenBitStepMustBeWholePixels)
+{
+  sensor_msgs::Image msg = toImageMsg(drawFigure(), enc::MONO16);
+  msg.step += 1;
+  msg.data.resize(static_cast<size_t>(msg.step) * msg.height);
+  cv::Mat mask;
+  const std::string error = imageToMask(msg, &mask);
+  EXPECT_NE(error.find("not a multiple"), std::string::npos) << error;
+}
+
+TEST(ImageInput, PixelCountLimitIsApplied)
+{
+  ImageLimits limits;
+  limits.max_pixels = 160 * 120 - 1;
+  cv::Mat mask;
+  EXPECT_NE(imageToMask(toImageMsg(drawFigure(), enc::MONO8), &mask, limits).find("size limit"), std::string::npos);
+  limits.max_pixels = 160 * 120;
+  EXPECT_EQ(imageToMask(toImageMsg(drawFigure(), enc::MONO8), &mask, limits), "");
+}
+
+TEST(ImageInput, ProductsOfLargeFieldsDoNotOverflow)
+{
+  // width * height * bpp and step * height exceed 32 bits; a 32-bit product would wrap to a small number.
+  ImageLimits no_limits;
+  no_limits.max_side = std::numeric_limits<int>::max();
+  no_limits.max_pixels = std::numeric_limits<long>::max();
+  sensor_msgs::Image msg;
+  msg.encoding = enc::BGRA8;
+  msg.width = 1u << 30;
+  msg.height = 4;
+  msg.step = 0;  // 4 * width wraps to 0 in 32 bits
+  cv::Mat mask;
+  EXPECT_NE(imageToMask(msg, &mask, no_limits).find("step"), std::string::npos);
+  msg.step = 1u << 31;
+  msg.width = 1u << 29;  // 4 bytes * 2^29 = 2^31 = step
+  msg.height = 2;        // step * height = 2^32 wraps to 0 = data.size()
+  EXPECT_NE(imageToMask(msg, &mask, no_limits).find("data size"), std::string::npos);
+}
+
+TEST(ImageInput, NullOutputIsAnErrorNotACrash)
+{
+  EXPECT_FALSE(imageToMask(toImageMsg(drawFigure(), enc::MONO8), nullptr).empty());
+}
+
+// ---- conversions ---------------------------------------------------------------------------------
+
+TEST(Conversions, RoiCoversTheBoxWithWholePixels)
+{
+  const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(10.4f, 20.6f, 5.2f, 7.0f), 100, 100);
+  EXPECT_EQ(roi.x_offset, 10u);
+  EXPECT_EQ(roi.y_offset, 20u);
+  EXPECT_EQ(roi.width, 6u);   // 10 .. ceil(15.6) = 16
+  EXPECT_EQ(roi.height, 8u);  // 20 .. ceil(27.6) = 28
+  EXPECT_FALSE(roi.do_rectify);
+}
+
+TEST(Conversions, RoiIsClippedToTheImage)
+{
+  const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(-5.f, 90.f, 20.f, 20.f), 100, 95);
+  EXPECT_EQ(roi.x_offset, 0u);
+  EXPECT_EQ(roi.y_offset, 90u);
+  EXPECT_EQ(roi.width, 15u);
+  EXPECT_EQ(roi.height, 5u);
+}
+
+TEST(Conversions, DegenerateBoxesGiveAnEmptyRoi)
+{
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const cv::Rect2f& box : {cv::Rect2f(), cv::Rect2f(5, 5, 0, 10), cv::Rect2f(5, 5, 10, -1),
+                                cv::Rect2f(200, 200, 10, 10), cv::Rect2f(-50, -50, 10, 10), cv::Rect2f(nan, 0, 10, 10),
+                                cv::Rect2f(0, 0, nan, 10)})
+  {
+    const sensor_msgs::RegionOfInterest roi = toRoi(box, 100, 100);
+    EXPECT_EQ(roi.x_offset + roi.y_offset + roi.width + roi.height, 0u) << box;
+  }
+}
+
+TEST(Conversions, PolygonKeepsPointsInOrderWithZeroZ)
+{
+  const std::vector<cv::Point2f> outline = {{1.5f, 2.f}, {10.f, 2.25f}, {5.f, 9.f}};
+  const geometry_msgs::Polygon polygon = toPolygon(outline);
+  ASSERT_EQ(polygon.points.size(), 3u);
+  for (size_t i = 0; i < outline.size(); ++i)
+  {
+    EXPECT_FLOAT_EQ(polygon.points[i].x, outline[i].x);
+    EXPECT_FLOAT_EQ(polygon.points[i].y, outline[i].y);
+    EXPECT_FLOAT_EQ(polygon.points[i].z, 0.f);
+  }
+  EXPECT_EQ(fromPolygon(polygon), outline);
+}
+
+TEST(Conversions, SegmentRoundTripsOutlineAreaAndLabel)
+{
+  Segment segment;
+  segment.outline = {{0, 0}, {4, 0}, {4, 3}};
+  segment.area = 6.0;
+  segment.label = "torso";
+  const SegmentMsg msg = toMsg(segment);
+  EXPECT_FLOAT_EQ(msg.area, 6.f);
+  EXPECT_EQ(msg.label, "torso");
+  const Segment back = fromMsg(msg);
+  EXPECT_EQ(back.outline, segment.outline);
+  EXPECT_DOUBLE_EQ(back.area, 6.0);
+  EXPECT_EQ(back.label, "torso");
+}
+
+namespace
+{
+FrameResult twoSegmentResult()
+{
+  FrameResult result;
+  result.ok = true;
+  Segment big, small;
+  big.area = 300;
+  big.outline = {{10, 10}, {30, 10}, {30, 25}, {10, 25}};
+  big.label = "torso";
+  small.area = 40;
+  small.outline = {{40, 40}, {48, 40}, {44, 50}};
+  result.segmentation.segments = {big, small};
+  result.torso.valid = true;
+  result.torso.box = cv::Rect2f(10, 10, 20, 15);
+  result.torso.confidence = 0.8f;
+  result.torso.segment_index = 0;
+  return result;
+}
+
+std_msgs::Header someHeader()
+{
+  std_msgs::Header header;
+  header.seq = 42;
+  header.stamp = ros::Time(1234, 5678);
+  header.frame_id = "silhouette_camera";
+  return header;
+}
+}  // namespace
+
+TEST(Conversions, TorsoStampedCopiesHeaderSegmentsBoxAndConfidence)
+{
+  const TorsoStamped msg = toMsg(twoSegmentResult(), someHeader(), 100, 80);
+  EXPECT_EQ(msg.header.seq, 42u);
+  EXPECT_EQ(msg.header.stamp, ros::Time(1234, 5678));
+  EXPECT_EQ(msg.header.frame_id, "silhouette_camera");
+  ASSERT_EQ(msg.segments.size(), 2u);
+  EXPECT_FLOAT_EQ(msg.segments[0].area, 300.f);
+  EXPECT_EQ(msg.segments[0].label, "torso");
+  EXPECT_EQ(msg.segments[0].polygon.points.size(), 4u);
+  EXPECT_FLOAT_EQ(msg.segments[1].area, 40.f);
+  EXPECT_EQ(msg.segments[1].label, "");
+  EXPECT_EQ(msg.torso_segment, 0);
+  EXPECT_EQ(msg.box.x_offset, 10u);
+  EXPECT_EQ(msg.box.y_offset, 10u);
+  EXPECT_EQ(msg.box.width, 20u);
+  EXPECT_EQ(msg.box.height, 15u);
+  EXPECT_FLOAT_EQ(msg.confidence, 0.8f);
+}
+
+TEST(Conversions, InvalidTorsoGivesEmptyBoxZeroConfidenceAndNoTorsoSegment)
+{
+  FrameResult result = twoSegmentResult();
+  result.torso.valid = false;  // the rest is left over on purpose: it must not leak into the message
+  const TorsoStamped msg = toMsg(result, someHeader(), 100, 80);
+  EXPECT_EQ(msg.box.width, 0u);
+  EXPECT_EQ(msg.box.height, 0u);
+  EXPECT_EQ(msg.confidence, 0.f);
+  EXPECT_EQ(msg.torso_segment, -1);
+  EXPECT_EQ(msg.segments.size(), 2u);  // the figure's segments are still reported
+  EXPECT_EQ(msg.header.frame_id, "silhouette_camera");
+}
+
+TEST(Conversions, RefusedFrameGivesAnEmptyMessageWithTheHeader)
+{
+  FrameResult result = twoSegmentResult();
+  result.ok = false;
+  const TorsoStamped msg = toMsg(result, someHeader(), 100, 80);
+  EXPECT_TRUE(msg.segments.empty());
+  EXPECT_EQ(msg.torso_segment, -1);
+  EXPECT_EQ(msg.box.width, 0u);
+  EXPECT_EQ(msg.header.seq, 42u);
+}
+
+TEST(Conversions, OutOfRangeTorsoIndexAndConfidenceAreSanitised)
+{
+  FrameResult result = twoSegmentResult();
+  result.torso.segment_index = 2;  // only two segments
+  result.torso.confidence = 1.7f;
+  TorsoStamped msg = toMsg(result, someHeader(), 100, 80);
+  EXPECT_EQ(msg.torso_segment, -1);
+  EXPECT_FLOAT_EQ(msg.confidence, 1.f);
+  result.torso.confidence = std::numeric_limits<float>::quiet_NaN();
+  msg = toMsg(result, someHeader(), 100, 80);
+  EXPECT_EQ(msg.confidence, 0.f);
+  result.torso.segment_index = -1;  // combined torso: a box but no single segment
+  result.torso.confidence = 0.5f;
+  msg = toMsg(result, someHeader(), 100, 80);
+  EXPECT_EQ(msg.torso_segment, -1);
+  EXPECT_GT(msg.box.width, 0u);
+}
+
+// ---- parameters ----------------------------------------------------------------------------------
+
+TEST(Parameters, CfgDefaultsAreTheCoreDefaults)
+{
+  const PipelineParams from_cfg = toPipelineParams(defaultConfig());
+  // Start from the minima so that a field toConfig() forgets keeps a non-default value and fails below.
+  TorsoTrackerConfig round_trip = TorsoTrackerConfig::__getMin__();
+  toConfig(PipelineParams(), &round_trip);
+  const auto& descriptions = TorsoTrackerConfig::__getParamDescriptions__();
+  for (const auto& d : descriptions)
+  {
+    boost::any a, b;
+    d->getValue(defaultConfig(), a);
+    d->getValue(round_trip, b);
+    if (d->type == "double")
+    {
+      EXPECT_DOUBLE_EQ(boost::any_cast<double>(a), boost::any_cast<double>(b)) << d->name;
+    }
+    else if (d->type == "int")
+    {
+      EXPECT_EQ(boost::any_cast<int>(a), boost::any_cast<int>(b)) << d->name;
+    }
+    else
+    {
+      ASSERT_EQ(d->type, "bool") << d->name;
+      EXPECT_EQ(boost::any_cast<bool>(a), boost::any_cast<bool>(b)) << d->name;
+    }
+  }
+  EXPECT_EQ(validateParams(from_cfg), "");
+}
+
+TEST(Parameters, EveryCfgFieldReachesTheCoreAndBack)
+{
+  TorsoTrackerConfig config = defaultConfig();
+  config.sigma = 2.5;
+  config.window_size = 9;
+  config.morph_size = 7;
+  config.threshold = 100;
+  config.tolerance = 2.0;
+  config.preprocess_mode = 1;
+  config.dog_delta = 0.7;
+  config.min_figure_area = 99.0;
+  config.sample_spacing = 4.0;
+  config.contour_smoothing = 0.5;
+  config.num_segments = 8;
+  config.merge_rule = 1;
+  config.merge_ratio = 1.2;
+  config.persistence_ratio = 2.0;
+  config.min_area_fraction = 0.05;
+  config.use_matching = false;
+  config.hausdorff_fraction = 0.6;
+  config.search_radius = 20;
+  config.accept_distance = 2.0;
+  config.max_match_distance = 6.0;
+  config.drift_correction = false;
+  config.regression = false;
+  config.max_missed_frames = 3;
+  const PipelineParams p = toPipelineParams(config);
+  EXPECT_EQ(p.preprocess.mode, PreprocessMode::ThesisDoG);
+  EXPECT_DOUBLE_EQ(p.preprocess.sigma, 2.5);
+  EXPECT_EQ(p.preprocess.morph_size, 7);
+  EXPECT_EQ(p.preprocess.threshold, 100);
+  EXPECT_DOUBLE_EQ(p.preprocess.dog_delta, 0.7);
+  EXPECT_DOUBLE_EQ(p.preprocess.min_figure_area, 99.0);
+  EXPECT_DOUBLE_EQ(p.sampling.spacing, 4.0);
+  EXPECT_DOUBLE_EQ(p.sampling.smoothing_sigma, 0.5);
+  EXPECT_EQ(p.segmentation.num_segments, 8);
+  EXPECT_EQ(p.segmentation.merge_rule, MergeRule::Persistence);
+  EXPECT_DOUBLE_EQ(p.segmentation.merge_ratio, 1.2);
+  EXPECT_DOUBLE_EQ(p.segmentation.persistence_ratio, 2.0);
+  EXPECT_DOUBLE_EQ(p.segmentation.min_area_fraction, 0.05);
+  EXPECT_EQ(p.tracker.window_size, 9);
+  EXPECT_DOUBLE_EQ(p.tracker.tolerance, 2.0);
+  EXPECT_FALSE(p.tracker.use_matching);
+  EXPECT_DOUBLE_EQ(p.tracker.hausdorff_fraction, 0.6);
+  EXPECT_EQ(p.tracker.search_radius, 20);
+  EXPECT_DOUBLE_EQ(p.tracker.accept_distance, 2.0);
+  EXPECT_DOUBLE_EQ(p.tracker.max_match_distance, 6.0);
+  EXPECT_FALSE(p.tracker.drift_correction);
+  EXPECT_FALSE(p.tracker.regression);
+  EXPECT_EQ(p.tracker.max_missed_frames, 3);
+
+  TorsoTrackerConfig back = defaultConfig();
+  toConfig(p, &back);
+  dynamic_reconfigure::Config a, b;
+  config.__toMessage__(a);
+  back.__toMessage__(b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(Parameters, DefaultYamlFileEqualsTheCfgDefaults)
+{
+  TorsoTrackerConfig config = defaultConfig();
+  config.sigma = 9.0;  // must be overwritten by the file
+  ASSERT_EQ(loadConfigFile(std::string(TORSO_TRACKER_SOURCE_DIR) + "/config/default.yaml", &config), "");
+  dynamic_reconfigure::Config a, b;
+  config.__toMessage__(a);
+  defaultConfig().__toMessage__(b);
+  EXPECT_EQ(a, b);
+}
+
+TEST(Parameters, YamlFileOverridesOnlyItsKeys)
+{
+  const std::string path = writeTemp("partial.yaml", "sigma: 2\nuse_matching: false\nnum_segments: 4\nlazy: false\n");
+  TorsoTrackerConfig config = defaultConfig();
+  ASSERT_EQ(loadConfigFile(path, &config), "");
+  EXPECT_DOUBLE_EQ(config.sigma, 2.0);  // an integer is fine for a double
+  EXPECT_FALSE(config.use_matching);
+  EXPECT_EQ(config.num_segments, 4);
+  EXPECT_EQ(config.threshold, defaultConfig().threshold);
+  std::remove(path.c_str());
+}
+
+TEST(Parameters, BadYamlFilesAreExplained)
+{
+  struct BadFile
+  {
+    const char* text;
+    const char* reason;
+  };
+  const std::vector<BadFile> files = {
+      {"sigmaa: 1.5\n", "unknown parameter 'sigmaa'"},
+      {"threshold: 300\n", "outside"},
+      {"sigma: -1.0\n", "outside"},
+      {"window_size: 7.5\n", "must be an integer"},
+      {"sigma: abc\n", "must be a number"},
+      {"use_matching: 3\n", "true or false"},
+      {"[1, 2, 3]\n", "map"},
+      {"sigma: [1\n", "parse"},
+  };
+  for (const BadFile& f : files)
+  {
+    SCOPED_TRACE(f.text);
+    const std::string path = writeTemp("bad.yaml", f.text);
+    TorsoTrackerConfig config = defaultConfig();
+    std::string error;
+    EXPECT_NO_THROW(error = loadConfigFile(path, &config));
+    EXPECT_NE(error.find(f.reason), std::string::npos) << error;
+    std::remove(path.c_str());
+  }
+  TorsoTrackerConfig config;
+  EXPECT_NE(loadConfigFile("/nonexistent/params.yaml", &config).find("cannot open"), std::string::npos);
+}
+
+// ---- frame processor -----------------------------------------------------------------------------
+
+TEST(FrameProcessor, EverySupportedEncodingProducesAMessageWithTheHeader)
+{
+  FrameProcessor processor;
+  uint32_t seq = 0;
+  for (const std::string& encoding : supportedEncodings())
+  {
+    SCOPED_TRACE(encoding);
+    sensor_msgs::Image image = toImageMsg(drawFigure(), encoding);
+    image.header.seq = ++seq;
+    image.header.stamp = ros::Time(100 + seq, 0);
+    const ProcessedFrame frame = processor.process(image, true);
+    ASSERT_TRUE(frame.ok) << frame.error;
+    EXPECT_EQ(frame.torso.header.seq, seq);
+    EXPECT_EQ(frame.torso.header.stamp, image.header.stamp);
+    EXPECT_EQ(frame.torso.header.frame_id, "camera");
+    EXPECT_FALSE(frame.torso.segments.empty());  // a figure is segmented
+    EXPECT_GE(frame.torso.confidence, 0.f);
+    EXPECT_LE(frame.torso.confidence, 1.f);
+    ASSERT_FALSE(frame.debug.empty());
+    EXPECT_EQ(frame.debug.type(), CV_8UC3);
+  }
+  EXPECT_EQ(processor.counters().in, supportedEncodings().size());
+  EXPECT_EQ(processor.counters().out, supportedEncodings().size());
+  EXPECT_EQ(processor.counters().dropped, 0u);
+}
+
+TEST(FrameProcessor, EmptyFrameStillGivesAMessageWithoutTorso)
+{
+  FrameProcessor processor;
+  const ProcessedFrame frame = processor.process(toImageMsg(cv::Mat::zeros(120, 160, CV_8UC1), enc::MONO8), false);
+  ASSERT_TRUE(frame.ok) << frame.error;
+  EXPECT_EQ(frame.torso.box.width, 0u);
+  EXPECT_EQ(frame.torso.box.height, 0u);
+  EXPECT_EQ(frame.torso.confidence, 0.f);
+  EXPECT_EQ(frame.torso.torso_segment, -1);
+  EXPECT_TRUE(frame.torso.segments.empty());
+  EXPECT_TRUE(frame.debug.empty());  // not asked for
+}
+
+TEST(FrameProcessor, BadImagesAreDroppedAndCountedAndTheNextGoodOneWorks)
+{
+  FrameProcessor processor;
+  sensor_msgs::Image bad = toImageMsg(drawFigure(), enc::MONO8);
+  bad.encoding = enc::TYPE_32FC1;
+  EXPECT_FALSE(processor.process(bad, true).ok);
+  bad = toImageMsg(drawFigure(), enc::MONO8);
+  bad.data.resize(10);
+  const ProcessedFrame dropped = processor.process(bad, true);
+  EXPECT_FALSE(dropped.ok);
+  EXPECT_NE(dropped.error.find("data size"), std::string::npos);
+  EXPECT_TRUE(processor.process(toImageMsg(drawFigure(), enc::MONO8), false).ok);
+  EXPECT_EQ(processor.counters().in, 3u);
+  EXPECT_EQ(processor.counters().dropped, 2u);
+  EXPECT_EQ(processor.counters().out, 1u);
+}
+
+TEST(FrameProcessor, TimeGoingBackwardsResetsOnce)
+{
+  FrameProcessor processor;
+  sensor_msgs::Image image = toImageMsg(drawFigure(), enc::MONO8);
+  for (double t : {10.0, 10.1, 10.2})
+  {
+    image.header.stamp.fromSec(t);
+    EXPECT_FALSE(processor.process(image, false).time_reset) << t;
+  }
+  image.header.stamp.fromSec(10.2);  // the same stamp again is not backwards
+  EXPECT_FALSE(processor.process(image, false).time_reset);
+  image.header.stamp.fromSec(5.0);
+  const ProcessedFrame looped = processor.process(image, false);
+  EXPECT_TRUE(looped.time_reset);
+  EXPECT_TRUE(looped.ok);
+  image.header.stamp.fromSec(5.1);
+  EXPECT_FALSE(processor.process(image, false).time_reset);
+}
+
+TEST(FrameProcessor, InvalidParametersAreRefusedAndTheOldOnesKept)
+{
+  FrameProcessor processor;
+  PipelineParams bad;
+  bad.sampling.spacing = -1.0;
+  bad.tracker.window_size = 0;
+  bad.preprocess.threshold = -5;
+  EXPECT_FALSE(processor.setParams(bad).empty());
+  EXPECT_EQ(processor.params().preprocess.threshold, PipelineParams().preprocess.threshold);
+  EXPECT_TRUE(processor.process(toImageMsg(drawFigure(), enc::MONO8), false).ok);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -1,1 +1,292 @@
-// placeholder: being written
+// rostest: the nodelet in a manager, driven through its real topics.
+#include "test_images.hpp"
+
+#include <torso_tracker/ros/msgs.hpp>
+
+#include <dynamic_reconfigure/Reconfigure.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <mutex>
+#include <vector>
+
+using torso_tracker::TorsoStamped;
+using torso_tracker::test::drawFigure;
+using torso_tracker::test::supportedEncodings;
+using torso_tracker::test::toImageMsg;
+namespace enc = sensor_msgs::image_encodings;
+
+namespace
+{
+const ros::WallDuration kTimeout(20.0);
+
+bool waitFor(const std::function<bool()>& condition, ros::WallDuration timeout = kTimeout)
+{
+  const ros::WallTime deadline = ros::WallTime::now() + timeout;
+  while (ros::WallTime::now() < deadline)
+  {
+    if (condition())
+      return true;
+    ros::WallDuration(0.01).sleep();
+  }
+  return condition();
+}
+
+// Collects everything published on a topic.
+template <typename M>
+class Collector
+{
+public:
+  explicit Collector(const std::string& topic)
+  {
+    sub_ = nh_.subscribe<M>(topic, 100, [this](const boost::shared_ptr<const M>& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      received_.push_back(*m);
+    });
+  }
+  std::vector<M> received()
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return received_;
+  }
+  /// The first message whose header.seq is `seq`, if one arrived.
+  bool find(uint32_t seq, M* out)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const M& m : received_)
+      if (m.header.seq == seq)
+      {
+        *out = m;
+        return true;
+      }
+    return false;
+  }
+
+private:
+  ros::NodeHandle nh_;
+  ros::Subscriber sub_;
+  std::mutex mutex_;
+  std::vector<M> received_;
+};
+
+class NodeletTest : public testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    image_pub_ = nh_.advertise<sensor_msgs::Image>("/silhouette", 100);
+  }
+
+  // The nodelet is lazy: it subscribes once an output has a subscriber.
+  bool waitForNodelet()
+  {
+    return waitFor([this] { return image_pub_.getNumSubscribers() > 0; });
+  }
+
+  // Republishes `image` (its seq made unique) until the answer arrives, so connection set-up cannot lose it.
+  bool sendAndReceive(sensor_msgs::Image image, Collector<TorsoStamped>* torso, TorsoStamped* answer)
+  {
+    image.header.seq = next_seq_++;
+    const ros::WallTime deadline = ros::WallTime::now() + kTimeout;
+    while (ros::WallTime::now() < deadline)
+    {
+      image_pub_.publish(image);
+      if (waitFor([&] { return torso->find(image.header.seq, answer); }, ros::WallDuration(0.5)))
+        return true;
+    }
+    return false;
+  }
+
+  sensor_msgs::Image figure(const std::string& encoding, double stamp)
+  {
+    sensor_msgs::Image image = toImageMsg(drawFigure(), encoding);
+    image.header.stamp.fromSec(stamp);
+    image.header.frame_id = "cam_" + encoding;
+    return image;
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher image_pub_;
+  static uint32_t next_seq_;
+};
+uint32_t NodeletTest::next_seq_ = 1000;
+
+}  // namespace
+
+// Runs first (gtest keeps declaration order): nothing subscribes an output yet.
+TEST_F(NodeletTest, LazySubscriptionFollowsTheOutputs)
+{
+  ros::WallDuration(1.0).sleep();
+  EXPECT_EQ(image_pub_.getNumSubscribers(), 0u) << "subscribed to the input with no output subscriber";
+  {
+    Collector<TorsoStamped> torso("/torso");
+    EXPECT_TRUE(waitForNodelet()) << "did not subscribe when /torso got a subscriber";
+  }
+  EXPECT_TRUE(waitFor([this] { return image_pub_.getNumSubscribers() == 0; }))
+      << "still subscribed after the last /torso subscriber left";
+  {
+    Collector<sensor_msgs::Image> debug("/debug_image");
+    EXPECT_TRUE(waitForNodelet()) << "did not subscribe when /debug_image got a subscriber";
+  }
+  EXPECT_TRUE(waitFor([this] { return image_pub_.getNumSubscribers() == 0; }));
+}
+
+TEST_F(NodeletTest, EverySupportedEncodingIsAnsweredWithTheInputHeader)
+{
+  Collector<TorsoStamped> torso("/torso");
+  ASSERT_TRUE(waitForNodelet());
+  double stamp = 100.0;
+  for (const std::string& encoding : supportedEncodings())
+  {
+    SCOPED_TRACE(encoding);
+    const sensor_msgs::Image image = figure(encoding, stamp += 0.1);
+    TorsoStamped answer;
+    ASSERT_TRUE(sendAndReceive(image, &torso, &answer)) << "no /torso for " << encoding;
+    EXPECT_EQ(answer.header.stamp, image.header.stamp);
+    EXPECT_EQ(answer.header.frame_id, image.header.frame_id);
+    EXPECT_FALSE(answer.segments.empty()) << "the figure was not segmented";
+    EXPECT_GE(answer.confidence, 0.f);
+    EXPECT_LE(answer.confidence, 1.f);
+    EXPECT_GE(answer.torso_segment, -1);
+    EXPECT_LT(answer.torso_segment, static_cast<int>(answer.segments.size()));
+  }
+}
+
+TEST_F(NodeletTest, FrameWithoutFigureIsAnsweredWithAnEmptyBox)
+{
+  Collector<TorsoStamped> torso("/torso");
+  ASSERT_TRUE(waitForNodelet());
+  sensor_msgs::Image empty = toImageMsg(cv::Mat::zeros(120, 160, CV_8UC1), enc::MONO8);
+  empty.header.stamp.fromSec(200.0);
+  TorsoStamped answer;
+  ASSERT_TRUE(sendAndReceive(empty, &torso, &answer));
+  EXPECT_EQ(answer.box.width, 0u);
+  EXPECT_EQ(answer.box.height, 0u);
+  EXPECT_EQ(answer.confidence, 0.f);
+  EXPECT_EQ(answer.torso_segment, -1);
+}
+
+TEST_F(NodeletTest, BadImagesAreDroppedAndTheNextGoodFrameIsAnswered)
+{
+  Collector<TorsoStamped> torso("/torso");
+  ASSERT_TRUE(waitForNodelet());
+  TorsoStamped answer;
+  ASSERT_TRUE(sendAndReceive(figure(enc::MONO8, 300.0), &torso, &answer));  // connection is up
+
+  std::vector<sensor_msgs::Image> bad;
+  for (const std::string& encoding : {enc::TYPE_32FC1, enc::TYPE_64FC1, enc::BAYER_RGGB8, enc::YUV422,
+                                     enc::TYPE_8UC3, std::string("made-up")})
+  {
+    sensor_msgs::Image image = figure(enc::MONO8, 301.0);
+    image.encoding = encoding;
+    bad.push_back(image);
+  }
+  sensor_msgs::Image image = figure(enc::MONO8, 301.0);
+  image.data.resize(image.data.size() / 2);  // data shorter than step * height
+  bad.push_back(image);
+  image = figure(enc::BGR8, 301.0);
+  image.step = 3;  // step smaller than a row
+  bad.push_back(image);
+  image = figure(enc::MONO8, 301.0);
+  image.width = image.height = image.step = 0;
+  image.data.clear();
+  bad.push_back(image);
+  image = figure(enc::MONO8, 301.0);
+  image.width = 100000;  // over the size limit, data far too short
+  bad.push_back(image);
+  image = figure(enc::MONO16, 301.0);
+  image.step += 1;  // odd step for 2-byte pixels
+  image.data.resize(static_cast<size_t>(image.step) * image.height);
+  bad.push_back(image);
+
+  const uint32_t first_bad = next_seq_;
+  for (sensor_msgs::Image& b : bad)
+  {
+    b.header.seq = next_seq_++;
+    image_pub_.publish(b);
+    ros::WallDuration(0.02).sleep();
+  }
+  ASSERT_TRUE(sendAndReceive(figure(enc::MONO8, 302.0), &torso, &answer)) << "the nodelet stopped answering";
+  EXPECT_EQ(answer.header.stamp, ros::Time(302.0));
+  for (uint32_t seq = first_bad; seq < first_bad + bad.size(); ++seq)
+  {
+    TorsoStamped unexpected;
+    EXPECT_FALSE(torso.find(seq, &unexpected)) << "a bad image (seq " << seq << ") was answered";
+  }
+}
+
+TEST_F(NodeletTest, TimeGoingBackwardsStillAnswers)
+{
+  Collector<TorsoStamped> torso("/torso");
+  ASSERT_TRUE(waitForNodelet());
+  TorsoStamped answer;
+  ASSERT_TRUE(sendAndReceive(figure(enc::MONO8, 500.0), &torso, &answer));
+  ASSERT_TRUE(sendAndReceive(figure(enc::MONO8, 50.0), &torso, &answer));
+  EXPECT_EQ(answer.header.stamp, ros::Time(50.0));
+  EXPECT_FALSE(answer.segments.empty());
+}
+
+TEST_F(NodeletTest, DebugImageIsBgr8WithTheInputHeader)
+{
+  Collector<sensor_msgs::Image> debug("/debug_image");
+  ASSERT_TRUE(waitForNodelet());
+  // Drawn only while subscribed: resend until the debug connection is up too.
+  sensor_msgs::Image image = figure(enc::MONO8, 600.0);
+  sensor_msgs::Image drawn;
+  bool received = false;
+  const ros::WallTime deadline = ros::WallTime::now() + kTimeout;
+  while (!received && ros::WallTime::now() < deadline)
+  {
+    image.header.seq = next_seq_++;
+    image_pub_.publish(image);
+    received = waitFor([&] { return debug.find(image.header.seq, &drawn); }, ros::WallDuration(0.5));
+  }
+  ASSERT_TRUE(received) << "no /debug_image";
+  EXPECT_EQ(drawn.encoding, enc::BGR8);
+  EXPECT_EQ(drawn.header.stamp, image.header.stamp);
+  EXPECT_EQ(drawn.header.frame_id, image.header.frame_id);
+  EXPECT_GE(drawn.width, image.width);
+  EXPECT_EQ(drawn.data.size(), static_cast<size_t>(drawn.step) * drawn.height);
+}
+
+TEST_F(NodeletTest, ReconfiguredThresholdAppliesToTheNextFrame)
+{
+  Collector<TorsoStamped> torso("/torso");
+  ASSERT_TRUE(waitForNodelet());
+  // A grey figure (value 150): a figure at threshold 80, background at threshold 200.
+  cv::Mat grey = drawFigure() / 255 * 150;
+  sensor_msgs::Image image = toImageMsg(grey, enc::MONO8);
+  auto setThreshold = [](int threshold) {
+    dynamic_reconfigure::Reconfigure srv;
+    dynamic_reconfigure::IntParameter p;
+    p.name = "threshold";
+    p.value = threshold;
+    srv.request.config.ints.push_back(p);
+    return ros::service::waitForService("/torso_tracker/set_parameters", ros::Duration(10.0)) &&
+           ros::service::call("/torso_tracker/set_parameters", srv);
+  };
+  TorsoStamped answer;
+  ASSERT_TRUE(setThreshold(200));
+  image.header.stamp.fromSec(700.0);
+  ASSERT_TRUE(sendAndReceive(image, &torso, &answer));
+  EXPECT_TRUE(answer.segments.empty()) << "grey 150 is below threshold 200";
+  ASSERT_TRUE(setThreshold(80));
+  image.header.stamp.fromSec(701.0);
+  ASSERT_TRUE(sendAndReceive(image, &torso, &answer));
+  EXPECT_FALSE(answer.segments.empty()) << "grey 150 is above threshold 80";
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_nodelet");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
+}

@@ -1,0 +1,60 @@
+// One input image -> one TorsoStamped, shared by the nodelet and track_bag so both run the same code.
+#pragma once
+
+#include <torso_tracker/pipeline.hpp>
+#include <torso_tracker/ros/image_input.hpp>
+#include <torso_tracker/ros/msgs.hpp>
+
+#include <sensor_msgs/Image.h>
+
+#include <cstdint>
+#include <string>
+
+namespace torso_tracker
+{
+
+struct ProcessedFrame
+{
+  bool ok = false;          ///< false: the frame was dropped, `error` says why, nothing else is set
+  std::string error;
+  bool time_reset = false;  ///< the stamp went backwards: the pipeline was reset before this frame
+  TorsoStamped torso;       ///< header copied from the image
+  cv::Mat debug;            ///< CV_8UC3 bgr debug drawing, only when asked for
+  std::string debug_error;  ///< why `debug` is empty although it was asked for
+};
+
+struct FrameCounters
+{
+  uint64_t in = 0;       ///< images received
+  uint64_t out = 0;      ///< TorsoStamped produced
+  uint64_t dropped = 0;  ///< images refused (encoding, malformed, core error)
+  uint64_t with_torso = 0;
+  double confidence_sum = 0.0;  ///< over all produced frames (no-torso frames count as 0)
+  double meanConfidence() const { return out > 0 ? confidence_sum / static_cast<double>(out) : 0.0; }
+};
+
+/// Not thread-safe: the caller serialises process() / setParams() / reset().
+class FrameProcessor
+{
+public:
+  explicit FrameProcessor(const PipelineParams& params = PipelineParams());
+
+  /// Validated by the core; on error the previous parameters stay and the error is returned.
+  std::string setParams(const PipelineParams& params);
+  const PipelineParams& params() const { return pipeline_.params(); }
+
+  /// Never throws. Converts the image (see imageToMask), resets the pipeline if the stamp is earlier than
+  /// the previous frame's, runs the core and builds the message.
+  ProcessedFrame process(const sensor_msgs::Image& image, bool want_debug);
+
+  void reset();
+  const FrameCounters& counters() const { return counters_; }
+
+private:
+  Pipeline pipeline_;
+  FrameCounters counters_;
+  bool has_stamp_ = false;
+  ros::Time last_stamp_;
+};
+
+}  // namespace torso_tracker

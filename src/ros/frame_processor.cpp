@@ -1,0 +1,95 @@
+#include <torso_tracker/ros/frame_processor.hpp>
+
+#include <torso_tracker/debug_drawing.hpp>
+#include <torso_tracker/ros/conversions.hpp>
+
+#include <exception>
+
+namespace torso_tracker
+{
+
+FrameProcessor::FrameProcessor(const PipelineParams& params) : pipeline_(params)
+{
+}
+
+std::string FrameProcessor::setParams(const PipelineParams& params)
+{
+  return pipeline_.setParams(params);
+}
+
+void FrameProcessor::reset()
+{
+  pipeline_.reset();
+  has_stamp_ = false;
+}
+
+ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool want_debug)
+{
+  ProcessedFrame frame;
+  ++counters_.in;
+  try
+  {
+    cv::Mat mask;
+    ImageLimits limits;
+    limits.max_side = pipeline_.params().max_image_side;
+    limits.max_pixels = pipeline_.params().max_image_pixels;
+    frame.error = imageToMask(image, &mask, limits);
+    if (!frame.error.empty())
+    {
+      ++counters_.dropped;
+      return frame;
+    }
+    // A looping bag or a restarted driver: the back window would mix two time lines.
+    if (has_stamp_ && image.header.stamp < last_stamp_)
+    {
+      pipeline_.reset();
+      frame.time_reset = true;
+    }
+    has_stamp_ = true;
+    last_stamp_ = image.header.stamp;
+
+    const FrameResult result = pipeline_.process(mask, image.header.stamp.toSec());
+    if (!result.ok)
+    {
+      frame.error = "refused by the pipeline: " + result.error;
+      ++counters_.dropped;
+      return frame;
+    }
+    frame.torso = toMsg(result, image.header, static_cast<int>(image.width), static_cast<int>(image.height));
+    if (want_debug)
+    {
+      // A drawing failure must not cost the frame its TorsoStamped.
+      try
+      {
+        frame.debug = drawDebugImage(mask, result);
+      }
+      catch (const std::exception& e)
+      {
+        frame.debug_error = e.what();
+      }
+    }
+    frame.ok = true;
+    ++counters_.out;
+    counters_.confidence_sum += frame.torso.confidence;
+    if (frame.torso.box.width > 0)
+      ++counters_.with_torso;
+    return frame;
+  }
+  catch (const cv::Exception& e)
+  {
+    frame.error = std::string("OpenCV error: ") + e.what();
+  }
+  catch (const std::exception& e)
+  {
+    frame.error = std::string("error: ") + e.what();
+  }
+  catch (...)
+  {
+    frame.error = "unknown exception";
+  }
+  frame.ok = false;
+  ++counters_.dropped;
+  return frame;
+}
+
+}  // namespace torso_tracker
