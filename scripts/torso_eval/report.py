@@ -35,7 +35,7 @@ def aggregate_table(aggregates, methods):
 
 def sequence_table(results, methods):
     head = '| sequence | frames | ' + ' | '.join(l for k, l in METHODS if k in methods) + ' |'
-    rows = [head + ' (mean IoU, visible frames)', '|---|---:|' + '---:|' * len(methods)]
+    rows = [head, '|---|---:|' + '---:|' * len(methods)]
     for r in results:
         cells = [_f(r['scores'][k]['mean_iou']) if k in r['scores'] else 'failed'
                  for k, _ in METHODS if k in methods]
