@@ -50,9 +50,10 @@ Segment combineSegments(const Segment& a, const Segment& b);
 /// Contour vertices inside `box`, edges included.
 std::vector<cv::Point2f> verticesInBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect2f& box);
 
-/// Drift correction (4.6.3): the gaps between the box and the bounding box of the contour vertices inside
-/// it are measured on each side; the box is shifted in x and y by half of them (by the offset between the
-/// two boxes' centres). Unchanged when no vertex is inside.
+/// Drift correction (4.6.3): on each side of the box, the gap to the outermost contour vertex inside that
+/// half of the box where the contour runs parallel to the side (vertical for left/right, horizontal for
+/// top/bottom); the box is shifted in x and y by half the sum of the two gaps on that axis. Contours must
+/// be ordered loops (a vertex's direction comes from its neighbours). Unchanged without such vertices.
 cv::Rect2f driftCorrection(const cv::Rect2f& box, const std::vector<std::vector<cv::Point2f>>& contours);
 
 /// Least-squares line through each box corner coordinate against time, evaluated at `at` (4.4.3.2).
@@ -93,9 +94,12 @@ private:
   std::vector<cv::Point2f> model_vertices_;  ///< the torso vertices of the last accepted frame
 
   TorsoEstimate initialise(const Segmentation& segmentation, int largest, double stamp);
-  std::deque<cv::Rect2f> aligned_;  ///< matched (pre-smoothing) box per window entry, for the regression
-  cv::Rect2f model_box_;            ///< the box model_vertices_ were cut with (last reported box)
-  DistanceMap map_;                 ///< reused every frame
+  std::deque<cv::Rect2f> aligned_;     ///< pre-smoothing output box per window entry, for the regression
+  std::deque<cv::Point2f> motion_at_;  ///< motion_ when each window entry was observed
+  cv::Point2f motion_;                 ///< figure translation accumulated by matching since initialisation
+  cv::Point last_shift_;               ///< last frame-to-frame translation: the constant-velocity prediction
+  cv::Rect2f model_box_;               ///< the box model_vertices_ were cut with (last reported box)
+  DistanceMap map_;                    ///< reused every frame
   std::vector<double> areas_scratch_;
 };
 

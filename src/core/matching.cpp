@@ -175,12 +175,10 @@ MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Poin
   float best = kInf;
   cv::Point best_shift = predicted;
   values.reserve(points.size());
-  for (const cv::Point& offset : spiralOffsets(std::max(0, radius)))
-  {
-    const cv::Point s = predicted + offset;
+  // Scores translation s against the best so far; false when rejected early (it cannot beat `best`).
+  auto evaluate = [&](const cv::Point& s, float& d) {
     values.clear();
     long misses = unusable;
-    bool rejected = false;
     for (const cv::Point& p : points)
     {
       const float v = lookup(p.x + s.x, p.y + s.y);
@@ -189,22 +187,28 @@ MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Poin
         // More than n - K points above the best: the K-th value exceeds it, so this cannot win.
         if (++misses > max_misses)
         {
-          rejected = true;
-          break;
+          ++result.rejected;
+          return false;
         }
       }
       else
         values.push_back(v);
     }
-    if (rejected)
-    {
-      ++result.rejected;
-      continue;
-    }
     ++result.evaluated;
     // Not rejected: at least K values are <= best, and every miss is larger, so the K-th is among them.
     std::nth_element(values.begin(), values.begin() + static_cast<long>(k - 1), values.end());
-    const float d = values[k - 1];
+    d = values[k - 1];
+    return true;
+  };
+
+  const int r = std::max(0, radius);
+  const std::vector<cv::Point>& offsets = spiralOffsets(r);
+  for (const cv::Point& offset : offsets)
+  {
+    const cv::Point s = predicted + offset;
+    float d;
+    if (!evaluate(s, d))
+      continue;
     if (d < best)  // strict: an earlier (nearer, then smaller (y, x)) candidate keeps a tie
     {
       best = d;
@@ -214,6 +218,31 @@ MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Poin
     {
       result.early_accepted = true;
       break;
+    }
+  }
+
+  // An accepted match is the first within accept_distance, so it sits on the side of the true shift
+  // nearer the prediction; descend over the 8 neighbours (inside the window) to remove that bias.
+  if (result.early_accepted)
+  {
+    bool moved = true;
+    while (moved && best > 0.f)
+    {
+      moved = false;
+      const cv::Point from = best_shift;
+      for (size_t i = 1; i < 9 && i < offsets.size(); ++i)  // offsets[1..8]: the 8 neighbours, tie order
+      {
+        const cv::Point s = from + offsets[i];
+        if (std::abs(s.x - predicted.x) > r || std::abs(s.y - predicted.y) > r)
+          continue;
+        float d;
+        if (evaluate(s, d) && d < best)
+        {
+          best = d;
+          best_shift = s;
+          moved = true;
+        }
+      }
     }
   }
   result.shift = best_shift;

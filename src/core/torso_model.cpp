@@ -44,7 +44,12 @@ const std::vector<std::vector<cv::Point2f>>& figureContours(const Segmentation& 
   return fallback;
 }
 
-cv::Point2f center(const cv::Rect2f& r) { return {r.x + 0.5f * r.width, r.y + 0.5f * r.height}; }
+// The matching template: the contour vertices in the box grown by a pixel, so that a side lying on the
+// box edge is not lost to a sub-pixel offset of the box.
+std::vector<cv::Point2f> templateVertices(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect2f& box)
+{
+  return verticesInBox(contours, cv::Rect2f(box.x - 1.f, box.y - 1.f, box.width + 2.f, box.height + 2.f));
+}
 
 cv::Rect2f unite(const cv::Rect2f& a, const cv::Rect2f& b)
 {
@@ -194,26 +199,45 @@ std::vector<cv::Point2f> verticesInBox(const std::vector<std::vector<cv::Point2f
 
 cv::Rect2f driftCorrection(const cv::Rect2f& box, const std::vector<std::vector<cv::Point2f>>& contours)
 {
-  // Tight bound of the contour vertices inside the box: the gaps to it are the box's distance to the
-  // contour on each side (4.6.3).
-  float x0 = std::numeric_limits<float>::max(), y0 = x0, x1 = std::numeric_limits<float>::lowest(), y1 = x1;
-  bool any = false;
+  // 4.6.3: the gap between each side of the box and the contour running along that side, inside the
+  // box. A vertex counts for the left/right sides where the contour runs vertically through it (and for
+  // top/bottom where it runs horizontally), so that the shoulder line crossing a lagging box's side is
+  // not taken for the torso's side; it counts for the side of the half of the box it lies in.
+  const float cx = box.x + 0.5f * box.width, cy = box.y + 0.5f * box.height;
+  float left = std::numeric_limits<float>::max(), top = left;
+  float right = std::numeric_limits<float>::lowest(), bottom = right;
   for (const auto& c : contours)
-    for (const auto& p : c)
-      if (insideInclusive(box, p))
+  {
+    const size_t n = c.size();
+    if (n < 3)
+      continue;  // isolated points have no direction
+    for (size_t i = 0; i < n; ++i)
+    {
+      const cv::Point2f& p = c[i];
+      if (!insideInclusive(box, p))
+        continue;
+      const cv::Point2f t = c[(i + 1) % n] - c[(i + n - 1) % n];
+      if (std::abs(t.y) > std::abs(t.x))
       {
-        any = true;
-        x0 = std::min(x0, p.x);
-        y0 = std::min(y0, p.y);
-        x1 = std::max(x1, p.x);
-        y1 = std::max(y1, p.y);
+        if (p.x <= cx)
+          left = std::min(left, p.x);
+        else
+          right = std::max(right, p.x);
       }
-  if (!any)
-    return box;
-  // Half the sum of the two gaps on an axis = the offset between the centres of box and tight bound.
-  const float dx = 0.5f * ((x0 - box.x) + (x1 - (box.x + box.width)));
-  const float dy = 0.5f * ((y0 - box.y) + (y1 - (box.y + box.height)));
-  return {box.x + dx, box.y + dy, box.width, box.height};
+      else if (std::abs(t.x) > std::abs(t.y))
+      {
+        if (p.y <= cy)
+          top = std::min(top, p.y);
+        else
+          bottom = std::max(bottom, p.y);
+      }
+    }
+  }
+  // Gaps (positive: the contour is further right / down); a side without such a vertex has no evidence.
+  const float gl = left <= cx ? left - box.x : 0.f, gr = right > cx ? right - (box.x + box.width) : 0.f;
+  const float gt = top <= cy ? top - box.y : 0.f, gb = bottom > cy ? bottom - (box.y + box.height) : 0.f;
+  // Shift by half the gaps: half the distance when one side is off, centred when both are.
+  return {box.x + 0.5f * (gl + gr), box.y + 0.5f * (gt + gb), box.width, box.height};
 }
 
 cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::Rect2f>& boxes, double at)
@@ -271,6 +295,9 @@ void TorsoTracker::reset()
   missed_frames_ = 0;
   model_vertices_.clear();
   model_box_ = cv::Rect2f();
+  motion_at_.clear();
+  motion_ = cv::Point2f();
+  last_shift_ = cv::Point();
 }
 
 TorsoEstimate TorsoTracker::initialise(const Segmentation& seg, int largest, double stamp)
@@ -280,8 +307,12 @@ TorsoEstimate TorsoTracker::initialise(const Segmentation& seg, int largest, dou
   const Segment& s = seg.segments[static_cast<size_t>(largest)];
   window_.clear();
   aligned_.clear();
+  motion_at_.clear();
+  motion_ = cv::Point2f();
+  last_shift_ = cv::Point();
   window_.push_back(WindowEntry{stamp, s.area, kInitConfidence, s.box});
   aligned_.push_back(s.box);
+  motion_at_.push_back(motion_);
 
   TorsoEstimate est;
   est.valid = true;
@@ -290,7 +321,7 @@ TorsoEstimate TorsoTracker::initialise(const Segmentation& seg, int largest, dou
   est.segment_index = largest;
   est.source = "init";
   est.vertices = verticesInBox(contours, s.box);
-  model_vertices_ = est.vertices;
+  model_vertices_ = templateVertices(contours, est.box);
   model_box_ = est.box;
   return est;
 }
@@ -347,6 +378,35 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
   std::vector<std::vector<cv::Point2f>> fallback;
   const auto& contours = figureContours(segmentation, fallback);
 
+  // Matching (3.5.3.2, 4.4.3.2): last frame's torso vertices against this frame's contour give the
+  // figure's translation since then. It aligns the window's boxes to the current frame below, which is
+  // what removes the drift of the back-window mean (3.5.3.2) without trusting this frame's segments.
+  cv::Point shift(0, 0);
+  double factor = 1.0;
+  bool good_match = false;
+  if (params_.use_matching && !model_vertices_.empty())
+  {
+    const cv::Point predicted = last_shift_;  // constant velocity
+    const int radius = std::max(0, params_.search_radius);
+    map_.build(contours, matchRoi(model_vertices_, predicted, radius, contours, segmentation.figure_box));
+    const MatchResult m = searchTranslation(map_, model_vertices_, predicted, radius, params_.hausdorff_fraction,
+                                            params_.accept_distance, true);
+    // The image region the model box swept over the searched translations.
+    est.search_window = cv::Rect(cvFloor(model_box_.x) + predicted.x - radius, cvFloor(model_box_.y) + predicted.y - radius,
+                                 cvCeil(model_box_.width) + 2 * radius + 1, cvCeil(model_box_.height) + 2 * radius + 1);
+    if (m.distance >= 0.0)
+    {
+      factor = matchFactor(m.distance, params_.max_match_distance);
+      good_match = m.distance <= params_.max_match_distance;
+    }
+    // A bad match says nothing about the motion: keep the constant-velocity prediction.
+    shift = good_match ? m.shift : predicted;
+    if (good_match)
+      est.match_distance = m.distance;
+  }
+  motion_ += cv::Point2f(static_cast<float>(shift.x), static_cast<float>(shift.y));
+  last_shift_ = shift;
+
   // Area statistics over the accepted frames of the window (3.5, 3.6); rejected frames weigh nothing.
   areas_scratch_.clear();
   for (const auto& e : window_)
@@ -379,15 +439,20 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
   }
   if (!measured)
   {
-    est.source = "held";  // this frame's box is not trusted: entry keeps confidence 0
+    // This frame's box is not trusted (confidence 0): the window's boxes, moved by matching, place it.
+    est.source = good_match ? "matched" : "held";
     est.segment_index = -1;
   }
 
   const size_t w = static_cast<size_t>(std::max(1, params_.window_size));
   window_.push_back(entry);
+  motion_at_.push_back(motion_);
   while (window_.size() > w)
+  {
     window_.pop_front();
-  while (aligned_.size() > w - 1)  // room for this frame's aligned box, pushed below
+    motion_at_.pop_front();
+  }
+  while (aligned_.size() > w - 1)  // room for this frame's box, pushed below
     aligned_.pop_front();
 
   // A whole window of rejected frames: the old evidence is gone, so start again from this frame.
@@ -400,58 +465,27 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
     return init;
   }
 
-  // Model update, equation 3.7, then drift correction (4.6.3).
+  // Model update, equation 3.7, over the window's boxes each moved by the figure's translation since it
+  // was observed; then drift correction (4.6.3).
   std::vector<cv::Rect2f> boxes;
   std::vector<double> weights;
   boxes.reserve(window_.size());
   weights.reserve(window_.size());
-  for (const auto& e : window_)
+  for (size_t i = 0; i < window_.size(); ++i)
   {
-    boxes.push_back(e.box);
-    weights.push_back(e.confidence);
+    const cv::Point2f d = motion_ - motion_at_[i];
+    boxes.emplace_back(window_[i].box.x + d.x, window_[i].box.y + d.y, window_[i].box.width, window_[i].box.height);
+    weights.push_back(window_[i].confidence);
   }
-  cv::Rect2f model = weightedBox(boxes, weights);
+  cv::Rect2f aligned = weightedBox(boxes, weights);
   if (params_.drift_correction)
-    model = driftCorrection(model, contours);
-
-  // Matching (3.5.3.2): last frame's torso vertices against this frame's contour, searched around the
-  // translation that takes the last box to the updated model.
-  cv::Rect2f aligned = model;
-  double factor = 1.0;
-  bool good_match = false;
-  if (params_.use_matching && !model_vertices_.empty())
-  {
-    const cv::Point2f d = center(model) - center(model_box_);
-    const cv::Point predicted(cvRound(d.x), cvRound(d.y));
-    const int radius = std::max(0, params_.search_radius);
-    map_.build(contours, matchRoi(model_vertices_, predicted, radius, contours, segmentation.figure_box));
-    const MatchResult m = searchTranslation(map_, model_vertices_, predicted, radius, params_.hausdorff_fraction,
-                                            params_.accept_distance, true);
-    const cv::Point2f c = center(model_box_);
-    est.search_window = cv::Rect(cvFloor(model_box_.x) + predicted.x - radius, cvFloor(model_box_.y) + predicted.y - radius,
-                                 cvCeil(model_box_.width) + 2 * radius + 1, cvCeil(model_box_.height) + 2 * radius + 1);
-    if (m.distance >= 0.0)
-    {
-      factor = matchFactor(m.distance, params_.max_match_distance);
-      good_match = m.distance <= params_.max_match_distance;
-    }
-    if (good_match)
-    {
-      // The model's size, placed where the template fits the current contour.
-      const cv::Point2f mc = c + cv::Point2f(static_cast<float>(m.shift.x), static_cast<float>(m.shift.y));
-      aligned = cv::Rect2f(mc.x - 0.5f * model.width, mc.y - 0.5f * model.height, model.width, model.height);
-      est.match_distance = m.distance;
-    }
-  }
+    aligned = driftCorrection(aligned, contours);
 
   double confidence;
   if (measured)
     confidence = ac * factor;
   else if (good_match)
-  {
-    est.source = "matched";
     confidence = kMatchedConfidence * factor;
-  }
   else
     confidence = kHeldConfidence * factor;
 
@@ -471,7 +505,7 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
   est.box = out;
   est.confidence = static_cast<float>(std::clamp(confidence, 0.0, 1.0));
   est.vertices = verticesInBox(contours, out);
-  model_vertices_ = est.vertices;
+  model_vertices_ = templateVertices(contours, out);
   model_box_ = out;
   return est;
 }

@@ -1,0 +1,272 @@
+// Equations 3.5, 3.6, 3.7 and the helpers of the torso model, on windows worked out by hand.
+#include <torso_tracker/torso_model.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+using namespace torso_tracker;
+
+namespace
+{
+// The classic textbook window: mean 5, population sigma 2 (squared deviations 9+1+1+1+0+0+4+16 = 32, /8 = 4).
+const std::vector<double> kWindow{2, 4, 4, 4, 5, 5, 7, 9};
+const double kSem = 2.0 / std::sqrt(8.0);  // 0.707107
+
+// Closed polygon with axis-parallel edges, sampled every `step` px along them.
+std::vector<std::vector<cv::Point2f>> polygonContour(const std::vector<cv::Point2f>& corners, float step)
+{
+  std::vector<cv::Point2f> c;
+  for (size_t i = 0; i < corners.size(); ++i)
+  {
+    const cv::Point2f a = corners[i], b = corners[(i + 1) % corners.size()];
+    const float len = static_cast<float>(cv::norm(b - a));
+    for (float s = 0; s < len; s += step)
+      c.push_back(a + (b - a) * (s / len));
+  }
+  return {c};
+}
+
+std::vector<std::vector<cv::Point2f>> rectangleContour(float x0, float y0, float x1, float y1, float step)
+{
+  return polygonContour({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, step);
+}
+}  // namespace
+
+// ---- equation 3.5 ------------------------------------------------------------------------------
+
+TEST(TorsoModelSem, MatchesHandComputedWindow)
+{
+  // sigma = 2, m = 8: SEM = 2 / sqrt(8).
+  EXPECT_NEAR(standardErrorOfMean(kWindow), kSem, 1e-12);
+}
+
+TEST(TorsoModelSem, UsesPopulationDeviation)
+{
+  // {1, 3}: population sigma 1 (sample sigma would be sqrt 2), m = 2: SEM = 1 / sqrt(2).
+  EXPECT_NEAR(standardErrorOfMean({1.0, 3.0}), 1.0 / std::sqrt(2.0), 1e-12);
+}
+
+TEST(TorsoModelSem, SingleOrEmptyWindowHasZeroError)
+{
+  EXPECT_EQ(standardErrorOfMean({42.0}), 0.0);
+  EXPECT_EQ(standardErrorOfMean({}), 0.0);
+}
+
+// ---- equation 3.6 ------------------------------------------------------------------------------
+
+TEST(TorsoModelAreaConfidence, InsideToleranceScoresOneMinusSemOverMean)
+{
+  // |6 - 5| = 1 <= 1 * 2: ac = 1 - 0.707107 / 5 = 0.858579.
+  EXPECT_NEAR(areaConfidence(6.0, kWindow, 1.0), 1.0 - kSem / 5.0, 1e-12);
+  EXPECT_NEAR(areaConfidence(6.0, kWindow, 1.0), 0.858579, 1e-6);
+  // The score is the window's, not the distance to the mean: the mean itself scores the same.
+  EXPECT_NEAR(areaConfidence(5.0, kWindow, 1.0), 0.858579, 1e-6);
+}
+
+TEST(TorsoModelAreaConfidence, OutsideToleranceScoresZero)
+{
+  EXPECT_EQ(areaConfidence(10.0, kWindow, 1.0), 0.0);  // |10 - 5| = 5 > 2
+  EXPECT_EQ(areaConfidence(0.0, kWindow, 1.0), 0.0);
+}
+
+TEST(TorsoModelAreaConfidence, ExactlyOnToleranceBoundaryIsAccepted)
+{
+  // t = 1: band [3, 7]; both ends are exact in binary and inclusive.
+  EXPECT_NEAR(areaConfidence(7.0, kWindow, 1.0), 0.858579, 1e-6);
+  EXPECT_NEAR(areaConfidence(3.0, kWindow, 1.0), 0.858579, 1e-6);
+  EXPECT_EQ(areaConfidence(7.001, kWindow, 1.0), 0.0);
+  EXPECT_EQ(areaConfidence(2.999, kWindow, 1.0), 0.0);
+  // t = 0.5: band [4, 6].
+  EXPECT_GT(areaConfidence(6.0, kWindow, 0.5), 0.0);
+  EXPECT_EQ(areaConfidence(6.01, kWindow, 0.5), 0.0);
+  // t = 2: band [1, 9].
+  EXPECT_GT(areaConfidence(9.0, kWindow, 2.0), 0.0);
+  EXPECT_EQ(areaConfidence(9.01, kWindow, 2.0), 0.0);
+}
+
+TEST(TorsoModelAreaConfidence, ZeroSigmaWindowAcceptsOnlyItsMeanWithoutFloor)
+{
+  // Literal 3.6 with sigma = 0: the band is the single point mu, SEM = 0 so ac = 1 there.
+  EXPECT_EQ(areaConfidence(50.0, {50, 50, 50}, 1.0), 1.0);
+  EXPECT_EQ(areaConfidence(50.5, {50, 50, 50}, 1.0), 0.0);
+  // A window of one frame is the same case.
+  EXPECT_EQ(areaConfidence(100.0, {100}, 1.0), 1.0);
+  EXPECT_EQ(areaConfidence(100.1, {100}, 1.0), 0.0);
+}
+
+TEST(TorsoModelAreaConfidence, SigmaFloorOpensBandForWindowOfOne)
+{
+  // Floor 0.1: sigma = 10 for {100}: band [90, 110], SEM = 10 / 1: ac = 1 - 10/100 = 0.9.
+  EXPECT_NEAR(areaConfidence(109.0, {100}, 1.0, 0.1), 0.9, 1e-12);
+  EXPECT_NEAR(areaConfidence(91.0, {100}, 1.0, 0.1), 0.9, 1e-12);
+  EXPECT_EQ(areaConfidence(111.0, {100}, 1.0, 0.1), 0.0);
+  // Four equal frames: SEM = 10 / 2 = 5: ac = 0.95; the confidence grows with the evidence.
+  EXPECT_NEAR(areaConfidence(105.0, {100, 100, 100, 100}, 1.0, 0.1), 0.95, 1e-12);
+}
+
+TEST(TorsoModelAreaConfidence, SigmaFloorLeavesWideWindowUnchanged)
+{
+  // sigma = 2 already exceeds 0.1 * 5 = 0.5.
+  EXPECT_EQ(areaConfidence(6.0, kWindow, 1.0, 0.1), areaConfidence(6.0, kWindow, 1.0));
+  EXPECT_EQ(areaConfidence(7.5, kWindow, 1.0, 0.1), 0.0);
+  EXPECT_EQ(kAreaSigmaFloor, 0.1);
+}
+
+TEST(TorsoModelAreaConfidence, ZeroMeanWindowConfirmsNothing)
+{
+  // mu = 0: 1 - SEM/mu is undefined; decided: 0, even for an area of 0.
+  EXPECT_EQ(areaConfidence(0.0, {0, 0}, 1.0), 0.0);
+  EXPECT_EQ(areaConfidence(5.0, {0, 0}, 1.0, 0.1), 0.0);
+}
+
+TEST(TorsoModelAreaConfidence, EmptyWindowAcceptsAndInvalidAreaRejects)
+{
+  EXPECT_EQ(areaConfidence(123.0, {}, 1.0), 1.0);
+  EXPECT_EQ(areaConfidence(std::numeric_limits<double>::quiet_NaN(), kWindow, 1.0), 0.0);
+  EXPECT_EQ(areaConfidence(-1.0, {0, 0, 1}, 100.0), 0.0);
+}
+
+// ---- equation 3.7 ------------------------------------------------------------------------------
+
+TEST(TorsoModelWeightedBox, EqualWeightsAverageTheCorners)
+{
+  // Corners (0,0)-(10,10) and (10,20)-(20,30); the zero-weight box must not count.
+  const std::vector<cv::Rect2f> boxes{{0, 0, 10, 10}, {10, 20, 10, 10}, {4, 4, 2, 2}};
+  const cv::Rect2f b = weightedBox(boxes, {1, 1, 0});
+  EXPECT_FLOAT_EQ(b.x, 5);
+  EXPECT_FLOAT_EQ(b.y, 10);
+  EXPECT_FLOAT_EQ(b.width, 10);
+  EXPECT_FLOAT_EQ(b.height, 10);
+}
+
+TEST(TorsoModelWeightedBox, WeightsAreNormalisedToSumToOne)
+{
+  // Weights {2, 1, 1}, s = 1/4: mnx = (0*2 + 10 + 4)/4 = 3.5, mny = (0 + 20 + 4)/4 = 6,
+  // mxx = (10*2 + 20 + 6)/4 = 11.5, mxy = (10*2 + 30 + 6)/4 = 14: box (3.5, 6, 8, 8).
+  const std::vector<cv::Rect2f> boxes{{0, 0, 10, 10}, {10, 20, 10, 10}, {4, 4, 2, 2}};
+  const cv::Rect2f b = weightedBox(boxes, {2, 1, 1});
+  EXPECT_FLOAT_EQ(b.x, 3.5f);
+  EXPECT_FLOAT_EQ(b.y, 6.f);
+  EXPECT_FLOAT_EQ(b.width, 8.f);
+  EXPECT_FLOAT_EQ(b.height, 8.f);
+  // Scaling every weight changes nothing (s absorbs it).
+  const cv::Rect2f c = weightedBox(boxes, {0.2, 0.1, 0.1});
+  EXPECT_NEAR(c.x, 3.5, 1e-5);
+  EXPECT_NEAR(c.height, 8.0, 1e-5);
+}
+
+TEST(TorsoModelWeightedBox, AllZeroWeightsGiveEmptyBoxAndNegativeCountAsZero)
+{
+  const std::vector<cv::Rect2f> boxes{{0, 0, 10, 10}, {10, 20, 10, 10}};
+  EXPECT_TRUE(weightedBox(boxes, {0, 0}).empty());
+  EXPECT_TRUE(weightedBox({}, {}).empty());
+  const cv::Rect2f b = weightedBox(boxes, {-5, 1});
+  EXPECT_FLOAT_EQ(b.x, 10);
+  EXPECT_FLOAT_EQ(b.y, 20);
+  EXPECT_THROW(weightedBox(boxes, {1}), std::invalid_argument);
+}
+
+// ---- combine rule (4.4.3.1, 4.6.2) -------------------------------------------------------------
+
+TEST(TorsoModelCombine, SumsAreasUnitesBoxesAndSamples)
+{
+  Segment a, b;
+  a.area = 300;
+  a.box = {0, 0, 10, 30};
+  a.centroid = {5, 15};
+  a.samples = {{0, 0}, {10, 30}};
+  a.ball_radius = 4;
+  b.area = 100;
+  b.box = {5, 30, 10, 10};
+  b.centroid = {10, 35};
+  b.samples = {{15, 40}};
+  const Segment c = combineSegments(a, b);
+  EXPECT_EQ(c.area, 400);
+  EXPECT_FLOAT_EQ(c.box.x, 0);
+  EXPECT_FLOAT_EQ(c.box.y, 0);
+  EXPECT_FLOAT_EQ(c.box.width, 15);
+  EXPECT_FLOAT_EQ(c.box.height, 40);
+  ASSERT_EQ(c.samples.size(), 3u);
+  // Area-weighted: x = (5*300 + 10*100)/400 = 6.25, y = (15*300 + 35*100)/400 = 20.
+  EXPECT_FLOAT_EQ(c.centroid.x, 6.25f);
+  EXPECT_FLOAT_EQ(c.centroid.y, 20.f);
+  EXPECT_FLOAT_EQ(c.ball_radius, 4);
+}
+
+// ---- torso vertices, drift correction (4.6.3), regression (4.4.3.2) ----------------------------
+
+TEST(TorsoModelVertices, InsideTestIncludesTheBoxEdges)
+{
+  const std::vector<std::vector<cv::Point2f>> contours{{{0, 0}, {10, 5}, {10.01f, 5}, {5, 10}}, {{3, 3}}};
+  const auto v = verticesInBox(contours, cv::Rect2f(0, 0, 10, 10));
+  ASSERT_EQ(v.size(), 4u);  // (10.01, 5) is outside
+  EXPECT_EQ(v[1], cv::Point2f(10, 5));
+  EXPECT_EQ(v[3], cv::Point2f(3, 3));
+}
+
+TEST(TorsoModelDrift, ShiftsHalfTheGapToTheContour)
+{
+  // Contour: rectangle [100, 200] x [50, 150]. Box [94, 194] x [54, 154] (6 px left, 4 px low).
+  // Inside the box: the left side (vertical, x = 100, left half) and the bottom side (horizontal,
+  // y = 150, bottom half). Gaps: left 100 - 94 = +6, right none (0) -> dx = 3; top none (0),
+  // bottom 150 - 154 = -4 -> dy = -2. New box [97, 197] x [52, 152]: half the error remains.
+  const auto contour = rectangleContour(100, 50, 200, 150, 2);
+  const cv::Rect2f b = driftCorrection(cv::Rect2f(94, 54, 100, 100), contour);
+  EXPECT_NEAR(b.x, 97.0, 1e-4);
+  EXPECT_NEAR(b.y, 52.0, 1e-4);
+  EXPECT_FLOAT_EQ(b.width, 100);
+  EXPECT_FLOAT_EQ(b.height, 100);
+}
+
+TEST(TorsoModelDrift, ShoulderLineCrossingTheSideIsNotTakenForTheSide)
+{
+  // The rectangle [100, 200] x [50, 150] with a bar [60, 100] x [50, 60] out to the left at the top (a
+  // shoulder). Box [94, 194] x [50, 150], 6 px left. The bar's bottom edge (y = 60) runs into the box up
+  // to x = 94, but it is horizontal: the left gap is still the side's, +6 -> dx = 3. Vertically the box
+  // is right: top gap 50 - 50 = 0, bottom 150 - 150 = 0 -> dy = 0.
+  const auto contour = polygonContour({{60, 50}, {200, 50}, {200, 150}, {100, 150}, {100, 60}, {60, 60}}, 2);
+  const cv::Rect2f b = driftCorrection(cv::Rect2f(94, 50, 100, 100), contour);
+  EXPECT_NEAR(b.x, 97.0, 1e-4);
+  EXPECT_NEAR(b.y, 50.0, 1e-4);
+}
+
+TEST(TorsoModelDrift, AlignedBoxAndEmptyBoxStayPut)
+{
+  const auto contour = rectangleContour(100, 50, 200, 150, 2);
+  const cv::Rect2f aligned = driftCorrection(cv::Rect2f(100, 50, 100, 100), contour);
+  EXPECT_NEAR(aligned.x, 100.0, 1e-4);
+  EXPECT_NEAR(aligned.y, 50.0, 1e-4);
+  // No contour vertex inside (the box is inside the rectangle, away from its sides): no evidence.
+  const cv::Rect2f inner = driftCorrection(cv::Rect2f(120, 70, 20, 20), contour);
+  EXPECT_EQ(inner, cv::Rect2f(120, 70, 20, 20));
+}
+
+TEST(TorsoModelRegression, SteadyMotionHasNoLag)
+{
+  // x0 = 2t: the line through (0,0), (1,2), (2,4) at t = 2 is 4 (a mean would say 2).
+  const cv::Rect2f r = regressBox({0, 1, 2}, {{0, 10, 5, 5}, {2, 10, 5, 5}, {4, 10, 5, 5}}, 2.0);
+  EXPECT_NEAR(r.x, 4.0, 1e-5);
+  EXPECT_NEAR(r.y, 10.0, 1e-5);
+  EXPECT_NEAR(r.width, 5.0, 1e-5);
+}
+
+TEST(TorsoModelRegression, NoisySeriesMatchesHandFit)
+{
+  // x0 = {0, 3, 4} at t = {0, 1, 2}: mean 7/3, slope ((-1)(-7/3) + 0 + (1)(5/3)) / 2 = 2;
+  // at t = 2: 7/3 + 2 = 13/3. Width constant 5, so x1 = x0 + 5 and the width stays 5.
+  const cv::Rect2f r = regressBox({0, 1, 2}, {{0, 0, 5, 5}, {3, 0, 5, 5}, {4, 0, 5, 5}}, 2.0);
+  EXPECT_NEAR(r.x, 13.0 / 3.0, 1e-5);
+  EXPECT_NEAR(r.width, 5.0, 1e-5);
+}
+
+TEST(TorsoModelRegression, EqualStampsGiveTheMean)
+{
+  const cv::Rect2f r = regressBox({3, 3}, {{0, 0, 4, 4}, {2, 2, 4, 4}}, 3.0);
+  EXPECT_NEAR(r.x, 1.0, 1e-6);
+  EXPECT_NEAR(r.y, 1.0, 1e-6);
+  EXPECT_TRUE(regressBox({}, {}, 0.0).empty());
+  EXPECT_THROW(regressBox({1}, {}, 0.0), std::invalid_argument);
+}
