@@ -16,18 +16,24 @@ namespace cgal
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_2;
 
-// Plain Delaunay triangulation with a sample index per vertex.
+// Plain Delaunay triangulation with a sample index per vertex (reconstruction).
 using DVb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
 using DTds = CGAL::Triangulation_data_structure_2<DVb>;
 using Delaunay = CGAL::Delaunay_triangulation_2<K, DTds>;
 
-// Constrained Delaunay triangulation: boundary edges are constraints, so inside/outside is decided by
-// crossing them (nesting parity) and flow never crosses the boundary.
 struct FaceInfo
 {
   int nesting = -1;  // -1: not visited
   int index = -1;    // index into the inside-triangle array
 };
+
+// Delaunay triangulation with face info: the flow's fast path when every boundary edge is Delaunay.
+using FFb = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
+using FTds = CGAL::Triangulation_data_structure_2<DVb, FFb>;
+using DelaunayWithFaceInfo = CGAL::Delaunay_triangulation_2<K, FTds>;
+
+// Constrained Delaunay triangulation: boundary edges are constraints, so inside/outside is decided by
+// crossing them (nesting parity) and flow never crosses the boundary.
 using CVb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
 using CFbInfo = CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>;
 using CFb = CGAL::Constrained_triangulation_face_base_2<K, CFbInfo>;

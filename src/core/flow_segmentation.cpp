@@ -16,6 +16,7 @@ namespace torso_tracker
 namespace
 {
 using cgal::CDT;
+using DT = cgal::DelaunayWithFaceInfo;
 
 cv::Point2f toCv(const cgal::Point& p)
 {
@@ -23,48 +24,173 @@ cv::Point2f toCv(const cgal::Point& p)
 }
 
 // Nesting-level flood fill (what CGAL >= 5.6 calls mark_domain_in_triangulation): from the infinite
-// face, crossing a constrained (boundary) edge increments the level; odd levels are inside.
-void markNesting(CDT& cdt)
+// face, crossing a boundary edge increments the level; odd levels are inside.
+template <class Tri, class IsBoundary>
+void markNesting(Tri& tri, const IsBoundary& is_boundary)
 {
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
+  using Face_handle = typename Tri::Face_handle;
+  for (auto f = tri.all_faces_begin(); f != tri.all_faces_end(); ++f)
     f->info().nesting = -1;
-  std::queue<CDT::Face_handle> level_seeds;
-  level_seeds.push(cdt.infinite_face());
-  int level = 0;
-  while (!level_seeds.empty())
+  std::vector<Face_handle> level_seeds{tri.infinite_face()}, next_seeds, stack;
+  for (int level = 0; !level_seeds.empty(); ++level)
   {
-    std::queue<CDT::Face_handle> next_seeds;
-    while (!level_seeds.empty())
+    next_seeds.clear();
+    for (Face_handle seed : level_seeds)
     {
-      CDT::Face_handle seed = level_seeds.front();
-      level_seeds.pop();
       if (seed->info().nesting != -1)
         continue;
-      std::queue<CDT::Face_handle> q;
       seed->info().nesting = level;
-      q.push(seed);
-      while (!q.empty())
+      stack.assign(1, seed);
+      while (!stack.empty())
       {
-        CDT::Face_handle f = q.front();
-        q.pop();
+        Face_handle f = stack.back();
+        stack.pop_back();
         for (int i = 0; i < 3; ++i)
         {
-          CDT::Face_handle n = f->neighbor(i);
+          Face_handle n = f->neighbor(i);
           if (n->info().nesting != -1)
             continue;
-          if (cdt.is_constrained(CDT::Edge(f, i)))
-            next_seeds.push(n);
+          if (is_boundary(f, i))
+            next_seeds.push_back(n);
           else
           {
             n->info().nesting = level;
-            q.push(n);
+            stack.push_back(n);
           }
         }
       }
     }
-    level_seeds = std::move(next_seeds);
-    ++level;
+    level_seeds.swap(next_seeds);
   }
+}
+
+// Inside triangles and their flow: an obtuse triangle flows across its longest edge (opposite the obtuse
+// angle); acute and right triangles are maxima. Decided with the exact predicate CGAL::angle.
+template <class Tri, class IsBoundary>
+void extractFlow(Tri& tri, const IsBoundary& is_boundary, FlowDiscretization& flow)
+{
+  markNesting(tri, is_boundary);
+  for (auto f = tri.finite_faces_begin(); f != tri.finite_faces_end(); ++f)
+  {
+    if (f->info().nesting % 2 != 1)
+    {
+      f->info().index = -1;
+      continue;
+    }
+    f->info().index = static_cast<int>(flow.triangles.size());
+    FlowTriangle t;
+    for (int i = 0; i < 3; ++i)
+    {
+      t.p[i] = toCv(f->vertex(i)->point());
+      t.sample[i] = f->vertex(i)->info();
+    }
+    const auto& a = f->vertex(0)->point();
+    const auto& b = f->vertex(1)->point();
+    const auto& c = f->vertex(2)->point();
+    t.area = std::abs(CGAL::area(a, b, c));
+    const cgal::Point center = CGAL::circumcenter(a, b, c);
+    t.center = toCv(center);
+    t.radius = std::sqrt(CGAL::squared_distance(center, a));
+    flow.triangles.push_back(t);
+  }
+  for (auto f = tri.finite_faces_begin(); f != tri.finite_faces_end(); ++f)
+  {
+    const int idx = f->info().index;
+    if (idx < 0)
+      continue;
+    FlowTriangle& t = flow.triangles[idx];
+    for (int i = 0; i < 3; ++i)
+    {
+      const auto n = f->neighbor(i);
+      t.neighbor[i] = (!tri.is_infinite(n) && !is_boundary(f, i)) ? n->info().index : -1;
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      if (CGAL::angle(f->vertex((i + 1) % 3)->point(), f->vertex(i)->point(), f->vertex((i + 2) % 3)->point()) ==
+          CGAL::OBTUSE)
+      {
+        if (t.neighbor[i] >= 0)
+          t.successor = t.neighbor[i];
+        else
+          ++flow.leaks;  // would flow out of the shape: the boundary edge is not Gabriel (sparse sampling)
+        break;
+      }
+    }
+  }
+}
+
+// Roots by following successors, memoised; a chain longer than the triangle count is a cycle (cannot
+// happen on a Delaunay triangulation, guarded anyway).
+void findRoots(FlowDiscretization& flow)
+{
+  const int n = static_cast<int>(flow.triangles.size());
+  std::vector<int> path;
+  for (int s = 0; s < n; ++s)
+  {
+    if (flow.triangles[s].root >= 0)
+      continue;
+    path.clear();
+    int cur = s;
+    while (flow.triangles[cur].root < 0 && flow.triangles[cur].successor >= 0 &&
+           static_cast<int>(path.size()) <= n)
+    {
+      path.push_back(cur);
+      cur = flow.triangles[cur].successor;
+    }
+    if (static_cast<int>(path.size()) > n)
+    {
+      ++flow.cycles_broken;
+      flow.triangles[cur].successor = -1;
+    }
+    const int root = flow.triangles[cur].root >= 0 ? flow.triangles[cur].root : cur;
+    flow.triangles[cur].root = root;
+    for (int p : path)
+      flow.triangles[p].root = root;
+  }
+}
+
+// The CDT path: boundary edges missing from the Delaunay triangulation (sparse sampling), duplicate or
+// crossing boundary points. Constraints make the boundary explicit.
+void discretizeConstrained(const std::vector<std::pair<cgal::Point, int>>& input,
+                           const std::vector<std::pair<int, int>>& boundary, FlowDiscretization& flow)
+{
+  CDT cdt;
+  cdt.insert(input.begin(), input.end());
+  if (cdt.dimension() < 2)
+    return;
+  std::vector<CDT::Vertex_handle> handle(flow.samples.size());
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+    handle[v->info()] = v;
+  // Duplicate samples were merged into one vertex; find it by location.
+  for (size_t i = 0; i < handle.size(); ++i)
+    if (handle[i] == CDT::Vertex_handle())
+    {
+      CDT::Locate_type lt;
+      int li;
+      CDT::Face_handle f = cdt.locate(cgal::Point(flow.samples[i].x, flow.samples[i].y), lt, li);
+      if (lt == CDT::VERTEX)
+        handle[i] = f->vertex(li);
+    }
+  for (const auto& [i, j] : boundary)
+  {
+    const auto a = handle[i], b = handle[j];
+    if (a != CDT::Vertex_handle() && b != CDT::Vertex_handle() && a != b)
+      cdt.insert_constraint(a, b);
+  }
+  // Vertices created at constraint intersections carry no sample: give them an index of their own.
+  const int known = static_cast<int>(flow.samples.size());
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+  {
+    const CDT::Vertex_handle vh = v;
+    const int info = vh->info();
+    if (info < 0 || info >= known || handle[info] != vh)
+    {
+      vh->info() = static_cast<int>(flow.samples.size());
+      flow.samples.push_back(toCv(vh->point()));
+      handle.push_back(vh);
+    }
+  }
+  extractFlow(cdt, [&cdt](CDT::Face_handle f, int i) { return cdt.is_constrained(CDT::Edge(f, i)); }, flow);
 }
 
 struct UnionFind
@@ -91,8 +217,6 @@ struct Chord
 FlowDiscretization discretizeFlow(const std::vector<std::vector<cv::Point2f>>& closed_curves)
 {
   FlowDiscretization flow;
-  CDT cdt;
-  // All samples first (spatially sorted insertion), boundary edges as constraints afterwards.
   std::vector<std::pair<cgal::Point, int>> input;
   std::vector<std::pair<int, int>> boundary;  // sample index pairs
   for (const auto& curve : closed_curves)
@@ -113,128 +237,43 @@ FlowDiscretization discretizeFlow(const std::vector<std::vector<cv::Point2f>>& c
   }
   if (input.size() < 3)
     return flow;
-  cdt.insert(input.begin(), input.end());
-  if (cdt.dimension() < 2)
-    return flow;
 
-  std::vector<CDT::Vertex_handle> handle(flow.samples.size());
-  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+  // Fast path: the plain Delaunay triangulation, when it already contains every boundary edge (the
+  // sampling condition holds) and no sample was a duplicate. Then the CDT would be the same triangulation.
+  DT dt;
+  dt.insert(input.begin(), input.end());
+  if (dt.dimension() < 2)
+    return flow;
+  std::vector<DT::Vertex_handle> handle(flow.samples.size());
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
     handle[v->info()] = v;
-  // Duplicate samples were merged into one vertex; find it by location.
-  for (size_t i = 0; i < handle.size(); ++i)
-    if (handle[i] == CDT::Vertex_handle())
-    {
-      CDT::Locate_type lt;
-      int li;
-      CDT::Face_handle f = cdt.locate(cgal::Point(flow.samples[i].x, flow.samples[i].y), lt, li);
-      if (lt == CDT::VERTEX)
-        handle[i] = f->vertex(li);
-    }
+  bool duplicates = static_cast<size_t>(dt.number_of_vertices()) != flow.samples.size();
+  std::vector<int> next(flow.samples.size(), -1);
   for (const auto& [i, j] : boundary)
   {
-    const auto a = handle[i], b = handle[j];
-    if (a == CDT::Vertex_handle() || b == CDT::Vertex_handle() || a == b)
-      continue;
-    if (!cdt.is_edge(a, b))
+    next[i] = j;
+    if (duplicates || !dt.is_edge(handle[i], handle[j]))
       ++flow.missing_edges;
   }
-  for (const auto& [i, j] : boundary)
+  if (duplicates)
+    flow.missing_edges = 0;  // not a sampling problem: counted only for distinct samples
+  if (flow.missing_edges == 0 && !duplicates)
   {
-    const auto a = handle[i], b = handle[j];
-    if (a != CDT::Vertex_handle() && b != CDT::Vertex_handle() && a != b)
-      cdt.insert_constraint(a, b);
+    extractFlow(dt,
+                [&next, &dt](DT::Face_handle f, int i) {
+                  const auto va = f->vertex(DT::ccw(i)), vb = f->vertex(DT::cw(i));
+                  if (dt.is_infinite(va) || dt.is_infinite(vb))
+                    return false;  // the infinite vertex has no sample index
+                  const int a = va->info(), b = vb->info();
+                  return next[a] == b || next[b] == a;
+                },
+                flow);
   }
-  // Vertices created at constraint intersections carry no sample: give them an index of their own.
-  const int known = static_cast<int>(flow.samples.size());
-  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v)
+  else
   {
-    const CDT::Vertex_handle vh = v;
-    const int info = vh->info();
-    if (info < 0 || info >= known || handle[info] != vh)
-    {
-      vh->info() = static_cast<int>(flow.samples.size());
-      flow.samples.push_back(toCv(vh->point()));
-      handle.push_back(vh);
-    }
+    discretizeConstrained(input, boundary, flow);
   }
-
-  markNesting(cdt);
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
-  {
-    if (f->info().nesting % 2 != 1)
-    {
-      f->info().index = -1;
-      continue;
-    }
-    f->info().index = static_cast<int>(flow.triangles.size());
-    FlowTriangle t;
-    for (int i = 0; i < 3; ++i)
-    {
-      t.p[i] = toCv(f->vertex(i)->point());
-      t.sample[i] = f->vertex(i)->info();
-    }
-    const cgal::K::Triangle_2 tri(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-    t.area = std::abs(tri.area());
-    const cgal::Point c = CGAL::circumcenter(tri[0], tri[1], tri[2]);
-    t.center = toCv(c);
-    t.radius = std::sqrt(CGAL::squared_distance(c, tri[0]));
-    flow.triangles.push_back(t);
-  }
-
-  // Flow: an obtuse triangle flows across its longest edge (opposite the obtuse angle); acute and right
-  // triangles are maxima. Decided with the exact predicate CGAL::angle.
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
-  {
-    const int idx = f->info().index;
-    if (idx < 0)
-      continue;
-    FlowTriangle& t = flow.triangles[idx];
-    for (int i = 0; i < 3; ++i)
-    {
-      CDT::Face_handle n = f->neighbor(i);
-      const bool crosses_boundary = cdt.is_constrained(CDT::Edge(f, i));
-      t.neighbor[i] = (!cdt.is_infinite(n) && !crosses_boundary) ? n->info().index : -1;
-    }
-    for (int i = 0; i < 3; ++i)
-    {
-      const auto& p = f->vertex(i)->point();
-      if (CGAL::angle(f->vertex((i + 1) % 3)->point(), p, f->vertex((i + 2) % 3)->point()) == CGAL::OBTUSE)
-      {
-        if (t.neighbor[i] >= 0)
-          t.successor = t.neighbor[i];
-        else
-          ++flow.leaks;  // would flow out of the shape: the boundary edge is not Gabriel (sparse sampling)
-        break;
-      }
-    }
-  }
-
-  // Roots by following successors, memoised; a chain longer than the triangle count is a cycle (cannot
-  // happen on a Delaunay triangulation, guarded anyway).
-  const int n = static_cast<int>(flow.triangles.size());
-  std::vector<int> path;
-  for (int s = 0; s < n; ++s)
-  {
-    if (flow.triangles[s].root >= 0)
-      continue;
-    path.clear();
-    int cur = s;
-    while (flow.triangles[cur].root < 0 && flow.triangles[cur].successor >= 0 &&
-           static_cast<int>(path.size()) <= n)
-    {
-      path.push_back(cur);
-      cur = flow.triangles[cur].successor;
-    }
-    if (static_cast<int>(path.size()) > n)
-    {
-      ++flow.cycles_broken;
-      flow.triangles[cur].successor = -1;
-    }
-    const int root = flow.triangles[cur].root >= 0 ? flow.triangles[cur].root : cur;
-    flow.triangles[cur].root = root;
-    for (int p : path)
-      flow.triangles[p].root = root;
-  }
+  findRoots(flow);
   return flow;
 }
 
