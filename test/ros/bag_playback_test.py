@@ -62,8 +62,8 @@ class BagPlayback(unittest.TestCase):
         with self.lock:
             got = list(self.received)
         self.assertEqual(len(got), len(expected), 'expected one /torso per input frame')
+        # Not header.seq: the nodelet's publisher (roscpp) numbers the messages itself on the wire.
         for want, msg in zip(expected, got):
-            self.assertEqual(msg.header.seq, want.seq)
             self.assertEqual(msg.header.stamp, want.stamp)
             self.assertEqual(msg.header.frame_id, want.frame_id)
         return got

@@ -52,12 +52,12 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     return received_;
   }
-  /// The first message whose header.seq is `seq`, if one arrived.
-  bool find(uint32_t seq, M* out)
+  /// The first message stamped `stamp`, if one arrived. (Not by seq: roscpp rewrites header.seq on the wire.)
+  bool find(const ros::Time& stamp, M* out)
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const M& m : received_)
-      if (m.header.seq == seq)
+      if (m.header.stamp == stamp)
       {
         *out = m;
         return true;
@@ -86,15 +86,22 @@ protected:
     return waitFor([this] { return image_pub_.getNumSubscribers() > 0; });
   }
 
-  // Republishes `image` (its seq made unique) until the answer arrives, so connection set-up cannot lose it.
-  bool sendAndReceive(sensor_msgs::Image image, Collector<TorsoStamped>* torso, TorsoStamped* answer)
+  // Makes the stamp unique (a few ns later) so that answers can be told apart.
+  void uniqueStamp(sensor_msgs::Image* image)
   {
-    image.header.seq = next_seq_++;
+    image->header.stamp += ros::Duration(0, next_nsec_++);
+  }
+
+  // Republishes `image` (a unique stamp each time) until the answer arrives, so connection set-up cannot lose it.
+  // `image` gets the stamp that was answered.
+  bool sendAndReceive(sensor_msgs::Image* image, Collector<TorsoStamped>* torso, TorsoStamped* answer)
+  {
     const ros::WallTime deadline = ros::WallTime::now() + kTimeout;
     while (ros::WallTime::now() < deadline)
     {
-      image_pub_.publish(image);
-      if (waitFor([&] { return torso->find(image.header.seq, answer); }, ros::WallDuration(0.5)))
+      uniqueStamp(image);
+      image_pub_.publish(*image);
+      if (waitFor([&] { return torso->find(image->header.stamp, answer); }, ros::WallDuration(0.5)))
         return true;
     }
     return false;
@@ -110,9 +117,9 @@ protected:
 
   ros::NodeHandle nh_;
   ros::Publisher image_pub_;
-  static uint32_t next_seq_;
+  static int32_t next_nsec_;
 };
-uint32_t NodeletTest::next_seq_ = 1000;
+int32_t NodeletTest::next_nsec_ = 1;
 
 }  // namespace
 
@@ -142,9 +149,9 @@ TEST_F(NodeletTest, EverySupportedEncodingIsAnsweredWithTheInputHeader)
   for (const std::string& encoding : supportedEncodings())
   {
     SCOPED_TRACE(encoding);
-    const sensor_msgs::Image image = figure(encoding, stamp += 0.1);
+    sensor_msgs::Image image = figure(encoding, stamp += 0.1);
     TorsoStamped answer;
-    ASSERT_TRUE(sendAndReceive(image, &torso, &answer)) << "no /torso for " << encoding;
+    ASSERT_TRUE(sendAndReceive(&image, &torso, &answer)) << "no /torso for " << encoding;
     EXPECT_EQ(answer.header.stamp, image.header.stamp);
     EXPECT_EQ(answer.header.frame_id, image.header.frame_id);
     EXPECT_FALSE(answer.segments.empty()) << "the figure was not segmented";
@@ -162,7 +169,7 @@ TEST_F(NodeletTest, FrameWithoutFigureIsAnsweredWithAnEmptyBox)
   sensor_msgs::Image empty = toImageMsg(cv::Mat::zeros(120, 160, CV_8UC1), enc::MONO8);
   empty.header.stamp.fromSec(200.0);
   TorsoStamped answer;
-  ASSERT_TRUE(sendAndReceive(empty, &torso, &answer));
+  ASSERT_TRUE(sendAndReceive(&empty, &torso, &answer));
   EXPECT_EQ(answer.box.width, 0u);
   EXPECT_EQ(answer.box.height, 0u);
   EXPECT_EQ(answer.confidence, 0.f);
@@ -174,7 +181,8 @@ TEST_F(NodeletTest, BadImagesAreDroppedAndTheNextGoodFrameIsAnswered)
   Collector<TorsoStamped> torso("/torso");
   ASSERT_TRUE(waitForNodelet());
   TorsoStamped answer;
-  ASSERT_TRUE(sendAndReceive(figure(enc::MONO8, 300.0), &torso, &answer));  // connection is up
+  sensor_msgs::Image good = figure(enc::MONO8, 300.0);
+  ASSERT_TRUE(sendAndReceive(&good, &torso, &answer));  // connection is up
 
   std::vector<sensor_msgs::Image> bad;
   for (const std::string& encoding : {enc::TYPE_32FC1, enc::TYPE_64FC1, enc::BAYER_RGGB8, enc::YUV422,
@@ -202,19 +210,19 @@ TEST_F(NodeletTest, BadImagesAreDroppedAndTheNextGoodFrameIsAnswered)
   image.data.resize(static_cast<size_t>(image.step) * image.height);
   bad.push_back(image);
 
-  const uint32_t first_bad = next_seq_;
   for (sensor_msgs::Image& b : bad)
   {
-    b.header.seq = next_seq_++;
+    uniqueStamp(&b);
     image_pub_.publish(b);
     ros::WallDuration(0.02).sleep();
   }
-  ASSERT_TRUE(sendAndReceive(figure(enc::MONO8, 302.0), &torso, &answer)) << "the nodelet stopped answering";
-  EXPECT_EQ(answer.header.stamp, ros::Time(302.0));
-  for (uint32_t seq = first_bad; seq < first_bad + bad.size(); ++seq)
+  good = figure(enc::MONO8, 302.0);
+  ASSERT_TRUE(sendAndReceive(&good, &torso, &answer)) << "the nodelet stopped answering";
+  EXPECT_EQ(answer.header.stamp, good.header.stamp);
+  for (const sensor_msgs::Image& b : bad)
   {
     TorsoStamped unexpected;
-    EXPECT_FALSE(torso.find(seq, &unexpected)) << "a bad image (seq " << seq << ") was answered";
+    EXPECT_FALSE(torso.find(b.header.stamp, &unexpected)) << "a bad image (" << b.encoding << ") was answered";
   }
 }
 
@@ -223,9 +231,11 @@ TEST_F(NodeletTest, TimeGoingBackwardsStillAnswers)
   Collector<TorsoStamped> torso("/torso");
   ASSERT_TRUE(waitForNodelet());
   TorsoStamped answer;
-  ASSERT_TRUE(sendAndReceive(figure(enc::MONO8, 500.0), &torso, &answer));
-  ASSERT_TRUE(sendAndReceive(figure(enc::MONO8, 50.0), &torso, &answer));
-  EXPECT_EQ(answer.header.stamp, ros::Time(50.0));
+  sensor_msgs::Image late = figure(enc::MONO8, 500.0);
+  ASSERT_TRUE(sendAndReceive(&late, &torso, &answer));
+  sensor_msgs::Image early = figure(enc::MONO8, 50.0);
+  ASSERT_TRUE(sendAndReceive(&early, &torso, &answer));
+  EXPECT_LT(answer.header.stamp, ros::Time(51.0));
   EXPECT_FALSE(answer.segments.empty());
 }
 
@@ -240,9 +250,9 @@ TEST_F(NodeletTest, DebugImageIsBgr8WithTheInputHeader)
   const ros::WallTime deadline = ros::WallTime::now() + kTimeout;
   while (!received && ros::WallTime::now() < deadline)
   {
-    image.header.seq = next_seq_++;
+    uniqueStamp(&image);
     image_pub_.publish(image);
-    received = waitFor([&] { return debug.find(image.header.seq, &drawn); }, ros::WallDuration(0.5));
+    received = waitFor([&] { return debug.find(image.header.stamp, &drawn); }, ros::WallDuration(0.5));
   }
   ASSERT_TRUE(received) << "no /debug_image";
   EXPECT_EQ(drawn.encoding, enc::BGR8);
@@ -271,11 +281,11 @@ TEST_F(NodeletTest, ReconfiguredThresholdAppliesToTheNextFrame)
   TorsoStamped answer;
   ASSERT_TRUE(setThreshold(200));
   image.header.stamp.fromSec(700.0);
-  ASSERT_TRUE(sendAndReceive(image, &torso, &answer));
+  ASSERT_TRUE(sendAndReceive(&image, &torso, &answer));
   EXPECT_TRUE(answer.segments.empty()) << "grey 150 is below threshold 200";
   ASSERT_TRUE(setThreshold(80));
   image.header.stamp.fromSec(701.0);
-  ASSERT_TRUE(sendAndReceive(image, &torso, &answer));
+  ASSERT_TRUE(sendAndReceive(&image, &torso, &answer));
   EXPECT_FALSE(answer.segments.empty()) << "grey 150 is above threshold 80";
 }
 

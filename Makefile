@@ -1,0 +1,54 @@
+# torso_tracker: `make demo` runs the demo, `make test` runs every test. Both install missing Debian packages.
+# Plain cmake on the repo root (the repo is the catkin package); the devel space is build/devel.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+# Debian's ROS needs /usr/bin/python3: a pyenv or venv python3 first on PATH breaks catkin and rosrun.
+export PATH := /usr/sbin:/usr/bin:/sbin:/bin
+REPO := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
+BUILD ?= $(REPO)/build
+JOBS ?= 2
+export ROS_HOME ?= $(BUILD)/ros_home
+CMAKE_FLAGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
+
+.PHONY: all deps build tests test demo bench clean help
+all: build
+
+help:
+	@echo "make deps    install the Debian packages (idempotent)"
+	@echo "make build   build into build/ (then: source build/devel/setup.bash)"
+	@echo "make test    deps + build + every test; last line 'N passed, N failed'"
+	@echo "make demo    deps + build + play rosbag/demo.bag through the nodelet (RVIZ=1 opens rviz)"
+	@echo "make bench   build and run bench_pipeline"
+
+deps:
+	@$(REPO)/scripts/install_deps.sh
+
+# Configured twice: catkin's setup_cached.sh (the environment of ctest) lists only devel folders that
+# existed at configure time.
+build: deps
+	@mkdir -p $(ROS_HOME)
+	cmake -S $(REPO) -B $(BUILD) $(CMAKE_FLAGS)
+	$(MAKE) -C $(BUILD) -j$(JOBS)
+	cmake $(BUILD) > /dev/null
+
+tests: build
+	$(MAKE) -C $(BUILD) -j$(JOBS) tests
+
+# ctest's exit status and count are per file; the summariser counts the cases and decides.
+test: tests
+	@rm -rf $(BUILD)/test_results
+	@source $(BUILD)/devel/setup.bash && cd $(BUILD) && \
+	  rc=0; ctest -j$(JOBS) --output-on-failure --timeout 600 > $(BUILD)/ctest.log 2>&1 || rc=$$?; \
+	  tail -n 60 $(BUILD)/ctest.log; echo "(full ctest output: $(BUILD)/ctest.log, ctest exit $$rc)"
+	@/usr/bin/python3 $(REPO)/scripts/ci_summarize.py $(BUILD)/test_results
+
+demo: build
+	@RVIZ=$(RVIZ) BUILD=$(BUILD) $(REPO)/scripts/demo.sh
+
+bench: build
+	@if grep -q '^bench_pipeline:' $(BUILD)/Makefile 2>/dev/null; then \
+	  $(MAKE) -C $(BUILD) -j$(JOBS) bench_pipeline && $(BUILD)/devel/lib/torso_tracker/bench_pipeline; \
+	else echo "bench: no bench_pipeline target (bench/bench_pipeline.cpp or libbenchmark-dev missing)"; exit 1; fi
+
+clean:
+	rm -rf $(BUILD)

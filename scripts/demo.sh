@@ -1,0 +1,136 @@
+#!/bin/bash
+# Demo: plays rosbag/demo.bag through the torso_tracker nodelet with its own roscore on a free port,
+# records /torso, saves a few debug images as PNG and prints a summary. RVIZ=1 also opens rviz.
+# Everything started here is stopped on exit, also on failure or Ctrl-C.
+set -eo pipefail                    # not -u: setup.bash reads unset variables
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin
+REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+BUILD=${BUILD:-$REPO/build}
+BAG=${BAG:-$REPO/rosbag/demo.bag}
+TOPIC=${TOPIC:-/silhouette}
+OUT=${OUT:-$REPO/demo_out/$(date +%Y%m%d-%H%M%S)}
+PNGS=${PNGS:-5}
+
+[ -f "$BUILD/devel/setup.bash" ] || { echo "demo: $BUILD/devel/setup.bash missing: run 'make build'" >&2; exit 1; }
+[ -f "$BAG" ] || { echo "demo: no bag $BAG" >&2; exit 1; }
+mkdir -p "$OUT/png"
+source "$BUILD/devel/setup.bash"
+PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI=http://localhost:$PORT
+export ROS_HOME=$OUT/ros_home ROS_LOG_DIR=$OUT/log
+LOG=$OUT/demo.log
+: > "$LOG"
+
+PIDS=()
+cleanup() {
+  local rc=$?
+  trap - EXIT INT TERM
+  # Reverse start order: recorders and launch before the master.
+  for ((i=${#PIDS[@]}-1; i>=0; i--)); do
+    kill -INT "${PIDS[i]}" 2>/dev/null || true
+    for _ in $(seq 50); do kill -0 "${PIDS[i]}" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "${PIDS[i]}" 2>/dev/null || true
+  done
+  wait 2>/dev/null || true
+  [ $rc -eq 0 ] || echo "demo: failed (rc $rc); log: $LOG" >&2
+  exit $rc
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+wait_for() {  # wait_for SECONDS DESCRIPTION COMMAND...
+  local seconds=$1 what=$2; shift 2
+  for _ in $(seq $((seconds * 10))); do "$@" >/dev/null 2>&1 && return 0; sleep 0.1; done
+  echo "demo: timed out waiting for $what (log: $LOG)" >&2; return 1
+}
+subscribed() {  # subscribed TOPIC: someone subscribes it
+  /usr/bin/python3 - "$1" <<'PY'
+import sys, rosgraph
+state = rosgraph.Master('/demo').getSystemState()
+sys.exit(0 if any(t == sys.argv[1] and s for t, s in state[1]) else 1)
+PY
+}
+
+echo "demo: roscore on port $PORT, output in $OUT"
+roscore -p "$PORT" >>"$LOG" 2>&1 < /dev/null &
+PIDS+=($!)
+wait_for 30 "the ROS master" rostopic list
+
+roslaunch torso_tracker torso_tracker.launch image:="$TOPIC" >>"$LOG" 2>&1 < /dev/null &
+PIDS+=($!)
+rosbag record -q -O "$OUT/torso.bag" /torso __name:=demo_torso_recorder >>"$LOG" 2>&1 < /dev/null &
+PIDS+=($!)
+rosbag record -q -O "$OUT/debug.bag" /debug_image __name:=demo_debug_recorder >>"$LOG" 2>&1 < /dev/null &
+PIDS+=($!)
+if [ "${RVIZ:-0}" = "1" ]; then
+  "$REPO/scripts/install_deps.sh" rviz
+  rviz -d "$REPO/rviz/torso_tracker.rviz" >>"$LOG" 2>&1 < /dev/null &
+  PIDS+=($!)
+fi
+# The nodelet is lazy: it subscribes the input once the recorders subscribe its outputs.
+wait_for 30 "the tracker to subscribe $TOPIC" subscribed "$TOPIC"
+wait_for 30 "the recorders" subscribed /debug_image
+
+echo "demo: playing $BAG"
+t0=$(date +%s.%N)
+rosbag play -q --wait-for-subscribers "$BAG" --topics "$TOPIC" >>"$LOG" 2>&1 < /dev/null
+t1=$(date +%s.%N)
+sleep 2  # let the last frames through the tracker and into the recorders
+
+# Stop the recorders now (by PID) so their bags are closed before they are read.
+for pid in "${PIDS[@]:2:2}"; do kill -INT "$pid" 2>/dev/null || true; done
+for pid in "${PIDS[@]:2:2}"; do for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done; done
+
+# Offline throughput of the same core on the same bag.
+rosrun torso_tracker track_bag --quiet --input "$BAG" --output "$OUT/track_bag.bag" --topic "$TOPIC" \
+  > "$OUT/track_bag.txt" 2>>"$LOG"
+
+/usr/bin/python3 - "$BAG" "$TOPIC" "$OUT" "$PNGS" "$t0" "$t1" <<'PY'
+import os, sys
+import numpy as np, cv2, rosbag
+bag, topic, out, pngs, t0, t1 = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6])
+with rosbag.Bag(bag) as b:
+    frames_in = b.get_message_count(topic_filters=[topic])
+torso, times = [], []
+with rosbag.Bag(os.path.join(out, 'torso.bag')) as b:
+    for _, m, t in b.read_messages(topics=['/torso']):
+        torso.append(m)
+        times.append(t.to_sec())
+debug = []
+with rosbag.Bag(os.path.join(out, 'debug.bag')) as b:
+    debug = [m for _, m, _ in b.read_messages(topics=['/debug_image'])]
+saved = []
+if debug and pngs > 0:
+    for k in sorted(set(int(round(i)) for i in np.linspace(0, len(debug) - 1, min(pngs, len(debug))))):
+        m = debug[k]
+        img = np.frombuffer(m.data, np.uint8).reshape(m.height, m.step)[:, :m.width * 3].reshape(m.height, m.width, 3)
+        path = os.path.join(out, 'png', 'debug_%04d.png' % k)
+        cv2.imwrite(path, img)
+        saved.append(path)
+with_torso = [m for m in torso if m.box.width > 0]
+mean_conf = sum(m.confidence for m in torso) / len(torso) if torso else 0.0
+fps = (len(times) - 1) / (times[-1] - times[0]) if len(times) > 1 and times[-1] > times[0] else 0.0
+offline = open(os.path.join(out, 'track_bag.txt')).read().strip().splitlines()
+offline_fps = next((l.split(':', 1)[1].strip() for l in offline if l.strip().startswith('fps:')), '?')
+lines = [
+    'torso_tracker demo',
+    '  bag:              %s (%s)' % (bag, topic),
+    '  frames in:        %d' % frames_in,
+    '  frames out:       %d /torso (%d with a torso box)' % (len(torso), len(with_torso)),
+    '  mean confidence:  %.3f' % mean_conf,
+    '  fps (live):       %.1f /torso per second at bag rate, playback %.1f s' % (fps, t1 - t0),
+    '  fps (offline):    %s (track_bag, same core, as fast as possible)' % offline_fps,
+    '  output:           %s' % out,
+    '    torso.bag       /torso as published by the nodelet',
+    '    debug.bag       /debug_image',
+    '    png/            %d debug images' % len(saved),
+    '    demo.log        roscore, nodelet and recorder output',
+]
+text = '\n'.join(lines)
+print(text)
+open(os.path.join(out, 'summary.txt'), 'w').write(text + '\n')
+if len(torso) < frames_in:
+    print('  note: %d frames were not answered live (queue_size 1 drops frames when the tracker is slower than '
+          'the bag)' % (frames_in - len(torso)))
+sys.exit(0 if torso else 3)
+PY
