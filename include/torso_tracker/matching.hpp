@@ -52,7 +52,7 @@ struct MatchResult
 /// Searches translations within `radius` of `predicted`, nearest first. Early rejection prunes a
 /// candidate once it cannot beat the best; with `early_accept`, a distance <= accept_distance ends the
 /// search. Ties are broken by distance to `predicted`, then by (y, x).
-/// An early-accepted shift is then polished by a descent over its 8 neighbours (strictly better only),
+/// An early-accepted shift is then polished by a descent over its 5x5 neighbourhood (strictly better only),
 /// since the first shift within accept_distance is biased towards `predicted`.
 MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point predicted,
                               int radius, double fraction, double accept_distance, bool early_accept = true);

@@ -222,15 +222,17 @@ MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Poin
   }
 
   // An accepted match is the first within accept_distance, so it sits on the side of the true shift
-  // nearer the prediction; descend over the 8 neighbours (inside the window) to remove that bias.
+  // nearer the prediction; descend over the 5x5 neighbourhood (inside the window) to remove that bias.
+  // 5x5 rather than 3x3: the distance is often flat over one pixel (a side 1 px off either way).
   if (result.early_accepted)
   {
+    const size_t neighbours = std::min<size_t>(25, offsets.size());  // offsets[1..24]: the 5x5 square
     bool moved = true;
     while (moved && best > 0.f)
     {
       moved = false;
       const cv::Point from = best_shift;
-      for (size_t i = 1; i < 9 && i < offsets.size(); ++i)  // offsets[1..8]: the 8 neighbours, tie order
+      for (size_t i = 1; i < neighbours; ++i)
       {
         const cv::Point s = from + offsets[i];
         if (std::abs(s.x - predicted.x) > r || std::abs(s.y - predicted.y) > r)
@@ -245,6 +247,7 @@ MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Poin
       }
     }
   }
+
   result.shift = best_shift;
   result.distance = best;
   return result;

@@ -399,13 +399,14 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
       factor = matchFactor(m.distance, params_.max_match_distance);
       good_match = m.distance <= params_.max_match_distance;
     }
-    // A bad match says nothing about the motion: keep the constant-velocity prediction.
-    shift = good_match ? m.shift : predicted;
     if (good_match)
       est.match_distance = m.distance;
+    // A bad match says nothing about the motion: extrapolate this frame at constant velocity, but predict
+    // no motion for the next, so that a run of bad matches does not carry the window away.
+    shift = good_match ? m.shift : predicted;
+    last_shift_ = good_match ? m.shift : cv::Point();
   }
   motion_ += cv::Point2f(static_cast<float>(shift.x), static_cast<float>(shift.y));
-  last_shift_ = shift;
 
   // Area statistics over the accepted frames of the window (3.5, 3.6); rejected frames weigh nothing.
   areas_scratch_.clear();

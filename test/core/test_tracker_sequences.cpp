@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 using namespace torso_tracker;
 
@@ -405,4 +406,37 @@ TEST(TrackerSequence, WindowOfRejectedFramesStartsAgainOnTheLargest)
   EXPECT_EQ(e.source, "init");
   EXPECT_TRUE(e.reset);
   EXPECT_FLOAT_EQ(e.box.height, 119.f);
+}
+
+TEST(TrackerSequence, WithoutContoursFallsBackOnSegmentOutlines)
+{
+  // A segmentation that leaves `contours` empty: the segments' outlines (here their box corners) carry
+  // the vertices and the distance map, and a 2 px/frame motion is still followed.
+  TorsoTracker tracker;
+  TorsoEstimate e;
+  cv::Point2f at;
+  for (int i = 0; i < 15; ++i)
+  {
+    at = kStart + cv::Point2f(2.f * i, 0.f);
+    Segmentation s = figure(at);
+    s.contours.clear();
+    e = tracker.update(s, i * kDt);
+    ASSERT_TRUE(e.valid);
+  }
+  EXPECT_EQ(e.source, "largest");
+  EXPECT_FALSE(e.vertices.empty());
+  EXPECT_GE(e.match_distance, 0.0);
+  EXPECT_LE(boxError(e.box, truthBox(at)), 2.0);
+}
+
+TEST(TrackerSequence, NonFiniteStampIsRefusedWithoutTouchingTheState)
+{
+  TorsoTracker tracker;
+  for (int i = 0; i < 3; ++i)
+    tracker.update(figure(kStart), i * kDt);
+  const TorsoEstimate e = tracker.update(figure(kStart), std::numeric_limits<double>::quiet_NaN());
+  EXPECT_FALSE(e.valid);
+  EXPECT_EQ(e.source, "none");
+  EXPECT_EQ(tracker.window().size(), 3u);
+  EXPECT_EQ(tracker.update(figure(kStart), 3 * kDt).source, "largest");
 }
