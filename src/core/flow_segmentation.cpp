@@ -64,6 +64,38 @@ void markNesting(Tri& tri, const IsBoundary& is_boundary)
   }
 }
 
+// Circumcentre for measurement. CGAL::circumcenter asserts on a zero denominator, which doubles can give
+// for a sliver that the exact predicates still call non-degenerate: fall back to the longest edge's midpoint.
+void circumcircle(const cgal::Point& a, const cgal::Point& b, const cgal::Point& c, cv::Point2f& center,
+                  double& radius)
+{
+  const double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
+  const double den = 2.0 * (bx * cy - by * cx);
+  const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+  const double ux = (cy * b2 - by * c2) / den, uy = (bx * c2 - cx * b2) / den;
+  if (den != 0.0 && std::isfinite(ux) && std::isfinite(uy))
+  {
+    center = cv::Point2f(static_cast<float>(a.x() + ux), static_cast<float>(a.y() + uy));
+    radius = std::sqrt(ux * ux + uy * uy);
+    return;
+  }
+  const cgal::Point* e[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
+  int longest = 0;
+  double best = -1.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    const double d = CGAL::squared_distance(*e[i][0], *e[i][1]);
+    if (d > best)
+    {
+      best = d;
+      longest = i;
+    }
+  }
+  center = cv::Point2f(static_cast<float>((e[longest][0]->x() + e[longest][1]->x()) / 2),
+                       static_cast<float>((e[longest][0]->y() + e[longest][1]->y()) / 2));
+  radius = std::sqrt(best) / 2.0;
+}
+
 // Inside triangles and their flow: an obtuse triangle flows across its longest edge (opposite the obtuse
 // angle); acute and right triangles are maxima. Decided with the exact predicate CGAL::angle.
 template <class Tri, class IsBoundary>
@@ -88,9 +120,7 @@ void extractFlow(Tri& tri, const IsBoundary& is_boundary, FlowDiscretization& fl
     const auto& b = f->vertex(1)->point();
     const auto& c = f->vertex(2)->point();
     t.area = std::abs(CGAL::area(a, b, c));
-    const cgal::Point center = CGAL::circumcenter(a, b, c);
-    t.center = toCv(center);
-    t.radius = std::sqrt(CGAL::squared_distance(center, a));
+    circumcircle(a, b, c, t.center, t.radius);
     flow.triangles.push_back(t);
   }
   for (auto f = tri.finite_faces_begin(); f != tri.finite_faces_end(); ++f)

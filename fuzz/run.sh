@@ -1,0 +1,59 @@
+#!/bin/bash
+# Builds the libFuzzer harnesses (clang, ASan + UBSan) against the core sources and runs each for
+# FUZZ_SECONDS (default 30). Crashing inputs are written to fuzz/crashes/ and kept as regression cases:
+# every file in fuzz/regressions/<harness>/ is replayed first.
+# Writes a JUnit file to $1 (optional) so `make test` counts the runs.
+set -eo pipefail
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+OUT=${FUZZ_BUILD:-$ROOT/build/fuzz}
+SECONDS_EACH=${FUZZ_SECONDS:-30}
+JUNIT=${1:-}
+mkdir -p "$OUT" "$ROOT/fuzz/crashes"
+FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -frounding-math -I$ROOT/include -I/usr/include/opencv4"
+CORE="preprocessing contour_sampling curve_reconstruction flow_segmentation torso_model matching pipeline debug_drawing"
+objs=()
+for f in $CORE; do
+  o="$OUT/$f.o"
+  if [ ! -f "$o" ] || [ "$ROOT/src/core/$f.cpp" -nt "$o" ] || [ -n "$(find "$ROOT/include" "$ROOT/src/core" -name '*.hpp' -newer "$o")" ]; then
+    clang++ $FLAGS -fsanitize=fuzzer-no-link -c "$ROOT/src/core/$f.cpp" -o "$o" &
+  fi
+  objs+=("$o")
+done
+wait
+LIBS="-lopencv_core -lopencv_imgproc -lgmp -lmpfr"
+results=()
+for h in fuzz_pipeline fuzz_segmentation; do
+  clang++ $FLAGS "$ROOT/fuzz/$h.cpp" "${objs[@]}" $LIBS -o "$OUT/$h"
+  mkdir -p "$OUT/corpus_$h" "$ROOT/fuzz/regressions/$h"
+  status=passed
+  mapfile -t cases < <(find "$ROOT/fuzz/regressions/$h" -type f ! -name .keep)
+  if [ ${#cases[@]} -gt 0 ]; then
+    "$OUT/$h" "${cases[@]}" > "$OUT/$h.replay.log" 2>&1 || status=failed
+  fi
+  if [ $status = passed ]; then
+    "$OUT/$h" -max_total_time="$SECONDS_EACH" -rss_limit_mb=4096 -max_len=4096 -timeout=10 \
+      -artifact_prefix="$ROOT/fuzz/crashes/$h-" "$OUT/corpus_$h" > "$OUT/$h.log" 2>&1 || status=failed
+  fi
+  runs=$( (grep -oE '^#[0-9]+' "$OUT/$h.log" 2>/dev/null || true) | tail -1 | tr -d '#')
+  echo "$h: $status, ${runs:-0} inputs in ${SECONDS_EACH}s (log: $OUT/$h.log)"
+  results+=("$h:$status:${runs:-0}")
+done
+if [ -n "$JUNIT" ]; then
+  mkdir -p "$(dirname "$JUNIT")"
+  {
+    echo '<?xml version="1.0" encoding="UTF-8"?>'
+    echo "<testsuite name=\"fuzz\" tests=\"${#results[@]}\">"
+    for r in "${results[@]}"; do
+      IFS=: read -r name st n <<< "$r"
+      if [ "$st" = passed ]; then
+        echo "  <testcase classname=\"fuzz\" name=\"${name}_survives_${SECONDS_EACH}s\"/>"
+      else
+        echo "  <testcase classname=\"fuzz\" name=\"${name}_survives_${SECONDS_EACH}s\"><failure message=\"crash, see fuzz/crashes and $OUT/$name.log\"/></testcase>"
+      fi
+    done
+    echo "</testsuite>"
+  } > "$JUNIT"
+fi
+for r in "${results[@]}"; do [[ $r == *:failed:* ]] && exit 1; done
+exit 0
