@@ -1,5 +1,5 @@
 # torso_tracker: `make demo` runs the demo, `make test` runs every test. Both install missing Debian packages.
-# Plain cmake on the repo root (the repo is the catkin package); the devel space is build/devel.
+# Plain cmake on the repo root (the repo is the catkin package) into build/; devel space .devel/.
 SHELL := /bin/bash
 .SHELLFLAGS := -eo pipefail -c
 # Debian's ROS needs /usr/bin/python3: a pyenv or venv python3 first on PATH breaks catkin and rosrun.
@@ -7,8 +7,12 @@ export PATH := /usr/sbin:/usr/bin:/sbin:/bin
 REPO := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 BUILD ?= $(REPO)/build
 JOBS ?= 2
+# The devel space must not be below <repo>/build/: rosrun skips every path matching <pkgdir>/build/.
+# A dot-named folder is also skipped by roslaunch's resource search; build/devel/setup.* forward to it.
+DEVEL ?= $(REPO)/.devel
 export ROS_HOME ?= $(BUILD)/ros_home
-CMAKE_FLAGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
+CMAKE_FLAGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+  -DCATKIN_DEVEL_PREFIX=$(DEVEL)
 
 .PHONY: all deps build tests test demo bench clean help
 all: build
@@ -30,6 +34,11 @@ build: deps
 	cmake -S $(REPO) -B $(BUILD) $(CMAKE_FLAGS)
 	$(MAKE) -C $(BUILD) -j$(JOBS)
 	cmake $(BUILD) > /dev/null
+	@mkdir -p $(BUILD)/devel
+	@for sh in bash sh zsh; do \
+	  printf '# Forwards to the devel space (see DEVEL in the Makefile).\n. "%s/setup.%s"\n' "$(DEVEL)" $$sh \
+	    > $(BUILD)/devel/setup.$$sh; done
+	@echo "build: done; use it with: source $(BUILD)/devel/setup.bash"
 
 tests: build
 	$(MAKE) -C $(BUILD) -j$(JOBS) tests
@@ -37,7 +46,7 @@ tests: build
 # ctest's exit status and count are per file; the summariser counts the cases and decides.
 test: tests
 	@rm -rf $(BUILD)/test_results
-	@source $(BUILD)/devel/setup.bash && cd $(BUILD) && \
+	@source $(DEVEL)/setup.bash && cd $(BUILD) && \
 	  rc=0; ctest -j$(JOBS) --output-on-failure --timeout 600 > $(BUILD)/ctest.log 2>&1 || rc=$$?; \
 	  tail -n 60 $(BUILD)/ctest.log; echo "(full ctest output: $(BUILD)/ctest.log, ctest exit $$rc)"
 	@/usr/bin/python3 $(REPO)/scripts/ci_summarize.py $(BUILD)/test_results
@@ -47,8 +56,8 @@ demo: build
 
 bench: build
 	@if grep -q '^bench_pipeline:' $(BUILD)/Makefile 2>/dev/null; then \
-	  $(MAKE) -C $(BUILD) -j$(JOBS) bench_pipeline && $(BUILD)/devel/lib/torso_tracker/bench_pipeline; \
+	  $(MAKE) -C $(BUILD) -j$(JOBS) bench_pipeline && $(DEVEL)/lib/torso_tracker/bench_pipeline; \
 	else echo "bench: no bench_pipeline target (bench/bench_pipeline.cpp or libbenchmark-dev missing)"; exit 1; fi
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(DEVEL)

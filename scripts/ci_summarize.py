@@ -24,7 +24,7 @@ def cases(path):
         name = '%s.%s' % (tc.get('classname', ''), tc.get('name', ''))
         if tc.find('failure') is not None or tc.find('error') is not None:
             out.append((name, 'failed'))
-        elif tc.find('skipped') is not None or tc.get('status') == 'notrun':
+        elif tc.find('skipped') is not None or tc.get('status') == 'notrun' or tc.get('result') == 'skipped':
             out.append((name, 'skipped'))
         else:
             out.append((name, 'passed'))
@@ -53,10 +53,18 @@ def main(argv):
             results = cases(path)
             if f.startswith('rostest-'):
                 # Only the wrapper's own failure (e.g. "test [x] did not generate test results") counts.
-                results = [r for r in results if r[1] == 'failed']
-                rosunit = os.path.join(dirpath, 'rosunit-' + f[len('rostest-'):].split('.test')[0] + '.xml')
-                if results and os.path.exists(rosunit) and any(s == 'failed' for _, s in cases(rosunit)):
-                    results = []  # the failing case is already counted from the rosunit file
+                # Its case for <test test-name="x"> is "...testx"; x's own cases are in rosunit-x.xml.
+                kept = []
+                for name, status in results:
+                    if status != 'failed':
+                        continue
+                    test_name = name.rsplit('.', 1)[-1]
+                    test_name = test_name[4:] if test_name.startswith('test') else test_name
+                    rosunit = os.path.join(dirpath, 'rosunit-%s.xml' % test_name)
+                    if os.path.exists(rosunit) and any(s == 'failed' for _, s in cases(rosunit)):
+                        continue  # already counted from the rosunit file
+                    kept.append((name, status))
+                results = kept
             elif f.startswith('MISSING-'):
                 results = [(f, 'failed')]
             for name, status in results:

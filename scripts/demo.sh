@@ -58,9 +58,30 @@ wait_for 30 "the ROS master" rostopic list
 
 roslaunch torso_tracker torso_tracker.launch image:="$TOPIC" >>"$LOG" 2>&1 < /dev/null &
 PIDS+=($!)
-rosbag record -q -O "$OUT/torso.bag" /torso __name:=demo_torso_recorder >>"$LOG" 2>&1 < /dev/null &
+# rosrun execs the C++ recorder: the rosbag wrapper script mishandles SIGINT in a background job.
+rosrun rosbag record -q -O "$OUT/torso.bag" /torso __name:=demo_torso_recorder >>"$LOG" 2>&1 < /dev/null &
 PIDS+=($!)
-rosbag record -q -O "$OUT/debug.bag" /debug_image __name:=demo_debug_recorder >>"$LOG" 2>&1 < /dev/null &
+FRAMES_IN=$(/usr/bin/python3 -c 'import sys, rosbag; print(rosbag.Bag(sys.argv[1]).get_message_count(topic_filters=[sys.argv[2]]))' "$BAG" "$TOPIC")
+# Saves PNGS debug images spread over the bag (the debug image is drawn only while this subscribes).
+/usr/bin/python3 - "$OUT/png" "$PNGS" "$FRAMES_IN" >>"$LOG" 2>&1 <<'PY' &
+import os, signal, sys
+import numpy as np, cv2, rospy
+from sensor_msgs.msg import Image
+out, wanted, total = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+keep = set(int(round(i)) for i in np.linspace(0, max(total - 1, 0), wanted)) if wanted > 0 else set()
+count = [0]
+def on_image(m):
+    i = count[0]
+    count[0] += 1
+    if i in keep and m.encoding == 'bgr8':
+        img = np.frombuffer(m.data, np.uint8).reshape(m.height, m.step)[:, :m.width * 3].reshape(m.height, m.width, 3)
+        cv2.imwrite(os.path.join(out, 'debug_%04d.png' % i), img)
+rospy.init_node('demo_png_saver', disable_signals=True)
+signal.signal(signal.SIGINT, lambda *_: rospy.signal_shutdown('stopped'))
+signal.signal(signal.SIGTERM, lambda *_: rospy.signal_shutdown('stopped'))
+rospy.Subscriber('/debug_image', Image, on_image, queue_size=200)
+rospy.spin()
+PY
 PIDS+=($!)
 if [ "${RVIZ:-0}" = "1" ]; then
   "$REPO/scripts/install_deps.sh" rviz
@@ -69,7 +90,8 @@ if [ "${RVIZ:-0}" = "1" ]; then
 fi
 # The nodelet is lazy: it subscribes the input once the recorders subscribe its outputs.
 wait_for 30 "the tracker to subscribe $TOPIC" subscribed "$TOPIC"
-wait_for 30 "the recorders" subscribed /debug_image
+wait_for 30 "the recorder" subscribed /torso
+wait_for 30 "the PNG saver" subscribed /debug_image
 
 echo "demo: playing $BAG"
 t0=$(date +%s.%N)
@@ -77,7 +99,7 @@ rosbag play -q --wait-for-subscribers "$BAG" --topics "$TOPIC" >>"$LOG" 2>&1 < /
 t1=$(date +%s.%N)
 sleep 2  # let the last frames through the tracker and into the recorders
 
-# Stop the recorders now (by PID) so their bags are closed before they are read.
+# Stop the recorder and the saver now (by PID) so the bag is closed before it is read.
 for pid in "${PIDS[@]:2:2}"; do kill -INT "$pid" 2>/dev/null || true; done
 for pid in "${PIDS[@]:2:2}"; do for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done; done
 
@@ -96,17 +118,7 @@ with rosbag.Bag(os.path.join(out, 'torso.bag')) as b:
     for _, m, t in b.read_messages(topics=['/torso']):
         torso.append(m)
         times.append(t.to_sec())
-debug = []
-with rosbag.Bag(os.path.join(out, 'debug.bag')) as b:
-    debug = [m for _, m, _ in b.read_messages(topics=['/debug_image'])]
-saved = []
-if debug and pngs > 0:
-    for k in sorted(set(int(round(i)) for i in np.linspace(0, len(debug) - 1, min(pngs, len(debug))))):
-        m = debug[k]
-        img = np.frombuffer(m.data, np.uint8).reshape(m.height, m.step)[:, :m.width * 3].reshape(m.height, m.width, 3)
-        path = os.path.join(out, 'png', 'debug_%04d.png' % k)
-        cv2.imwrite(path, img)
-        saved.append(path)
+saved = sorted(f for f in os.listdir(os.path.join(out, 'png')) if f.endswith('.png'))
 with_torso = [m for m in torso if m.box.width > 0]
 mean_conf = sum(m.confidence for m in torso) / len(torso) if torso else 0.0
 fps = (len(times) - 1) / (times[-1] - times[0]) if len(times) > 1 and times[-1] > times[0] else 0.0
@@ -122,7 +134,6 @@ lines = [
     '  fps (offline):    %s (track_bag, same core, as fast as possible)' % offline_fps,
     '  output:           %s' % out,
     '    torso.bag       /torso as published by the nodelet',
-    '    debug.bag       /debug_image',
     '    png/            %d debug images' % len(saved),
     '    demo.log        roscore, nodelet and recorder output',
 ]

@@ -16,7 +16,7 @@ PACKAGES=(
   librosbag-dev python3-rosbag
   librostest-dev python3-rostest python3-roslaunch python3-rosmaster rosout rosbash
   libcgal-dev libeigen3-dev libgtest-dev
-  python3-rostopic python3-rosnode
+  python3-rostopic python3-rosnode python3-rosmsg
   python3-opencv python3-numpy libbenchmark-dev
   cmake make g++
   "$@"
