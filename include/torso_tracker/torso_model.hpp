@@ -11,8 +11,16 @@
 namespace torso_tracker
 {
 
+enum class BoxModel
+{
+  Bounding = 0,    ///< the thesis: the bounding box of the torso segment
+  Equivalent = 1,  ///< the rectangle with the segment's area centroid and second moments (thin neck and crotch
+                   ///< protrusions weigh little)
+};
+
 struct TrackerParams
 {
+  BoxModel box_model = BoxModel::Equivalent;  ///< which box of a segment the model tracks
   int window_size = 7;            ///< W_s, frames in the back window (thesis 4.5)
   double tolerance = 1.0;         ///< t, in standard deviations (thesis 4.5)
   bool use_matching = true;       ///< partial-Hausdorff matching of the updated model (3.5.3.2)
@@ -94,6 +102,10 @@ private:
   std::vector<cv::Point2f> model_vertices_;  ///< the torso vertices of the last accepted frame
 
   TorsoEstimate initialise(const Segmentation& segmentation, int largest, double stamp);
+  const cv::Rect2f& modelBox(const Segment& s) const
+  {
+    return params_.box_model == BoxModel::Equivalent && s.core_box.area() > 0.f ? s.core_box : s.box;
+  }
   std::deque<cv::Rect2f> aligned_;     ///< pre-smoothing output box per window entry, for the regression
   std::deque<cv::Point2f> motion_at_;  ///< motion_ when each window entry was observed
   cv::Point2f motion_;                 ///< figure translation accumulated by matching since initialisation

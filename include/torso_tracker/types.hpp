@@ -18,6 +18,7 @@ struct Segment
   std::vector<cv::Point2f> samples;     ///< the contour samples that belong to it
   cv::Point2f centroid;                 ///< area-weighted centroid of its triangles
   cv::Rect2f box;                       ///< axis-aligned bounding box of its triangles
+  cv::Rect2f core_box;                  ///< equivalent rectangle of its area: centroid +- sqrt(3) sigma per axis
   cv::Point2f ball_center;              ///< centre of its maximal Delaunay ball (the segment's maximum)
   float ball_radius = 0.f;              ///< radius of that ball [px]
   std::string label;                    ///< "torso", "" when not known

@@ -440,6 +440,7 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
   std::vector<cv::Point2f> box_min(seg.segments.size(), cv::Point2f(1e30f, 1e30f));
   std::vector<cv::Point2f> box_max(seg.segments.size(), cv::Point2f(-1e30f, -1e30f));
   std::vector<cv::Point2d> moment(seg.segments.size(), cv::Point2d(0, 0));
+  std::vector<cv::Point2d> moment2(seg.segments.size(), cv::Point2d(0, 0));  // integral of x^2, y^2
   for (int i = 0; i < n; ++i)
   {
     const int s = out_index[uf.find(raw[i])];
@@ -448,6 +449,9 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
     seg.segments[s].area += t.area;
     const cv::Point2f c = (t.p[0] + t.p[1] + t.p[2]) / 3.f;
     moment[s] += cv::Point2d(c.x, c.y) * t.area;
+    // Second moment of a triangle: A/6 (x1^2 + x2^2 + x3^2 + x1 x2 + x1 x3 + x2 x3), same for y.
+    const auto sq = [](double a, double b, double c) { return a * a + b * b + c * c + a * b + a * c + b * c; };
+    moment2[s] += cv::Point2d(sq(t.p[0].x, t.p[1].x, t.p[2].x), sq(t.p[0].y, t.p[1].y, t.p[2].y)) * (t.area / 6.0);
     for (const auto& p : t.p)
     {
       box_min[s] = cv::Point2f(std::min(box_min[s].x, p.x), std::min(box_min[s].y, p.y));
@@ -488,6 +492,14 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
                                               static_cast<float>(moment[s].y / out.area))
                                 : out.ball_center;
     out.box = cv::Rect2f(box_min[s], box_max[s]);
+    if (out.area > 0)
+    {
+      // A uniform w x h rectangle has sigma = w / sqrt(12): centroid +- sqrt(3) sigma gives it back exactly.
+      const double sx = std::sqrt(std::max(0.0, moment2[s].x / out.area - double(out.centroid.x) * out.centroid.x));
+      const double sy = std::sqrt(std::max(0.0, moment2[s].y / out.area - double(out.centroid.y) * out.centroid.y));
+      const float hx = static_cast<float>(std::sqrt(3.0) * sx), hy = static_cast<float>(std::sqrt(3.0) * sy);
+      out.core_box = cv::Rect2f(out.centroid.x - hx, out.centroid.y - hy, 2 * hx, 2 * hy) & out.box;
+    }
     auto edges = next[s];
     double best_area = -1.0;
     while (!edges.empty())

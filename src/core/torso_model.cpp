@@ -171,6 +171,7 @@ Segment combineSegments(const Segment& a, const Segment& b)
   Segment c;
   c.area = a.area + b.area;
   c.box = unite(a.box, b.box);
+  c.core_box = unite(a.core_box, b.core_box);
   c.samples = a.samples;
   c.samples.insert(c.samples.end(), b.samples.begin(), b.samples.end());
   c.outline = a.outline;  // two loops concatenated: informative only, not a simple polygon
@@ -310,17 +311,18 @@ TorsoEstimate TorsoTracker::initialise(const Segmentation& seg, int largest, dou
   motion_at_.clear();
   motion_ = cv::Point2f();
   last_shift_ = cv::Point();
-  window_.push_back(WindowEntry{stamp, s.area, kInitConfidence, s.box});
-  aligned_.push_back(s.box);
+  const cv::Rect2f box = modelBox(s);
+  window_.push_back(WindowEntry{stamp, s.area, kInitConfidence, box});
+  aligned_.push_back(box);
   motion_at_.push_back(motion_);
 
   TorsoEstimate est;
   est.valid = true;
-  est.box = s.box;
+  est.box = box;
   est.confidence = kInitConfidence;
   est.segment_index = largest;
   est.source = "init";
-  est.vertices = verticesInBox(contours, s.box);
+  est.vertices = verticesInBox(contours, box);
   model_vertices_ = templateVertices(contours, est.box);
   model_box_ = est.box;
   return est;
@@ -415,7 +417,7 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
       areas_scratch_.push_back(e.area);
 
   const Segment& largest = segs[static_cast<size_t>(first)];
-  WindowEntry entry{stamp, largest.area, 0.0, largest.box};
+  WindowEntry entry{stamp, largest.area, 0.0, modelBox(largest)};
   double ac = areaConfidence(largest.area, areas_scratch_, params_.tolerance, kAreaSigmaFloor);
   bool measured = ac > 0.0;
   if (measured)
@@ -433,7 +435,7 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
     {
       measured = true;
       ac = kCombinedScale * acc;
-      entry = WindowEntry{stamp, combined.area, ac, combined.box};
+      entry = WindowEntry{stamp, combined.area, ac, modelBox(combined)};
       est.source = "combined";
       est.segment_index = -1;
     }

@@ -227,3 +227,37 @@ TEST(FlowSegmentation, HoleIsOutsideByNestingParity)
   const double expected = std::abs(cv::contourArea(outer)) - std::abs(cv::contourArea(inner));
   EXPECT_NEAR(seg.figure_area, expected, 0.01 * expected);
 }
+
+TEST(FlowSegmentation, EquivalentRectangleOfARectangleIsTheRectangle)
+{
+  // A 40 x 20 rectangle sampled every 2 px: sigma_x = 40 / sqrt(12), so centroid +- sqrt(3) sigma = the sides.
+  std::vector<cv::Point2f> loop;
+  for (int x = 10; x < 50; x += 2)
+    loop.emplace_back(static_cast<float>(x), 10.f);
+  for (int y = 10; y < 30; y += 2)
+    loop.emplace_back(50.f, static_cast<float>(y));
+  for (int x = 50; x > 10; x -= 2)
+    loop.emplace_back(static_cast<float>(x), 30.f);
+  for (int y = 30; y > 10; y -= 2)
+    loop.emplace_back(10.f, static_cast<float>(y));
+  SegmentationParams p;
+  p.num_segments = 1;
+  const Segmentation seg = segmentCurves({loop}, p);
+  ASSERT_EQ(seg.segments.size(), 1u);
+  const cv::Rect2f b = seg.segments[0].core_box;
+  EXPECT_NEAR(b.x, 10.0, 0.05);
+  EXPECT_NEAR(b.y, 10.0, 0.05);
+  EXPECT_NEAR(b.width, 40.0, 0.1);
+  EXPECT_NEAR(b.height, 20.0, 0.1);
+}
+
+TEST(FlowSegmentation, EquivalentRectangleIgnoresMostOfAThinProtrusion)
+{
+  // The stick figure's torso segment includes the neck; its bounding box does, the core box mostly not.
+  Pipeline pipeline;
+  const Segmentation seg = pipeline.segment(test::stickFigure());
+  ASSERT_FALSE(seg.segments.empty());
+  const Segment& torso = seg.segments[0];
+  EXPECT_GT(torso.core_box.y, torso.box.y);
+  EXPECT_TRUE((torso.box & torso.core_box) == torso.core_box);
+}
