@@ -99,4 +99,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/bag_playback.test)
   add_rostest(test/ros/track_bag.test)
   add_dependencies(tests torso_tracker_nodelet torso_tracker_node track_bag)
+
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)  # every launch file parses and names existing packages and nodes
 endif()
