@@ -27,7 +27,8 @@ struct PreprocessParams
 
 struct PreprocessResult
 {
-  cv::Mat mask;                         ///< binary figure mask (0/255), same size as the input
+  cv::Mat mask;                         ///< ThesisDoG mode: the filled figure (0/255) over mask_roi; else empty
+  cv::Rect mask_roi;                    ///< where `mask` lies in the input image
   std::vector<cv::Point> outer_contour; ///< Contour mode: the largest component's outer boundary, ordered
   std::vector<cv::Point2f> edge_points; ///< ThesisDoG mode: edge pixels (unordered point sample)
   cv::Rect figure_box;                  ///< bounding box of the figure; empty when none

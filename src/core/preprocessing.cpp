@@ -75,7 +75,6 @@ PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p
   PreprocessResult result;
   if (silhouette.empty() || silhouette.type() != CV_8UC1)
     return result;
-  result.mask = cv::Mat::zeros(silhouette.size(), CV_8UC1);
 
   // Work only around the non-zero pixels: everything below is local, and a margin keeps the closing and
   // the blur from being cut at the ROI edge.
@@ -102,13 +101,17 @@ PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p
   if (best < 0 || best_area < std::max(p.min_figure_area, 1.0))
     return result;
 
-  // The largest component with its holes filled is the figure (3.5.1: filling closes holes).
-  cv::drawContours(result.mask, contours, best, cv::Scalar(255), cv::FILLED);
+  // The largest component with its holes filled is the figure (3.5.1: filling closes holes). Only the DoG
+  // path needs it as pixels; the contour path stays allocation-light.
   result.figure_box = cv::boundingRect(contours[best]);
   if (p.mode == PreprocessMode::ThesisDoG)
   {
     const cv::Rect box = grow(result.figure_box, 2, silhouette.size());
-    result.edge_points = dogEdgePixels(result.mask(box), box.tl(), p);
+    result.mask_roi = box;
+    result.mask = cv::Mat::zeros(box.size(), CV_8UC1);
+    cv::drawContours(result.mask, contours, best, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
+                     -box.tl());
+    result.edge_points = dogEdgePixels(result.mask, box.tl(), p);
   }
   result.outer_contour = std::move(contours[best]);
   return result;

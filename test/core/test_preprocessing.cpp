@@ -15,8 +15,14 @@ TEST(Preprocessing, ClosingFillsHolesAndTheLargestComponentIsTheFigure)
   cv::rectangle(m, cv::Rect(5, 5, 12, 12), 255, cv::FILLED);  // a small blob far away
   const PreprocessResult r = preprocess(m, PreprocessParams());
   ASSERT_TRUE(r.has_figure());
-  EXPECT_EQ(r.mask.at<uchar>(110, 160), 255);  // hole filled
-  EXPECT_EQ(r.mask.at<uchar>(10, 10), 0);      // blob dropped
+  // The hole is inside the outer contour (filled), the blob is outside it (dropped).
+  EXPECT_GT(cv::pointPolygonTest(r.outer_contour, cv::Point2f(160, 110), false), 0);
+  EXPECT_LT(cv::pointPolygonTest(r.outer_contour, cv::Point2f(10, 10), false), 0);
+  PreprocessParams dog;
+  dog.mode = PreprocessMode::ThesisDoG;
+  const PreprocessResult d = preprocess(m, dog);
+  ASSERT_FALSE(d.mask.empty());
+  EXPECT_EQ(d.mask.at<uchar>(cv::Point(160, 110) - d.mask_roi.tl()), 255);  // hole filled in the mask too
   EXPECT_TRUE(cv::Rect(90, 30, 20, 15).contains(r.figure_box.tl())) << r.figure_box;
   EXPECT_GT(r.outer_contour.size(), 100u);
 }
