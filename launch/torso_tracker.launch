@@ -5,6 +5,7 @@
   <arg name="params" default="$(find torso_tracker)/config/default.yaml" doc="YAML file with the parameters"/>
   <arg name="node_name" default="torso_tracker" doc="name of the nodelet (its private namespace holds the params)"/>
   <arg name="respawn" default="false" doc="restart the nodelet (and its own manager) when it dies"/>
+  <arg name="queue_size" default="" doc="input queue; empty = the value in params (1: always the newest frame)"/>
 
   <arg name="own_manager" value="$(eval arg('manager') == '')"/>
   <arg name="manager_name" value="$(arg node_name)_manager" if="$(arg own_manager)"/>
@@ -20,5 +21,6 @@
         respawn="$(arg respawn)">
     <remap from="image" to="$(arg image)"/>
     <rosparam command="load" file="$(arg params)"/>
+    <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)" type="int"/>
   </node>
 </launch>

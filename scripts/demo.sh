@@ -56,7 +56,8 @@ roscore -p "$PORT" >>"$LOG" 2>&1 < /dev/null &
 PIDS+=($!)
 wait_for 30 "the ROS master" rostopic list
 
-roslaunch torso_tracker torso_tracker.launch image:="$TOPIC" >>"$LOG" 2>&1 < /dev/null &
+# A queue deep enough for the whole bag: the demo shows every frame, also on a busy machine.
+roslaunch torso_tracker torso_tracker.launch image:="$TOPIC" queue_size:=100 >>"$LOG" 2>&1 < /dev/null &
 PIDS+=($!)
 # rosrun execs the C++ recorder: the rosbag wrapper script mishandles SIGINT in a background job.
 rosrun rosbag record -q -O "$OUT/torso.bag" /torso __name:=demo_torso_recorder >>"$LOG" 2>&1 < /dev/null &
@@ -83,7 +84,9 @@ rospy.Subscriber('/debug_image', Image, on_image, queue_size=200)
 rospy.spin()
 PY
 PIDS+=($!)
-if [ "${RVIZ:-0}" = "1" ]; then
+if [ "${RVIZ:-0}" = "1" ] && [ -z "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+  echo "demo: RVIZ=1 but no DISPLAY: running headless" >&2
+elif [ "${RVIZ:-0}" = "1" ]; then
   "$REPO/scripts/install_deps.sh" rviz
   rviz -d "$REPO/rviz/torso_tracker.rviz" >>"$LOG" 2>&1 < /dev/null &
   PIDS+=($!)
@@ -141,7 +144,6 @@ text = '\n'.join(lines)
 print(text)
 open(os.path.join(out, 'summary.txt'), 'w').write(text + '\n')
 if len(torso) < frames_in:
-    print('  note: %d frames were not answered live (queue_size 1 drops frames when the tracker is slower than '
-          'the bag)' % (frames_in - len(torso)))
+    print('  note: %d frames were not answered live (see demo.log)' % (frames_in - len(torso)))
 sys.exit(0 if torso else 3)
 PY
