@@ -18,8 +18,20 @@ enum class BoxModel
                    ///< protrusions weigh little)
 };
 
+enum class TrackerMethod
+{
+  Thesis = 0,    ///< the thesis's box: window mean of the largest (or combined) segment's box, matched and drifted
+  Improved = 1,  ///< the thesis's tracker for state and confidence; the reported box is the body-proportion box of
+                 ///< the current frame (bodyProportionBox), which scores better against ground truth
+};
+
 struct TrackerParams
 {
+  TrackerMethod method = TrackerMethod::Improved;  ///< which box is reported (the thesis variant stays selectable)
+  double torso_half_width = 1.05;   ///< Improved: torso half-width cap in maximal-ball radii
+  double torso_top = 0.18;          ///< Improved: torso top (neck base) as a fraction of the figure height
+  double torso_bottom = 0.49;       ///< Improved: torso bottom (hips) as a fraction of the figure height
+  double head_band = 0.5;           ///< Improved: the figure's top is read within +- this many radii of the ball
   BoxModel box_model = BoxModel::Equivalent;  ///< which box of a segment the model tracks
   int window_size = 7;            ///< W_s, frames in the back window (thesis 4.5)
   double tolerance = 1.0;         ///< t, in standard deviations (thesis 4.5)
@@ -67,6 +79,15 @@ cv::Rect2f driftCorrection(const cv::Rect2f& box, const std::vector<std::vector<
 /// Least-squares line through each box corner coordinate against time, evaluated at `at` (4.4.3.2).
 /// Fewer than two distinct stamps: the mean box.
 cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::Rect2f>& boxes, double at);
+
+/// Body-proportion box of the torso (TrackerMethod::Improved). The torso segment is the one with the largest
+/// maximal ball (the thickest part of a body is its torso, whatever the segments' areas). Horizontally: centred
+/// on that segment's equivalent rectangle, as wide as it but at most 2 * half_width * ball radius (arms merged
+/// into the segment widen its moments, not the ball). Vertically: the figure's height H runs from the highest
+/// contour vertex within +- head_band radii of the ball's column (the head: arms raised beside it do not count)
+/// to the lowest contour vertex (the feet); the torso spans [top, bottom] * H below the head's top.
+/// Returns an empty rect (and index -1) when no segment has a ball or the contours are empty.
+cv::Rect2f bodyProportionBox(const Segmentation& segmentation, const TrackerParams& params, int* index = nullptr);
 
 /// One frame of the back window.
 struct WindowEntry

@@ -270,3 +270,88 @@ TEST(TorsoModelRegression, EqualStampsGiveTheMean)
   EXPECT_TRUE(regressBox({}, {}, 0.0).empty());
   EXPECT_THROW(regressBox({1}, {}, 0.0), std::invalid_argument);
 }
+
+// ---- body-proportion box (TrackerMethod::Improved) ----------------------------------------------------------
+
+namespace
+{
+Segment ballSegment(cv::Rect2f core, cv::Point2f ball, float radius, double area)
+{
+  Segment s;
+  s.area = area;
+  s.box = core;
+  s.core_box = core;
+  s.centroid = cv::Point2f(core.x + 0.5f * core.width, core.y + 0.5f * core.height);
+  s.ball_center = ball;
+  s.ball_radius = radius;
+  return s;
+}
+
+// A figure 100 px tall (y 0..100) whose contour's top is at y = 0 over x 40..60 (the head).
+Segmentation proportionFigure()
+{
+  Segmentation seg;
+  seg.contours = polygonContour({{40, 0}, {60, 0}, {60, 10}, {70, 10}, {70, 100}, {30, 100}, {30, 10}, {40, 10}}, 1.f);
+  seg.segments.push_back(ballSegment({30, 10, 40, 60}, {50, 30}, 10.f, 2400));
+  return seg;
+}
+}  // namespace
+
+TEST(TorsoModelProportion, SpansTheFigureHeightFractionsAndCapsTheWidthAtTheBall)
+{
+  TrackerParams p;  // half width 1.05 r, top 0.18 H, bottom 0.49 H
+  int index = -1;
+  const cv::Rect2f b = bodyProportionBox(proportionFigure(), p, &index);
+  EXPECT_EQ(index, 0);
+  EXPECT_NEAR(b.y, 18.f, 1e-4);
+  EXPECT_NEAR(b.y + b.height, 49.f, 1e-4);
+  EXPECT_NEAR(b.width, 21.f, 1e-4);  // 2 * 1.05 * 10 < the core's 40
+  EXPECT_NEAR(b.x + 0.5f * b.width, 50.f, 1e-4);  // centred on the core box
+}
+
+TEST(TorsoModelProportion, NarrowCoreBoxKeepsItsOwnWidth)
+{
+  Segmentation seg = proportionFigure();
+  seg.segments[0].core_box = cv::Rect2f(45, 10, 12, 60);
+  seg.segments[0].box = seg.segments[0].core_box;
+  const cv::Rect2f b = bodyProportionBox(seg, TrackerParams());
+  EXPECT_NEAR(b.width, 12.f, 1e-4);
+  EXPECT_NEAR(b.x, 45.f, 1e-4);
+}
+
+TEST(TorsoModelProportion, ChoosesTheThickestSegmentNotTheLargest)
+{
+  Segmentation seg = proportionFigure();
+  // A fused leg segment, larger in area but thin: its ball is small.
+  seg.segments.insert(seg.segments.begin(), ballSegment({0, 50, 30, 50}, {15, 80}, 6.f, 3000));
+  int index = -1;
+  const cv::Rect2f b = bodyProportionBox(seg, TrackerParams(), &index);
+  EXPECT_EQ(index, 1);
+  EXPECT_NEAR(b.x + 0.5f * b.width, 50.f, 1e-4);
+}
+
+TEST(TorsoModelProportion, RaisedArmsBesideTheHeadDoNotMoveTheTop)
+{
+  Segmentation seg = proportionFigure();
+  const cv::Rect2f before = bodyProportionBox(seg, TrackerParams());
+  // Two raised hands 30 px above the head, 15 px beside the ball's column (beyond 0.5 r = 5 px).
+  seg.contours.push_back(rectangleContour(30, -30, 34, 0, 1.f)[0]);
+  seg.contours.push_back(rectangleContour(66, -30, 70, 0, 1.f)[0]);
+  const cv::Rect2f after = bodyProportionBox(seg, TrackerParams());
+  EXPECT_EQ(before, after);
+  // Whereas a band wide enough to take them in moves the top up.
+  TrackerParams wide;
+  wide.head_band = 2.0;
+  EXPECT_LT(bodyProportionBox(seg, wide).y, before.y - 1.f);
+}
+
+TEST(TorsoModelProportion, NoBallOrNoContourGivesAnEmptyBox)
+{
+  Segmentation seg = proportionFigure();
+  seg.segments[0].ball_radius = 0.f;
+  int index = 7;
+  EXPECT_EQ(bodyProportionBox(seg, TrackerParams(), &index).area(), 0.f);
+  EXPECT_EQ(index, -1);
+  Segmentation none;
+  EXPECT_EQ(bodyProportionBox(none, TrackerParams(), &index).area(), 0.f);
+}

@@ -112,12 +112,20 @@ double boxError(const cv::Rect2f& a, const cv::Rect2f& b)
 }
 
 const cv::Point2f kStart(100, 60);
+
+// The thesis's tracker (3.5.3, 4.4.3, 4.6): the tests below that encode its behaviour run with it.
+TrackerParams thesis()
+{
+  TrackerParams p;
+  p.method = TrackerMethod::Thesis;
+  return p;
+}
 constexpr double kDt = 1.0 / 30.0;
 }  // namespace
 
 TEST(TrackerSequence, FirstFrameInitialisesOnLargestSegment)
 {
-  TorsoTracker tracker;
+  TorsoTracker tracker(thesis());
   const Segmentation seg = figure(kStart);
   ASSERT_EQ(seg.segments[0].area, 2400);
   ASSERT_EQ(seg.segments[1].area, 840);
@@ -138,7 +146,7 @@ TEST(TrackerSequence, FirstFrameInitialisesOnLargestSegment)
 
 TEST(TrackerSequence, SteadyFigureConfidenceFollowsEquation36)
 {
-  TorsoTracker tracker;
+  TorsoTracker tracker(thesis());
   tracker.update(figure(kStart), 0.0);
   // Frame 2: window areas {2400}, sigma floored at 240, SEM = 240 / 1: ac = 1 - 0.1 = 0.9; perfect match.
   TorsoEstimate e = tracker.update(figure(kStart), kDt);
@@ -163,7 +171,7 @@ TEST(TrackerSequence, ConstantVelocityLagsAtMostTwoPixelsAfterWindowFills)
 {
   for (const cv::Point2f v : {cv::Point2f(2, 0), cv::Point2f(-2, 1), cv::Point2f(1.5f, 2)})
   {
-    TorsoTracker tracker;
+    TorsoTracker tracker(thesis());
     double worst = 0.0;
     for (int i = 0; i < 30; ++i)
     {
@@ -184,7 +192,7 @@ TEST(TrackerSequence, WeightedMeanAloneLagsThreeFramesBehindSteadyMotion)
 {
   // Why matching is needed: without it, equation 3.7 over 7 equally confident frames of a figure moving
   // 2 px/frame reports the mean of offsets 0, -2, ..., -12: 6 px behind.
-  TrackerParams p;
+  TrackerParams p = thesis();
   p.use_matching = false;
   p.drift_correction = false;
   p.regression = false;
@@ -203,7 +211,7 @@ TEST(TrackerSequence, WeightedMeanAloneLagsThreeFramesBehindSteadyMotion)
 
 TEST(TrackerSequence, DriftCorrectionReducesTheLagOfTheWeightedMean)
 {
-  TrackerParams p;
+  TrackerParams p = thesis();
   p.use_matching = false;
   p.regression = false;
   TorsoTracker tracker(p);
@@ -224,7 +232,7 @@ TEST(TrackerSequence, DriftCorrectionReducesTheLagOfTheWeightedMean)
 
 TEST(TrackerSequence, SplitTorsoIsRecoveredByCombiningTheTwoLargest)
 {
-  TorsoTracker tracker;
+  TorsoTracker tracker(thesis());
   const cv::Point2f v(1, 0);
   for (int i = 0; i < 12; ++i)
     tracker.update(figure(kStart + v * static_cast<float>(i)), i * kDt);
@@ -248,7 +256,7 @@ TEST(TrackerSequence, SplitTorsoIsRecoveredByCombiningTheTwoLargest)
 
 TEST(TrackerSequence, GiantSpuriousSegmentDoesNotMoveTheTorso)
 {
-  TorsoTracker tracker;
+  TorsoTracker tracker(thesis());
   const cv::Point2f v(1, 0.5f);
   TorsoEstimate before;
   for (int i = 0; i < 12; ++i)
@@ -268,7 +276,7 @@ TEST(TrackerSequence, GiantSpuriousSegmentDoesNotMoveTheTorso)
 
 TEST(TrackerSequence, GiantSegmentWithoutMatchingIsHeld)
 {
-  TrackerParams p;
+  TrackerParams p = thesis();
   p.use_matching = false;
   TorsoTracker tracker(p);
   for (int i = 0; i < 10; ++i)
@@ -287,7 +295,7 @@ TEST(TrackerSequence, ConfidenceFallsWhenCombinedSynthesisedOrMatchedBadly)
     for (int i = 0; i < 10; ++i)
       t.update(figure(kStart), i * kDt);
   };
-  TorsoTracker a, b, c, d;
+  TorsoTracker a(thesis()), b(thesis()), c(thesis()), d(thesis());
   steady(a);
   steady(b);
   steady(c);
@@ -312,7 +320,7 @@ TEST(TrackerSequence, ConfidenceFallsWhenCombinedSynthesisedOrMatchedBadly)
 
 TEST(TrackerSequence, BackwardsTimeResetsAndReinitialises)
 {
-  TorsoTracker tracker;
+  TorsoTracker tracker(thesis());
   for (int i = 0; i < 5; ++i)
     tracker.update(figure(kStart), 1.0 + i * kDt);
   // A repeated stamp is not a jump backwards.
@@ -330,7 +338,7 @@ TEST(TrackerSequence, BackwardsTimeResetsAndReinitialises)
 
 TEST(TrackerSequence, EmptyRunThenFigureReinitialisesCleanly)
 {
-  TrackerParams p;
+  TrackerParams p = thesis();
   p.max_missed_frames = 5;
   TorsoTracker tracker(p);
   int frame = 0;
@@ -360,7 +368,7 @@ TEST(TrackerSequence, EmptyRunThenFigureReinitialisesCleanly)
 
 TEST(TrackerSequence, ShortGapKeepsTheWindow)
 {
-  TorsoTracker tracker;  // max_missed_frames = 10
+  TorsoTracker tracker(thesis());  // max_missed_frames = 10
   for (int i = 0; i < 4; ++i)
     tracker.update(figure(kStart), i * kDt);
   for (int i = 4; i < 7; ++i)
@@ -374,7 +382,7 @@ TEST(TrackerSequence, ShortGapKeepsTheWindow)
 
 TEST(TrackerSequence, WindowSizeChangeResetsOtherChangesDoNot)
 {
-  TorsoTracker tracker;
+  TorsoTracker tracker(thesis());
   for (int i = 0; i < 5; ++i)
     tracker.update(figure(kStart), i * kDt);
   TrackerParams p = tracker.params();
@@ -391,7 +399,7 @@ TEST(TrackerSequence, WindowOfRejectedFramesStartsAgainOnTheLargest)
 {
   // A lasting change the window never accepts (here: the fused segment stays) must not freeze the
   // tracker: once no accepted frame is left in the window, it re-initialises on the current largest.
-  TrackerParams p;
+  TrackerParams p = thesis();
   p.window_size = 4;
   TorsoTracker tracker(p);
   for (int i = 0; i < 6; ++i)
@@ -412,7 +420,7 @@ TEST(TrackerSequence, WithoutContoursFallsBackOnSegmentOutlines)
 {
   // A segmentation that leaves `contours` empty: the segments' outlines (here their box corners) carry
   // the vertices and the distance map, and a 2 px/frame motion is still followed.
-  TorsoTracker tracker;
+  TorsoTracker tracker(thesis());
   TorsoEstimate e;
   cv::Point2f at;
   for (int i = 0; i < 15; ++i)
@@ -431,7 +439,7 @@ TEST(TrackerSequence, WithoutContoursFallsBackOnSegmentOutlines)
 
 TEST(TrackerSequence, NonFiniteStampIsRefusedWithoutTouchingTheState)
 {
-  TorsoTracker tracker;
+  TorsoTracker tracker(thesis());
   for (int i = 0; i < 3; ++i)
     tracker.update(figure(kStart), i * kDt);
   const TorsoEstimate e = tracker.update(figure(kStart), std::numeric_limits<double>::quiet_NaN());
@@ -439,4 +447,87 @@ TEST(TrackerSequence, NonFiniteStampIsRefusedWithoutTouchingTheState)
   EXPECT_EQ(e.source, "none");
   EXPECT_EQ(tracker.window().size(), 3u);
   EXPECT_EQ(tracker.update(figure(kStart), 3 * kDt).source, "largest");
+}
+
+// ---- TrackerMethod::Improved: the body-proportion box of the current frame ------------------------------
+
+namespace
+{
+// The figure with maximal balls: the torso's (radius 20, the thickest part) and thinner ones elsewhere.
+Segmentation figureWithBalls(cv::Point2f at, Corruption corruption = Corruption::None)
+{
+  Segmentation seg = figure(at, corruption);
+  for (Segment& s : seg.segments)
+  {
+    s.ball_center = s.centroid;
+    s.ball_radius = 0.5f * std::min(s.box.width, s.box.height);
+  }
+  return seg;
+}
+
+// The figure spans y = at.y - 20 (head top) to at.y + 119 (feet): H = 139.
+cv::Rect2f proportionTruth(cv::Point2f at, const TrackerParams& p)
+{
+  const float top = at.y - 20.f, h = 139.f;
+  const float w = std::min(39.f, static_cast<float>(2.0 * p.torso_half_width * 19.5));
+  return {at.x + 19.5f - 0.5f * w, top + static_cast<float>(p.torso_top) * h, w,
+          static_cast<float>(p.torso_bottom - p.torso_top) * h};
+}
+}  // namespace
+
+TEST(TrackerImproved, IsTheDefaultMethod)
+{
+  EXPECT_EQ(TrackerParams().method, TrackerMethod::Improved);
+}
+
+TEST(TrackerImproved, ReportsTheCurrentFramesProportionBoxWithoutLag)
+{
+  // The thesis's window mean lags a moving figure until matching catches up; the improved box is cut from
+  // the current frame, so it is exact from the first frame on, at any speed.
+  const TrackerParams p;
+  TorsoTracker tracker(p);
+  const cv::Point2f v(4, 1);
+  for (int i = 0; i < 20; ++i)
+  {
+    const cv::Point2f at = kStart + v * static_cast<float>(i);
+    const TorsoEstimate e = tracker.update(figureWithBalls(at), i * kDt);
+    ASSERT_TRUE(e.valid);
+    EXPECT_LE(boxError(e.box, proportionTruth(at, p)), 0.51) << i;
+    EXPECT_EQ(e.segment_index, 0) << i;  // the torso segment (largest here) has the largest ball
+  }
+}
+
+TEST(TrackerImproved, GiantFusedSegmentKeepsTheTorsoWidthAndHeight)
+{
+  // Torso and legs fused: the thesis's union box would be 120 px tall; the proportion box reads the height
+  // from the figure and caps the width at the ball, so the frame's box does not bloat.
+  const TrackerParams p;
+  TorsoTracker tracker(p);
+  for (int i = 0; i < 10; ++i)
+    tracker.update(figureWithBalls(kStart), i * kDt);
+  const TorsoEstimate e = tracker.update(figureWithBalls(kStart, Corruption::Giant), 10 * kDt);
+  ASSERT_TRUE(e.valid);
+  EXPECT_LE(boxError(e.box, proportionTruth(kStart, p)), 0.51);
+}
+
+TEST(TrackerImproved, WithoutBallsFallsBackOnTheThesisBox)
+{
+  TorsoTracker improved, thesis_tracker(thesis());
+  for (int i = 0; i < 12; ++i)
+  {
+    const cv::Point2f at = kStart + cv::Point2f(2, 0) * static_cast<float>(i);
+    const TorsoEstimate a = improved.update(figure(at), i * kDt), b = thesis_tracker.update(figure(at), i * kDt);
+    EXPECT_EQ(a.box, b.box) << i;
+    EXPECT_EQ(a.confidence, b.confidence) << i;
+  }
+}
+
+TEST(TrackerImproved, ThesisMethodDiffersFromImprovedOnTheSameFrames)
+{
+  // The flag selects the reported box: on a figure with balls the two variants answer differently.
+  TorsoTracker improved, thesis_tracker(thesis());
+  const TorsoEstimate a = improved.update(figureWithBalls(kStart), 0.0);
+  const TorsoEstimate b = thesis_tracker.update(figureWithBalls(kStart), 0.0);
+  EXPECT_GT(boxError(a.box, b.box), 5.0);
+  EXPECT_LE(boxError(b.box, truthBox(kStart)), 0.01);  // the thesis: the largest segment's box
 }
