@@ -23,9 +23,11 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio tracking)
 find_package(CGAL REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)  # the config file: CGAL's FindEigen3 module has no Eigen3::Eigen target
 
-add_message_files(FILES Segment.msg TorsoStamped.msg)
+file(GLOB TORSO_TRACKER_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
+add_message_files(FILES ${TORSO_TRACKER_MSGS})
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
-generate_dynamic_reconfigure_options(cfg/TorsoTracker.cfg)
+file(GLOB TORSO_TRACKER_CFGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/cfg/*.cfg)
+generate_dynamic_reconfigure_options(${TORSO_TRACKER_CFGS})
 
 catkin_package(
   INCLUDE_DIRS include
@@ -103,3 +105,10 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)  # every launch file parses and names existing packages and nodes
 endif()
+
+# ---- Feature modules: each cmake/*.cmake adds its own targets, tests and install rules -------------
+file(GLOB TORSO_TRACKER_MODULES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/*.cmake)
+list(SORT TORSO_TRACKER_MODULES)
+foreach(module ${TORSO_TRACKER_MODULES})
+  include(${module})
+endforeach()

@@ -49,6 +49,7 @@ test: tests
 	@source $(DEVEL)/setup.bash && cd $(BUILD) && \
 	  rc=0; ctest -j$(JOBS) --output-on-failure --timeout 600 > $(BUILD)/ctest.log 2>&1 || rc=$$?; \
 	  tail -n 60 $(BUILD)/ctest.log; echo "(full ctest output: $(BUILD)/ctest.log, ctest exit $$rc)"
+	@if [ -n "$(strip $(TEST_HOOKS))" ]; then $(MAKE) --no-print-directory -k $(TEST_HOOKS) || true; fi
 	@/usr/bin/python3 $(REPO)/scripts/ci_summarize.py $(BUILD)/test_results
 
 demo: build
@@ -61,3 +62,8 @@ bench: build
 
 clean:
 	rm -rf $(BUILD) $(DEVEL)
+
+# Feature modules: each mk/*.mk may add targets, and test steps to TEST_HOOKS. A hook writes JUnit XML
+# under $(BUILD)/test_results/ so the summariser counts its cases (and their failures).
+TEST_HOOKS :=
+-include $(sort $(wildcard $(REPO)/mk/*.mk))

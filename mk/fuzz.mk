@@ -1,0 +1,12 @@
+# libFuzzer harnesses (fuzz/): a 30 s run of each is part of `make test`; `make fuzz` runs longer.
+TEST_HOOKS += test-fuzz
+FUZZ_XML := $(BUILD)/test_results/torso_tracker/fuzz.xml
+.PHONY: fuzz test-fuzz
+
+fuzz: deps
+	FUZZ_BUILD=$(BUILD)/fuzz FUZZ_SECONDS=$(or $(FUZZ_SECONDS),600) $(REPO)/fuzz/run.sh
+
+test-fuzz:
+	@rm -f $(FUZZ_XML)
+	@FUZZ_BUILD=$(BUILD)/fuzz FUZZ_SECONDS=30 $(REPO)/fuzz/run.sh $(FUZZ_XML) || [ -f $(FUZZ_XML) ] || \
+	  $(REPO)/scripts/junit_fail.sh $(FUZZ_XML) fuzz "fuzz/run.sh failed before it ran the harnesses"

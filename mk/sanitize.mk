@@ -1,0 +1,17 @@
+# The core's gtests again, built with AddressSanitizer + UndefinedBehaviorSanitizer in a separate build.
+TEST_HOOKS += test-sanitize
+ASAN_BUILD := $(BUILD)/asan
+ASAN_XML := $(BUILD)/test_results/torso_tracker/gtest-test_core_asan.xml
+.PHONY: test-sanitize
+
+test-sanitize:
+	@rm -f $(ASAN_XML)
+	@( cmake -S $(REPO) -B $(ASAN_BUILD) $(CMAKE_FLAGS) -DCATKIN_DEVEL_PREFIX=$(ASAN_BUILD)/devel \
+	     -DTORSO_TRACKER_SANITIZE=ON > $(ASAN_BUILD).log 2>&1 && \
+	   $(MAKE) -C $(ASAN_BUILD) -j$(JOBS) test_core >> $(ASAN_BUILD).log 2>&1 && \
+	   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	   $(ASAN_BUILD)/devel/lib/torso_tracker/test_core --gtest_output=xml:$(ASAN_XML) > $(ASAN_BUILD).test.log 2>&1 && \
+	   echo "test-sanitize: core tests pass under ASan+UBSan" ) || { \
+	   echo "test-sanitize: FAILED (see $(ASAN_BUILD).log / $(ASAN_BUILD).test.log)"; tail -20 $(ASAN_BUILD).test.log 2>/dev/null; \
+	   [ -f $(ASAN_XML) ] && grep -q '<failure' $(ASAN_XML) || \
+	   $(REPO)/scripts/junit_fail.sh $(ASAN_XML) sanitize "ASan/UBSan build or run of test_core failed"; }
