@@ -125,6 +125,27 @@ saved = sorted(f for f in os.listdir(os.path.join(out, 'png')) if f.endswith('.p
 with_torso = [m for m in torso if m.box.width > 0]
 mean_conf = sum(m.confidence for m in torso) / len(torso) if torso else 0.0
 fps = (len(times) - 1) / (times[-1] - times[0]) if len(times) > 1 and times[-1] > times[0] else 0.0
+# Accuracy of what the nodelet published, against the bag's ground truth (same metrics as scripts/evaluate).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(bag)), '..', 'scripts'))
+accuracy = 'no /torso_ground_truth in the bag'
+try:
+    from torso_eval import metrics
+    with rosbag.Bag(bag) as b:
+        truth = {m.header.stamp.to_nsec(): m for _, m, _ in b.read_messages(topics=['/torso_ground_truth'])}
+    recs = []
+    for m in torso:
+        g = truth.get(m.header.stamp.to_nsec())
+        if g is None:
+            continue
+        tb = (g.box.x_offset, g.box.y_offset, g.box.width, g.box.height)
+        pb = (m.box.x_offset, m.box.y_offset, m.box.width, m.box.height)
+        recs.append(metrics.frame_record(tb, g.confidence, pb, m.confidence))
+    if recs:
+        sc = metrics.score(recs)
+        accuracy = 'mean IoU %.3f, IoU >= 0.5 in %.0f%% of %d visible frames' % (
+            sc['mean_iou'] or 0.0, 100 * (sc['success'] or 0.0), sc['visible_frames'])
+except Exception as e:  # the summary must print even when scoring cannot
+    accuracy = 'not scored (%s)' % e
 offline = open(os.path.join(out, 'track_bag.txt')).read().strip().splitlines()
 offline_fps = next((l.split(':', 1)[1].strip() for l in offline if l.strip().startswith('fps:')), '?')
 lines = [
@@ -133,6 +154,7 @@ lines = [
     '  frames in:        %d' % frames_in,
     '  frames out:       %d /torso (%d with a torso box)' % (len(torso), len(with_torso)),
     '  mean confidence:  %.3f' % mean_conf,
+    '  accuracy:         %s' % accuracy,
     '  fps (live):       %.1f /torso per second at bag rate, playback %.1f s' % (fps, t1 - t0),
     '  fps (offline):    %s (track_bag, same core, as fast as possible)' % offline_fps,
     '  output:           %s' % out,
