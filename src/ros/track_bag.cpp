@@ -1,4 +1,5 @@
-// track_bag: runs the tracker over every image of a bag, offline (no roscore), as fast as possible.
+// track_bag: runs the tracker over every image of a bag, a folder of PNGs or a video file, offline (no roscore),
+// as fast as possible, and writes the results to a bag.
 #include <torso_tracker/ros/frame_processor.hpp>
 #include <torso_tracker/ros/parameters.hpp>
 
@@ -7,41 +8,88 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace
 {
 
 const char* const kUsage =
-    "usage: rosrun torso_tracker track_bag --input IN.bag --output OUT.bag [--topic /silhouette]\n"
+    "usage: rosrun torso_tracker track_bag --input IN --output OUT.bag [--topic /silhouette]\n"
     "                                      [--params F.yaml] [--debug] [--quiet]\n"
+    "                                      [--fps 30] [--start 0] [--frame-id camera]\n"
     "\n"
-    "Runs the torso tracker (the same code as the nodelet) over every sensor_msgs/Image on --topic of IN.bag\n"
-    "and writes /torso (torso_tracker/TorsoStamped) to OUT.bag, with the input headers and receive times.\n"
+    "Runs the torso tracker (the same code as the nodelet) over every image of IN and writes /torso\n"
+    "(torso_tracker/TorsoStamped) to OUT.bag. IN is one of:\n"
+    "  IN.bag      every sensor_msgs/Image on --topic; the outputs keep the input headers and receive times\n"
+    "  DIR/        a folder of .png files, taken in name order (use zero-padded numbers: 0001.png, 0002.png)\n"
+    "  VIDEO       a video file (.avi, .mp4, .mkv, .mov, ...) read with OpenCV's VideoCapture\n"
+    "A bag is recognised by its content (#ROSBAG), a folder as a folder; anything else is opened as a video.\n"
+    "PNG frames keep their channels (grey -> mono8, colour -> bgr8/bgra8, 16 bit grey -> mono16); video\n"
+    "frames are converted to grey (mono8), so the threshold removes compression noise (in colour any\n"
+    "non-zero pixel would count as figure).\n"
+    "Frame i of a folder or video gets header.seq i, stamp START + i / FPS, frame_id --frame-id, and that\n"
+    "stamp as receive time.\n"
     "\n"
-    "  --input IN.bag    bag to read\n"
+    "  --input IN        bag, folder of PNGs or video file to read\n"
     "  --output OUT.bag  bag to write (overwritten; only the outputs are written)\n"
     "  --topic T         image topic in IN.bag (default /silhouette)\n"
     "  --params F.yaml   parameter file with the keys of config/default.yaml (default: the cfg defaults)\n"
     "  --debug           also write /debug_image (bgr8)\n"
+    "  --fps F           frame rate of a folder or video (default 30; > 0); ignored for a bag\n"
+    "  --start S         stamp of the first frame of a folder or video [s] (default 0)\n"
+    "  --frame-id ID     header.frame_id of a folder's or video's frames (default camera)\n"
     "  --quiet           no progress on stderr\n"
     "  --help            this text\n"
     "\n"
-    "Exit status: 0 done, 1 bad input (file, topic, type, parameters), 2 bad arguments.\n";
+    "Progress goes to stderr (every 0.5 s), a summary to stdout.\n"
+    "Exit status: 0 done, 1 bad input (file, folder, video, topic, type, parameters), 2 bad arguments.\n"
+    "\n"
+    "Examples:\n"
+    "  track_bag --input rosbag/demo.bag --output /tmp/out.bag --debug\n"
+    "  track_bag --input frames/ --output /tmp/out.bag --fps 25\n"
+    "  track_bag --input walk.mp4 --output /tmp/out.bag\n";
 
 struct Options
 {
-  std::string input, output, topic = "/silhouette", params;
+  std::string input, output, topic = "/silhouette", params, frame_id = "camera";
+  double fps = 30.0, start = 0.0;
+  bool fps_given = false, start_given = false;
   bool debug = false, quiet = false, help = false;
 };
+
+// Parses a finite number; false for anything else ("", "abc", "1x", "nan", "inf").
+bool parseNumber(const std::string& text, double* out)
+{
+  if (text.empty())
+    return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == nullptr || *end != '\0' || !std::isfinite(v))
+    return false;
+  *out = v;
+  return true;
+}
 
 // Returns an empty string or what is wrong with the arguments.
 std::string parseArgs(int argc, char** argv, Options* opt)
@@ -61,13 +109,38 @@ std::string parseArgs(int argc, char** argv, Options* opt)
       opt->debug = true;
     else if (arg == "--quiet")
       opt->quiet = true;
-    else if (arg == "--input" || arg == "--output" || arg == "--topic" || arg == "--params")
+    else if (arg == "--input" || arg == "--output" || arg == "--topic" || arg == "--params" || arg == "--frame-id")
     {
       std::string* target = arg == "--input" ? &opt->input :
                             arg == "--output" ? &opt->output :
-                            arg == "--topic" ? &opt->topic : &opt->params;
+                            arg == "--topic" ? &opt->topic :
+                            arg == "--params" ? &opt->params : &opt->frame_id;
       if (!value(target))
         return arg + " needs a value";
+    }
+    else if (arg == "--fps" || arg == "--start")
+    {
+      // Negative numbers are values here, so read the next argument whatever it starts with.
+      if (i + 1 >= argc)
+        return arg + " needs a value";
+      const std::string text = argv[++i];
+      double v = 0.0;
+      if (!parseNumber(text, &v))
+        return arg + " needs a number, not '" + text + "'";
+      if (arg == "--fps")
+      {
+        if (v <= 0.0 || v > 1e6)
+          return "--fps must be > 0 (and at most 1e6), not '" + text + "'";
+        opt->fps = v;
+        opt->fps_given = true;
+      }
+      else
+      {
+        if (v < 0.0 || v > 4e9)
+          return "--start must be between 0 and 4e9 seconds, not '" + text + "'";
+        opt->start = v;
+        opt->start_given = true;
+      }
     }
     else
       return "unknown argument '" + arg + "'";
@@ -95,11 +168,331 @@ int fail(const std::string& message)
   return 1;
 }
 
+std::string lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+bool endsWith(const std::string& s, const std::string& suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// One frame from a source: an image, or why a file of a folder could not be read.
+struct Frame
+{
+  sensor_msgs::ImageConstPtr image;
+  ros::Time receive_time;
+  std::string skipped;  ///< non-empty: this entry could not be read (image is null)
+};
+
+// A bag topic, a folder of PNGs or a video, read in order.
+class Source
+{
+public:
+  virtual ~Source() = default;
+  /// false at the end.
+  virtual bool next(Frame* frame) = 0;
+  /// Frames expected, -1 when unknown.
+  virtual int64_t total() const = 0;
+  /// For the summary, e.g. "topic /silhouette".
+  virtual std::string describe() const = 0;
+};
+
+class BagSource : public Source
+{
+public:
+  // Returns an empty string or the error; checks the topic and its type.
+  std::string open(const std::string& path, const std::string& topic)
+  {
+    path_ = path;
+    topic_ = topic;
+    if (!fileReadable(path))
+      return "cannot read input bag '" + path + "': no such file or not readable";
+    try
+    {
+      bag_.open(path, rosbag::bagmode::Read);
+    }
+    catch (const rosbag::BagException& e)
+    {
+      return "cannot open input bag '" + path + "': " + e.what();
+    }
+    std::set<std::string> topics;
+    std::string datatype;
+    {
+      rosbag::View all(bag_);
+      for (const rosbag::ConnectionInfo* c : all.getConnections())
+      {
+        topics.insert(c->topic);
+        if (c->topic == topic)
+          datatype = c->datatype;
+      }
+    }
+    if (topics.count(topic) == 0)
+    {
+      std::string list;
+      for (const std::string& t : topics)
+        list += (list.empty() ? "" : ", ") + t;
+      return "topic '" + topic + "' is not in '" + path + "' (topics: " + (list.empty() ? "none" : list) +
+             "); choose one with --topic";
+    }
+    if (datatype != "sensor_msgs/Image")
+      return "topic '" + topic + "' has type " + datatype + ", expected sensor_msgs/Image";
+    view_ = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(topic));
+    it_ = view_->begin();
+    return std::string();
+  }
+
+  bool next(Frame* frame) override
+  {
+    if (it_ == view_->end())
+      return false;
+    const rosbag::MessageInstance& m = *it_;
+    frame->image = m.instantiate<sensor_msgs::Image>();
+    if (!frame->image)
+      throw std::runtime_error("a message on '" + topic_ + "' is not a sensor_msgs/Image");
+    frame->receive_time = m.getTime();
+    frame->skipped.clear();
+    ++it_;
+    return true;
+  }
+
+  int64_t total() const override { return view_ ? static_cast<int64_t>(view_->size()) : 0; }
+  std::string describe() const override { return "topic " + topic_; }
+  std::string emptyError() const { return "topic '" + topic_ + "' has no messages"; }
+
+private:
+  std::string path_, topic_;
+  rosbag::Bag bag_;
+  std::unique_ptr<rosbag::View> view_;
+  rosbag::View::iterator it_;
+};
+
+// Header of frame i of a folder or video.
+std_msgs::Header syntheticHeader(const Options& opt, uint64_t i, ros::Time* receive)
+{
+  std_msgs::Header h;
+  h.seq = static_cast<uint32_t>(i);
+  h.stamp.fromSec(opt.start + static_cast<double>(i) / opt.fps);
+  h.frame_id = opt.frame_id;
+  // rosbag refuses a receive time of 0.
+  *receive = std::max(h.stamp, ros::TIME_MIN);
+  return h;
+}
+
+class FolderSource : public Source
+{
+public:
+  explicit FolderSource(const Options& opt) : opt_(opt) {}
+
+  std::string open(const std::string& dir)
+  {
+    dir_ = dir;
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    {
+      const std::filesystem::path& p = it->path();
+      std::error_code type_ec;
+      if (lower(p.extension().string()) == ".png" && std::filesystem::is_regular_file(p, type_ec))
+        files_.push_back(p.string());
+      else
+        ++ignored_;
+    }
+    if (ec)
+      return "cannot list folder '" + dir + "': " + ec.message();
+    if (files_.empty())
+      return "folder '" + dir + "' has no .png files" +
+             (ignored_ ? " (" + std::to_string(ignored_) + " other entries)" : std::string());
+    std::sort(files_.begin(), files_.end());
+    return std::string();
+  }
+
+  bool next(Frame* frame) override
+  {
+    if (index_ >= files_.size())
+      return false;
+    const std::string& file = files_[index_];
+    const std_msgs::Header header = syntheticHeader(opt_, index_, &frame->receive_time);
+    ++index_;
+    frame->image.reset();
+    frame->skipped.clear();
+    cv::Mat img;
+    try
+    {
+      img = cv::imread(file, cv::IMREAD_UNCHANGED);
+    }
+    catch (const cv::Exception& e)
+    {
+      frame->skipped = "cannot decode '" + file + "': " + e.what();
+      return true;
+    }
+    if (img.empty())
+    {
+      frame->skipped = "cannot read '" + file + "' (not a PNG, truncated or unreadable)";
+      return true;
+    }
+    std::string encoding;
+    if (img.depth() == CV_8U && img.channels() == 1)
+      encoding = sensor_msgs::image_encodings::MONO8;
+    else if (img.depth() == CV_8U && img.channels() == 3)
+      encoding = sensor_msgs::image_encodings::BGR8;
+    else if (img.depth() == CV_8U && img.channels() == 4)
+      encoding = sensor_msgs::image_encodings::BGRA8;
+    else if (img.depth() == CV_16U && img.channels() == 1)
+      encoding = sensor_msgs::image_encodings::MONO16;
+    else if (img.depth() == CV_16U)
+    {
+      // 16-bit colour: to 8-bit grey, as the nodelet has no 16-bit colour input.
+      cv::Mat grey;
+      cv::cvtColor(img, grey, img.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+      grey.convertTo(img, CV_8U, 1.0 / 257.0);
+      encoding = sensor_msgs::image_encodings::MONO8;
+    }
+    else
+    {
+      frame->skipped = "'" + file + "' has an unsupported layout (" + std::to_string(img.channels()) +
+                       " channels, depth " + std::to_string(img.depth()) + ")";
+      return true;
+    }
+    frame->image = cv_bridge::CvImage(header, encoding, img).toImageMsg();
+    return true;
+  }
+
+  int64_t total() const override { return static_cast<int64_t>(files_.size()); }
+  std::string describe() const override
+  {
+    char fps[32];
+    std::snprintf(fps, sizeof fps, "%g", opt_.fps);
+    return "folder, " + std::to_string(files_.size()) + " PNG files" +
+           (ignored_ ? ", " + std::to_string(ignored_) + " other entries ignored" : std::string()) + ", " + fps +
+           " fps";
+  }
+
+private:
+  const Options& opt_;
+  std::string dir_;
+  std::vector<std::string> files_;
+  size_t ignored_ = 0;
+  size_t index_ = 0;
+};
+
+class VideoSource : public Source
+{
+public:
+  explicit VideoSource(const Options& opt) : opt_(opt) {}
+
+  std::string open(const std::string& path)
+  {
+    path_ = path;
+    if (!fileReadable(path))
+      return "cannot read input '" + path + "': no such file or not readable";
+    try
+    {
+      cap_.open(path);
+    }
+    catch (const cv::Exception& e)
+    {
+      return "cannot open '" + path + "' as a video: " + e.what();
+    }
+    if (!cap_.isOpened())
+      return "cannot open '" + path + "' as a video (not a bag, not a folder, and OpenCV's VideoCapture cannot "
+             "decode it)";
+    const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);
+    total_ = n > 0 && std::isfinite(n) ? static_cast<int64_t>(n) : -1;
+    // Check that a frame decodes before an output is created.
+    if (!readFrame(&first_))
+      return "video '" + path + "' has no frame that can be decoded";
+    have_first_ = true;
+    return std::string();
+  }
+
+  bool next(Frame* frame) override
+  {
+    cv::Mat bgr;
+    if (have_first_)
+    {
+      bgr = first_;
+      first_.release();
+      have_first_ = false;
+    }
+    else if (!readFrame(&bgr))
+      return false;
+    const std_msgs::Header header = syntheticHeader(opt_, index_++, &frame->receive_time);
+    cv::Mat grey;
+    if (bgr.channels() == 1)
+      grey = bgr;
+    else
+      cv::cvtColor(bgr, grey, bgr.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+    if (grey.depth() != CV_8U)
+      grey.convertTo(grey, CV_8U, grey.depth() == CV_16U ? 1.0 / 257.0 : 1.0);
+    frame->skipped.clear();
+    frame->image = cv_bridge::CvImage(header, sensor_msgs::image_encodings::MONO8, grey).toImageMsg();
+    return true;
+  }
+
+  int64_t total() const override { return total_; }
+  std::string describe() const override
+  {
+    char text[64];
+    std::snprintf(text, sizeof text, "video, %g fps stamps", opt_.fps);
+    return text;
+  }
+
+private:
+  bool readFrame(cv::Mat* out)
+  {
+    try
+    {
+      return cap_.read(*out) && !out->empty();
+    }
+    catch (const cv::Exception&)
+    {
+      return false;
+    }
+  }
+
+  const Options& opt_;
+  std::string path_;
+  cv::VideoCapture cap_;
+  int64_t total_ = -1;
+  cv::Mat first_;
+  bool have_first_ = false;
+  uint64_t index_ = 0;
+};
+
+enum class InputKind
+{
+  Bag,
+  Folder,
+  Video,
+  Missing
+};
+
+InputKind inputKind(const std::string& path)
+{
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st))
+    return endsWith(lower(path), ".bag") ? InputKind::Bag : InputKind::Missing;
+  if (std::filesystem::is_directory(st))
+    return InputKind::Folder;
+  if (endsWith(lower(path), ".bag"))
+    return InputKind::Bag;
+  std::ifstream f(path, std::ios::binary);
+  char magic[8] = {0};
+  f.read(magic, sizeof magic);
+  return std::string(magic, static_cast<size_t>(std::max<std::streamsize>(f.gcount(), 0))) == "#ROSBAG " ?
+             InputKind::Bag :
+             InputKind::Video;
+}
+
 int run(const Options& opt)
 {
   using torso_tracker::FrameProcessor;
-  if (!fileReadable(opt.input))
-    return fail("cannot read input bag '" + opt.input + "': no such file or not readable");
+  const InputKind kind = inputKind(opt.input);
+  if (kind == InputKind::Missing)
+    return fail("cannot read input '" + opt.input + "': no such file or folder");
   torso_tracker::TorsoTrackerConfig config = torso_tracker::defaultConfig();
   if (!opt.params.empty())
   {
@@ -112,40 +505,37 @@ int run(const Options& opt)
   if (!param_error.empty())
     return fail("invalid parameters: " + param_error);
 
-  rosbag::Bag in;
-  try
+  // Open and check the input before creating the output, so a mistake leaves nothing behind.
+  std::unique_ptr<Source> source;
+  std::string open_error;
+  if (kind == InputKind::Bag)
   {
-    in.open(opt.input, rosbag::bagmode::Read);
+    if (opt.fps_given || opt.start_given)
+      std::cerr << "track_bag: warning: --fps and --start apply to folders and videos; a bag keeps its stamps"
+                << std::endl;
+    auto bag = std::make_unique<BagSource>();
+    open_error = bag->open(opt.input, opt.topic);
+    source = std::move(bag);
   }
-  catch (const rosbag::BagException& e)
+  else if (kind == InputKind::Folder)
   {
-    return fail("cannot open input bag '" + opt.input + "': " + e.what());
+    auto folder = std::make_unique<FolderSource>(opt);
+    open_error = folder->open(opt.input);
+    source = std::move(folder);
   }
-
-  // Check topic and type before creating the output, so a mistake leaves nothing behind.
-  std::set<std::string> topics;
-  std::string datatype;
+  else
   {
-    rosbag::View all(in);
-    for (const rosbag::ConnectionInfo* c : all.getConnections())
-    {
-      topics.insert(c->topic);
-      if (c->topic == opt.topic)
-        datatype = c->datatype;
-    }
+    auto video = std::make_unique<VideoSource>(opt);
+    open_error = video->open(opt.input);
+    source = std::move(video);
   }
-  if (topics.count(opt.topic) == 0)
-  {
-    std::string list;
-    for (const std::string& t : topics)
-      list += (list.empty() ? "" : ", ") + t;
-    return fail("topic '" + opt.topic + "' is not in '" + opt.input + "' (topics: " +
-                (list.empty() ? "none" : list) + "); choose one with --topic");
-  }
-  if (datatype != "sensor_msgs/Image")
-    return fail("topic '" + opt.topic + "' has type " + datatype + ", expected sensor_msgs/Image");
-  if (opt.output == opt.input)
+  if (!open_error.empty())
+    return fail(open_error);
+  std::error_code ec;
+  if (opt.output == opt.input || std::filesystem::equivalent(opt.output, opt.input, ec))
     return fail("--output must differ from --input");
+  if (std::filesystem::is_directory(opt.output, ec))
+    return fail("--output '" + opt.output + "' is a folder; give a bag file name");
 
   rosbag::Bag out;
   try
@@ -157,63 +547,84 @@ int run(const Options& opt)
     return fail("cannot create output bag '" + opt.output + "': " + e.what());
   }
 
-  rosbag::View view(in, rosbag::TopicQuery(opt.topic));
-  const uint32_t total = view.size();
+  const int64_t total = source->total();
   const auto t0 = std::chrono::steady_clock::now();
   auto last_progress = t0;
-  uint64_t time_resets = 0;
-  std::string first_error;
+  uint64_t time_resets = 0, unreadable = 0, entries = 0;
+  std::string first_error, first_unreadable;
   bool progress_shown = false;
-  for (const rosbag::MessageInstance& m : view)
+  Frame frame;
+  while (source->next(&frame))
   {
-    sensor_msgs::ImageConstPtr image = m.instantiate<sensor_msgs::Image>();
-    if (!image)
-      return fail("a message on '" + opt.topic + "' is not a sensor_msgs/Image");
-    torso_tracker::ProcessedFrame frame = processor.process(*image, opt.debug);
-    if (frame.time_reset)
+    ++entries;
+    if (!frame.skipped.empty())
+    {
+      if (unreadable++ == 0)
+        first_unreadable = frame.skipped;
+      std::cerr << (progress_shown ? "\n" : "") << "track_bag: warning: skipped: " << frame.skipped << std::endl;
+      continue;
+    }
+    const sensor_msgs::Image& image = *frame.image;
+    torso_tracker::ProcessedFrame result = processor.process(image, opt.debug);
+    if (result.time_reset)
     {
       ++time_resets;
       std::cerr << "\ntrack_bag: warning: time went backwards at frame " << processor.counters().in
                 << ": tracker reset" << std::endl;
     }
-    if (!frame.ok)
+    if (!result.ok)
     {
       if (first_error.empty())
-        first_error = frame.error;
+        first_error = result.error;
       continue;
     }
-    out.write("/torso", m.getTime(), frame.torso);
-    if (opt.debug && !frame.debug.empty())
-      out.write("/debug_image", m.getTime(), *cv_bridge::CvImage(image->header, "bgr8", frame.debug).toImageMsg());
+    out.write("/torso", frame.receive_time, result.torso);
+    if (opt.debug && !result.debug.empty())
+      out.write("/debug_image", frame.receive_time,
+                *cv_bridge::CvImage(image.header, "bgr8", result.debug).toImageMsg());
 
     const auto now = std::chrono::steady_clock::now();
     if (!opt.quiet && now - last_progress > std::chrono::milliseconds(500))
     {
       last_progress = now;
-      const uint64_t done = processor.counters().in;
-      std::fprintf(stderr, "\rtrack_bag: %lu/%u frames (%.0f%%)", static_cast<unsigned long>(done), total,
-                   100.0 * static_cast<double>(done) / std::max<uint32_t>(total, 1));
+      const double elapsed = std::chrono::duration<double>(now - t0).count();
+      const double rate = elapsed > 0 ? static_cast<double>(entries) / elapsed : 0.0;
+      if (total > 0)
+      {
+        const double left = rate > 0 ? static_cast<double>(std::max<int64_t>(total - static_cast<int64_t>(entries), 0)) / rate : 0.0;
+        std::fprintf(stderr, "\rtrack_bag: %lu/%ld frames (%.0f%%), %.0f fps, %.0f s left   ",
+                     static_cast<unsigned long>(entries), static_cast<long>(total),
+                     100.0 * static_cast<double>(entries) / static_cast<double>(total), rate, left);
+      }
+      else
+        std::fprintf(stderr, "\rtrack_bag: %lu frames, %.0f fps   ", static_cast<unsigned long>(entries), rate);
       progress_shown = true;
     }
   }
   out.close();
-  in.close();
   if (progress_shown)
     std::fprintf(stderr, "\n");
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const torso_tracker::FrameCounters& c = processor.counters();
-  std::printf("track_bag: %s -> %s (topic %s)\n", opt.input.c_str(), opt.output.c_str(), opt.topic.c_str());
+  std::printf("track_bag: %s -> %s (%s)\n", opt.input.c_str(), opt.output.c_str(), source->describe().c_str());
   std::printf("  frames in:       %lu\n", static_cast<unsigned long>(c.in));
   std::printf("  frames out:      %lu (%lu with a torso)\n", static_cast<unsigned long>(c.out),
               static_cast<unsigned long>(c.with_torso));
   std::printf("  frames dropped:  %lu%s%s\n", static_cast<unsigned long>(c.dropped), first_error.empty() ? "" : ", first: ",
               first_error.c_str());
+  if (kind == InputKind::Folder)
+    std::printf("  unreadable:      %lu%s%s\n", static_cast<unsigned long>(unreadable),
+                first_unreadable.empty() ? "" : ", first: ", first_unreadable.c_str());
   std::printf("  mean confidence: %.3f\n", c.meanConfidence());
   std::printf("  time resets:     %lu\n", static_cast<unsigned long>(time_resets));
   std::printf("  fps:             %.1f (%.2f s)\n", seconds > 0 ? static_cast<double>(c.in) / seconds : 0.0, seconds);
   if (c.in == 0)
-    return fail("topic '" + opt.topic + "' has no messages");
+  {
+    if (kind == InputKind::Bag)
+      return fail(static_cast<BagSource*>(source.get())->emptyError());
+    return fail("no frame of '" + opt.input + "' could be read");
+  }
   return 0;
 }
 

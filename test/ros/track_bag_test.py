@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""rostest: the offline tool track_bag on drawn bags, the committed demo bag, and bad input."""
+"""rostest: the offline tool track_bag on drawn bags, folders of PNGs, videos, the committed demo bag, and bad input."""
 import os
 import shutil
 import subprocess
@@ -7,6 +7,8 @@ import sys
 import tempfile
 import unittest
 
+import cv2
+import numpy as np
 import rosbag
 import rospkg
 import rostest
@@ -149,7 +151,8 @@ class TrackBag(unittest.TestCase):
             self.assertIn('usage:', r.stderr, args)
         r = self.run_tool('--help')
         self.assertEqual(r.returncode, 0)
-        self.assertIn('--input IN.bag', r.stdout)
+        self.assertIn('--input IN ', r.stdout)
+        self.assertIn('IN.bag', r.stdout)
 
     def test_bad_params_file_is_a_clear_error(self):
         params = os.path.join(self.tmp, 'bad.yaml')
@@ -160,6 +163,152 @@ class TrackBag(unittest.TestCase):
         self.assertIn('threshold', r.stderr)
         self.assertIn('outside', r.stderr)
 
+
+    # ---- folders of PNGs and videos ---------------------------------------------------------------------
+    def walk_frames(self, n, blank=()):
+        frames = []
+        for i in range(n):
+            mono = bag_test_utils.figure(dx=i % 40 - 20)
+            if i in blank:
+                mono[:] = 0
+            frames.append(mono)
+        return frames
+
+    def png_folder(self, name, frames, names=None):
+        folder = os.path.join(self.tmp, name)
+        os.makedirs(folder)
+        names = names or ['%04d.png' % i for i in range(len(frames))]
+        # Written in reverse so the directory order is not the name order.
+        for fname, mono in reversed(list(zip(names, frames))):
+            self.assertTrue(cv2.imwrite(os.path.join(folder, fname), mono))
+        return folder
+
+    def test_png_folder_in_name_order_with_stamps_from_fps_and_start(self):
+        frames = self.walk_frames(12, blank=(3,))
+        folder = self.png_folder('pngs', frames)
+        with open(os.path.join(folder, 'README.txt'), 'w') as f:
+            f.write('not an image\n')
+        out = os.path.join(self.tmp, 'pngs.bag')
+        r = self.run_tool('--input', folder, '--output', out, '--fps', '10', '--start', '5', '--frame-id', 'cam0',
+                          '--debug')
+        self.assertEqual(r.returncode, 0, r.stderr)
+        records = self.read(out)
+        torsos = [(m, t) for topic, m, t in records if topic == '/torso']
+        debug = [m for topic, m, _ in records if topic == '/debug_image']
+        self.assertEqual(len(torsos), 12)
+        self.assertEqual(len(debug), 12)
+        for i, (m, t) in enumerate(torsos):
+            self.assertEqual(m.header.seq, i)
+            self.assertEqual(m.header.frame_id, 'cam0')
+            self.assertAlmostEqual(m.header.stamp.to_sec(), 5 + i / 10.0, places=6)
+            self.assertEqual(t, m.header.stamp)
+            if i == 3:
+                self.assertEqual((m.box.width, m.confidence, m.torso_segment), (0, 0.0, -1), 'file 0003.png is blank')
+            else:
+                self.assertTrue(m.segments, 'frame %d has a figure but no segments' % i)
+        self.assertEqual(debug[0].encoding, 'bgr8')
+        self.assertIn('12 PNG files', r.stdout)
+        self.assertIn('1 other entries ignored', r.stdout)
+        self.assertIn('frames in:       12', r.stdout)
+
+    def test_png_folder_default_fps_is_30_and_colour_and_16_bit_pngs_are_read(self):
+        frames = self.walk_frames(4)
+        folder = os.path.join(self.tmp, 'mixed')
+        os.makedirs(folder)
+        cv2.imwrite(os.path.join(folder, 'a.png'), frames[0])
+        cv2.imwrite(os.path.join(folder, 'b.png'), cv2.cvtColor(frames[1], cv2.COLOR_GRAY2BGR))
+        cv2.imwrite(os.path.join(folder, 'c.PNG'), cv2.cvtColor(frames[2], cv2.COLOR_GRAY2BGRA))
+        cv2.imwrite(os.path.join(folder, 'd.png'), frames[3].astype(np.uint16) * 257)
+        out = os.path.join(self.tmp, 'mixed.bag')
+        r = self.run_tool('--input', folder, '--output', out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        torsos = [m for _, m, _ in self.read(out)]
+        self.assertEqual(len(torsos), 4)
+        self.assertEqual([round(m.header.stamp.to_sec() * 30) for m in torsos], [0, 1, 2, 3])
+        self.assertEqual(torsos[0].header.frame_id, 'camera')
+        self.assertTrue(all(m.segments for m in torsos), 'a grey, colour, colour+alpha or 16-bit PNG lost its figure')
+
+    def test_unreadable_png_is_skipped_with_a_warning(self):
+        folder = self.png_folder('broken', self.walk_frames(5))
+        with open(os.path.join(folder, '0002.png'), 'wb') as f:
+            f.write(b'\x89PNG\r\n\x1a\n truncated')
+        out = os.path.join(self.tmp, 'broken.bag')
+        r = self.run_tool('--input', folder, '--output', out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn('skipped', r.stderr)
+        self.assertIn('0002.png', r.stderr)
+        self.assertIn('unreadable:      1', r.stdout)
+        self.assertEqual([m.header.seq for _, m, _ in self.read(out)], [0, 1, 3, 4])
+
+    def test_folder_without_pngs_is_a_clear_error(self):
+        folder = os.path.join(self.tmp, 'empty')
+        os.makedirs(folder)
+        out = os.path.join(self.tmp, 'empty.bag')
+        r = self.run_tool('--input', folder, '--output', out)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn('has no .png files', r.stderr)
+        self.assertFalse(os.path.exists(out), 'an output was created for a failed run')
+
+    def write_video(self, path, fourcc, frames, fps=30):
+        h, w = frames[0].shape
+        writer = cv2.VideoWriter(path, cv2.VideoWriter_fourcc(*fourcc), fps, (w, h))
+        self.assertTrue(writer.isOpened(), 'OpenCV cannot write %s with %s' % (path, fourcc))
+        for mono in frames:
+            writer.write(cv2.cvtColor(mono, cv2.COLOR_GRAY2BGR))
+        writer.release()
+
+    def check_video(self, name, fourcc):
+        video = os.path.join(self.tmp, name)
+        self.write_video(video, fourcc, self.walk_frames(20, blank=(5,)))
+        out = os.path.join(self.tmp, name + '.bag')
+        r = self.run_tool('--input', video, '--output', out, '--debug')
+        self.assertEqual(r.returncode, 0, r.stderr)
+        torsos = [m for topic, m, _ in self.read(out) if topic == '/torso']
+        self.assertEqual(len(torsos), 20)
+        self.assertEqual([m.header.seq for m in torsos], list(range(20)))
+        self.assertAlmostEqual(torsos[19].header.stamp.to_sec(), 19 / 30.0, places=6)
+        self.assertEqual(torsos[5].torso_segment, -1, 'frame 5 of the video is black')
+        self.assertEqual(torsos[5].box.width, 0)
+        with_figure = [m for i, m in enumerate(torsos) if i != 5]
+        self.assertTrue(all(m.segments for m in with_figure), 'compression noise or decoding lost the figure')
+        self.assertGreater(sum(1 for m in with_figure if m.box.width > 0), 10)
+        self.assertIn('video', r.stdout)
+
+    def test_avi_video(self):
+        self.check_video('walk.avi', 'MJPG')
+
+    def test_mp4_video(self):
+        self.check_video('walk.mp4', 'mp4v')
+
+    def test_file_that_is_neither_bag_nor_video_is_a_clear_error(self):
+        junk = os.path.join(self.tmp, 'junk.avi')
+        with open(junk, 'w') as f:
+            f.write('not a video\n')
+        out = os.path.join(self.tmp, 'junk_out.bag')
+        r = self.run_tool('--input', junk, '--output', out)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn('as a video', r.stderr)
+        self.assertFalse(os.path.exists(out))
+
+    def test_missing_input_without_bag_extension_is_a_clear_error(self):
+        r = self.run_tool('--input', os.path.join(self.tmp, 'frames_nope'), '--output', os.path.join(self.tmp, 'n.bag'))
+        self.assertEqual(r.returncode, 1)
+        self.assertIn('no such file or folder', r.stderr)
+
+    def test_bad_fps_and_start_exit_2(self):
+        folder = self.png_folder('fps', self.walk_frames(2))
+        for args in (['--fps', '0'], ['--fps', '-5'], ['--fps', 'abc'], ['--fps', 'nan'], ['--fps'],
+                     ['--start', '-1'], ['--start', '1x']):
+            r = self.run_tool('--input', folder, '--output', os.path.join(self.tmp, 'f.bag'), *args)
+            self.assertEqual(r.returncode, 2, args)
+            self.assertIn('usage:', r.stderr, args)
+            self.assertIn(args[0], r.stderr.splitlines()[0], args)
+
+    def test_help_explains_the_inputs(self):
+        r = self.run_tool('--help')
+        self.assertEqual(r.returncode, 0)
+        for words in ('folder of .png files', 'VideoCapture', '--fps F', '--start S', '--frame-id', 'Exit status'):
+            self.assertIn(words, r.stdout)
 
 if __name__ == '__main__':
     rostest.rosrun(PKG, 'track_bag', TrackBag, sys.argv)
