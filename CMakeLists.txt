@@ -45,7 +45,8 @@ add_library(torso_tracker_core
   src/core/torso_model.cpp
   src/core/matching.cpp
   src/core/pipeline.cpp
-  src/core/debug_drawing.cpp)
+  src/core/debug_drawing.cpp
+  src/core/background_subtraction.cpp)
 target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(torso_tracker_core PUBLIC ${OpenCV_LIBS} PRIVATE CGAL::CGAL Eigen3::Eigen)
 

@@ -32,6 +32,8 @@ struct TrackerParams
   double torso_top = 0.18;          ///< Improved: torso top (neck base) as a fraction of the figure height
   double torso_bottom = 0.49;       ///< Improved: torso bottom (hips) as a fraction of the figure height
   double head_band = 0.5;           ///< Improved: the figure's top is read within +- this many radii of the ball
+  double run_weight = 0.5;          ///< Improved: weight of the rows' silhouette runs in the box's sides (0: off)
+  double run_quantile = 0.7;        ///< Improved: the sides are this outer quantile of the runs' ends
   BoxModel box_model = BoxModel::Equivalent;  ///< which box of a segment the model tracks
   int window_size = 7;            ///< W_s, frames in the back window (thesis 4.5)
   double tolerance = 1.0;         ///< t, in standard deviations (thesis 4.5)
@@ -86,6 +88,9 @@ cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::R
 /// into the segment widen its moments, not the ball). Vertically: the figure's height H runs from the highest
 /// contour vertex within +- head_band radii of the ball's column (the head: arms raised beside it do not count)
 /// to the lowest contour vertex (the feet); the torso spans [top, bottom] * H below the head's top.
+/// Then, with run_weight > 0, each side moves towards the silhouette's run through the box's centre column over
+/// the box's rows (the figure's inside between the nearest contour crossings left and right): the left end's
+/// (1 - run_quantile) quantile and the right end's run_quantile quantile, weighted run_weight against the side.
 /// Returns an empty rect (and index -1) when no segment has a ball or the contours are empty.
 cv::Rect2f bodyProportionBox(const Segmentation& segmentation, const TrackerParams& params, int* index = nullptr);
 

@@ -321,7 +321,61 @@ cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& param
     return cv::Rect2f();
   if (index)
     *index = best;
-  return {cx - 0.5f * w, y0, w, y1 - y0};
+  float left = cx - 0.5f * w, right = cx + 0.5f * w;
+  const double rw = std::clamp(params.run_weight, 0.0, 1.0);
+  if (rw > 0.0)
+  {
+    // The torso's own width at each row: the segment's moments carry arms merged into it and the ball only
+    // the narrowest part; the silhouette's run through the centre column is the body at that height.
+    std::vector<float> lefts, rights;
+    for (int y = static_cast<int>(std::ceil(y0)); y <= static_cast<int>(std::floor(y1)); ++y)
+    {
+      const float yc = static_cast<float>(y);
+      float l = std::numeric_limits<float>::lowest(), rt = std::numeric_limits<float>::max();
+      int crossings_left = 0;
+      for (const auto& c : contours)
+        for (size_t i = 0, n = c.size(); n >= 3 && i < n; ++i)
+        {
+          const cv::Point2f& a = c[i];
+          const cv::Point2f& b = c[(i + 1) % n];
+          if ((a.y > yc) == (b.y > yc))
+            continue;  // the edge does not cross the row (half-open: a vertex on the row counts once)
+          const float x = a.x + (yc - a.y) / (b.y - a.y) * (b.x - a.x);
+          if (!std::isfinite(x))
+            continue;
+          if (x < cx)
+          {
+            ++crossings_left;
+            l = std::max(l, x);
+          }
+          else
+            rt = std::min(rt, x);
+        }
+      if (crossings_left % 2 == 1 && rt < std::numeric_limits<float>::max())
+      {
+        lefts.push_back(l);
+        rights.push_back(rt);
+      }
+    }
+    if (lefts.size() >= 3)
+    {
+      const double q = std::clamp(params.run_quantile, 0.0, 1.0);
+      auto quantile = [](std::vector<float>& v, double f) {
+        std::sort(v.begin(), v.end());
+        const double pos = f * static_cast<double>(v.size() - 1);
+        const size_t i = static_cast<size_t>(std::floor(pos));
+        const size_t j = std::min(i + 1, v.size() - 1);
+        return static_cast<float>(v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]));
+      };
+      const float run_left = quantile(lefts, 1.0 - q), run_right = quantile(rights, q);
+      if (run_right > run_left)
+      {
+        left = static_cast<float>(rw * run_left + (1.0 - rw) * left);
+        right = static_cast<float>(rw * run_right + (1.0 - rw) * right);
+      }
+    }
+  }
+  return {left, y0, right - left, y1 - y0};
 }
 
 TorsoTracker::TorsoTracker(const TrackerParams& params) : params_(params) {}

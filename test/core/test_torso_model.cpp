@@ -300,6 +300,7 @@ Segmentation proportionFigure()
 TEST(TorsoModelProportion, SpansTheFigureHeightFractionsAndCapsTheWidthAtTheBall)
 {
   TrackerParams p;  // half width 1.05 r, top 0.18 H, bottom 0.49 H
+  p.run_weight = 0.0;
   int index = -1;
   const cv::Rect2f b = bodyProportionBox(proportionFigure(), p, &index);
   EXPECT_EQ(index, 0);
@@ -314,7 +315,9 @@ TEST(TorsoModelProportion, NarrowCoreBoxKeepsItsOwnWidth)
   Segmentation seg = proportionFigure();
   seg.segments[0].core_box = cv::Rect2f(45, 10, 12, 60);
   seg.segments[0].box = seg.segments[0].core_box;
-  const cv::Rect2f b = bodyProportionBox(seg, TrackerParams());
+  TrackerParams p;
+  p.run_weight = 0.0;
+  const cv::Rect2f b = bodyProportionBox(seg, p);
   EXPECT_NEAR(b.width, 12.f, 1e-4);
   EXPECT_NEAR(b.x, 45.f, 1e-4);
 }
@@ -354,4 +357,35 @@ TEST(TorsoModelProportion, NoBallOrNoContourGivesAnEmptyBox)
   EXPECT_EQ(index, -1);
   Segmentation none;
   EXPECT_EQ(bodyProportionBox(none, TrackerParams(), &index).area(), 0.f);
+}
+
+TEST(TorsoModelProportion, RowRunsPullTheSidesTowardsTheSilhouette)
+{
+  // The body below the head is 40 px wide (x 30..70); the ball caps the box at 21 px (39.5..60.5).
+  TrackerParams p;
+  p.run_weight = 1.0;
+  cv::Rect2f b = bodyProportionBox(proportionFigure(), p);
+  EXPECT_NEAR(b.x, 30.f, 1e-3);
+  EXPECT_NEAR(b.x + b.width, 70.f, 1e-3);
+  p.run_weight = 0.5;  // the default: half-way
+  b = bodyProportionBox(proportionFigure(), p);
+  EXPECT_NEAR(b.x, 34.75f, 1e-3);
+  EXPECT_NEAR(b.x + b.width, 65.25f, 1e-3);
+  EXPECT_NEAR(b.y, 18.f, 1e-4);  // the rows are untouched
+}
+
+TEST(TorsoModelProportion, RunQuantileIgnoresAFewRowsWidenedByAnArm)
+{
+  // An arm touching the torso's right side over 5 of the box's 31 rows widens those rows' runs to x = 90;
+  // the 0.7 quantile of the right ends is still the torso's side.
+  Segmentation seg = proportionFigure();
+  seg.contours = polygonContour({{40, 0}, {60, 0}, {60, 10}, {70, 10}, {70, 20}, {90, 20}, {90, 25}, {70, 25},
+                                 {70, 100}, {30, 100}, {30, 10}, {40, 10}},
+                                1.f);
+  TrackerParams p;
+  p.run_weight = 1.0;
+  const cv::Rect2f b = bodyProportionBox(seg, p);
+  EXPECT_NEAR(b.x + b.width, 70.f, 1e-3);
+  p.run_quantile = 1.0;  // the outermost end takes the arm in
+  EXPECT_NEAR(bodyProportionBox(seg, p).br().x, 90.f, 1e-3);
 }
