@@ -1,0 +1,10 @@
+# Reliability rostests (docs/reliability.md): bad input, content, time, parameters, lazy subscription,
+# a parameter storm from a second process, subscribe cycles and overload, in a manager with a second nodelet.
+# The soak (100,000 frames) is `make soak` (mk/soak.mk), not part of ctest.
+if(CATKIN_ENABLE_TESTING)
+  add_rostest_gtest(reliability_nodelet test/ros/reliability_input.test test/ros/reliability_nodelet.cpp)
+  target_link_libraries(reliability_nodelet torso_tracker_ros ${catkin_LIBRARIES})
+  add_dependencies(reliability_nodelet ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+  add_rostest(test/ros/reliability_storm.test DEPENDENCIES reliability_nodelet)
+  add_rostest(test/ros/reliability_overload.test DEPENDENCIES reliability_nodelet)
+endif()
