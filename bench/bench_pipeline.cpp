@@ -118,6 +118,21 @@ void BM_EndToEnd(benchmark::State& state)
   }
 }
 
+// Cost against the number of contour samples: the sample spacing (state.range(0) / 4 px) of the pipeline
+// at 640x480 sets how many samples the triangulation and segmentation see.
+void BM_SegmentVsSamples(benchmark::State& state)
+{
+  const auto frames = sequence(kSizes[2]);
+  PipelineParams p;
+  p.sampling.spacing = static_cast<double>(state.range(0)) / 4.0;
+  Pipeline pipeline(p);
+  PreprocessResult pre = preprocess(frames[0], p.preprocess);
+  state.counters["samples"] = static_cast<double>(sampleContour(pre.outer_contour, p.sampling).size());
+  size_t i = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(pipeline.segment(frames[i++ % frames.size()]));
+}
+
 void sizes(benchmark::internal::Benchmark* b)
 {
   for (int i = 0; i < 4; ++i)
@@ -135,6 +150,12 @@ BENCHMARK(BM_TriangulationAndFlowSegmentation)->Apply(sizes);
 BENCHMARK(BM_PreprocessPlusSegmentation)->Apply(sizes);
 BENCHMARK(BM_TrackingUpdateAndMatching)->Apply(sizes);
 BENCHMARK(BM_EndToEnd)->Apply(sizes);
+BENCHMARK(BM_SegmentVsSamples)
+    ->Arg(4)->Arg(6)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32)
+    ->ArgName("spacing_x4")
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
 
 int main(int argc, char** argv)
 {

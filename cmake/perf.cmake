@@ -1,0 +1,12 @@
+# Performance tools (issue 6): benchmarks and the nodelet latency probe. Nothing here is built by default.
+#   make -C BUILD bench_pipeline bench_tracker latency_probe
+if(benchmark_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_tracker.cpp)
+  add_executable(bench_tracker EXCLUDE_FROM_ALL bench/bench_tracker.cpp)
+  target_link_libraries(bench_tracker torso_tracker_core benchmark::benchmark)
+endif()
+
+# Publishes mono8 frames at a rate into the nodelet hosted in the same process and times the TorsoStamped.
+add_executable(latency_probe EXCLUDE_FROM_ALL src/tools/latency_probe.cpp)
+target_link_libraries(latency_probe ${catkin_LIBRARIES} ${OpenCV_LIBS})
+target_include_directories(latency_probe PRIVATE include ${OpenCV_INCLUDE_DIRS})
+add_dependencies(latency_probe ${PROJECT_NAME}_generate_messages_cpp torso_tracker_nodelet)

@@ -1,0 +1,266 @@
+// latency_probe: hosts the torso_tracker nodelet and a frame source in ONE process (nodelet::Loader is the
+// manager, messages pass intra-process as shared pointers, as between nodelets of one manager), publishes
+// mono8 silhouettes at a fixed rate and times publish -> received TorsoStamped (matched by header stamp).
+//
+//   rosrun torso_tracker latency_probe --rate 30 --seconds 20 [--debug] [--width 320 --height 240]
+//                                      [--queue-size 1] [--json OUT.json]
+//
+// Prints sent / answered / dropped, latency p50/p90/p99/max [ms], the answered rate, and the process's RSS
+// at the start and end of the timed run (a growing queue would show as growing RSS and latency).
+// Needs a running roscore (ROS_MASTER_URI). Numbers are printed, nothing is asserted.
+#include <torso_tracker/ros/msgs.hpp>
+
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+namespace
+{
+struct Options
+{
+  double rate = 30.0, seconds = 10.0, warmup = 1.0;
+  int width = 320, height = 240, queue_size = 1;
+  bool debug = false;
+  std::string json;
+};
+
+// The benchmark's stick figure (bench/bench_pipeline.cpp), `dx` px to the right at 320x240 scale.
+cv::Mat figure(cv::Size size, int dx)
+{
+  const double s = size.width / 320.0;
+  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
+  const auto P = [&](double x, double y) { return cv::Point(cvRound((x + dx) * s), cvRound(y * s)); };
+  const auto T = [&](double t) { return std::max(1, cvRound(t * s)); };
+  cv::ellipse(m, P(160, 110), cv::Size(T(28), T(45)), 0, 0, 360, 255, cv::FILLED);
+  cv::circle(m, P(160, 50), T(14), 255, cv::FILLED);
+  cv::line(m, P(160, 60), P(160, 70), 255, T(10));
+  cv::line(m, P(138, 80), P(100, 120), 255, T(11));
+  cv::line(m, P(182, 80), P(220, 120), 255, T(11));
+  cv::line(m, P(148, 145), P(130, 215), 255, T(15));
+  cv::line(m, P(172, 145), P(190, 215), 255, T(15));
+  return m;
+}
+
+long rssKb()
+{
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmRSS:", 0) == 0)
+      return std::atol(line.c_str() + 6);
+  return -1;
+}
+
+double pct(std::vector<double> v, double q)
+{
+  if (v.empty())
+    return -1.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+using Clock = std::chrono::steady_clock;
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "latency_probe", ros::init_options::AnonymousName);
+  Options o;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* {
+      if (i + 1 >= argc)
+      {
+        std::fprintf(stderr, "latency_probe: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--rate")
+      o.rate = std::atof(next());
+    else if (a == "--seconds")
+      o.seconds = std::atof(next());
+    else if (a == "--warmup")
+      o.warmup = std::atof(next());
+    else if (a == "--width")
+      o.width = std::atoi(next());
+    else if (a == "--height")
+      o.height = std::atoi(next());
+    else if (a == "--queue-size")
+      o.queue_size = std::atoi(next());
+    else if (a == "--debug")
+      o.debug = true;
+    else if (a == "--json")
+      o.json = next();
+    else
+    {
+      std::fprintf(stderr, "latency_probe: unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (!(o.rate > 0) || o.width < 16 || o.height < 16)
+  {
+    std::fprintf(stderr, "latency_probe: bad --rate/--width/--height\n");
+    return 2;
+  }
+
+  const std::string ns = "/latency_probe_" + std::to_string(getpid());
+  const std::string tracker = ns + "/torso_tracker";
+  ros::NodeHandle nh;
+  nh.setParam(tracker + "/queue_size", o.queue_size);
+  nh.setParam(tracker + "/lazy", false);
+
+  nodelet::Loader loader;  // this process is the manager
+  nodelet::M_string remap;
+  remap[tracker + "/image"] = ns + "/image";
+  remap[tracker + "/torso"] = ns + "/torso";
+  remap[tracker + "/debug_image"] = ns + "/debug_image";
+  if (!loader.load(tracker, "torso_tracker/torso_tracker", remap, nodelet::V_string()))
+  {
+    std::fprintf(stderr, "latency_probe: cannot load torso_tracker/torso_tracker (devel/setup.bash sourced?)\n");
+    return 1;
+  }
+
+  // Pre-built frames (allocation and drawing are not timed): 64 steps of a figure walking back and forth.
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 64; ++i)
+    frames.push_back(figure(cv::Size(o.width, o.height), (i < 32 ? i : 64 - i) - 16));
+
+  std::mutex m;
+  std::unordered_map<uint64_t, Clock::time_point> sent;  // stamp (ns) -> publish time
+  std::vector<double> latency_ms;
+  std::atomic<bool> timing{false};
+  std::atomic<uint64_t> answered{0}, debug_images{0};
+
+  ros::Subscriber torso_sub = nh.subscribe<torso_tracker::TorsoStamped>(
+      ns + "/torso", 1000, [&](const torso_tracker::TorsoStamped::ConstPtr& msg) {
+        const auto now = Clock::now();
+        std::lock_guard<std::mutex> lock(m);
+        auto it = sent.find(msg->header.stamp.toNSec());
+        if (it == sent.end())
+          return;
+        if (timing)
+        {
+          latency_ms.push_back(std::chrono::duration<double, std::milli>(now - it->second).count());
+          ++answered;
+        }
+        sent.erase(it);
+      });
+  ros::Subscriber debug_sub;
+  if (o.debug)
+    debug_sub = nh.subscribe<sensor_msgs::Image>(ns + "/debug_image", 1,
+                                                 [&](const sensor_msgs::Image::ConstPtr&) { ++debug_images; });
+  ros::Publisher pub = nh.advertise<sensor_msgs::Image>(ns + "/image", 1);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+
+  // Wait for the connections (intra-process, but discovery goes through the master).
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  while ((pub.getNumSubscribers() == 0 || torso_sub.getNumPublishers() == 0 ||
+          (o.debug && debug_sub.getNumPublishers() == 0)) &&
+         Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (pub.getNumSubscribers() == 0)
+  {
+    std::fprintf(stderr, "latency_probe: the nodelet did not subscribe\n");
+    return 1;
+  }
+
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate));
+  uint64_t published = 0, timed_published = 0;
+  long rss_start = -1;
+  auto t_next = Clock::now();
+  const auto t_begin = t_next;
+  const auto t_timed = t_begin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.warmup));
+  const auto t_end = t_timed + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
+  uint64_t stamp_ns = 1000000000ull;
+  while (ros::ok())
+  {
+    std::this_thread::sleep_until(t_next);
+    const auto now = Clock::now();
+    if (now >= t_end)
+      break;
+    if (!timing && now >= t_timed)
+    {
+      timing = true;
+      rss_start = rssKb();
+    }
+    sensor_msgs::ImagePtr img = boost::make_shared<sensor_msgs::Image>();
+    const cv::Mat& f = frames[published % frames.size()];
+    img->header.frame_id = "camera";
+    stamp_ns += static_cast<uint64_t>(1e9 / o.rate);  // increasing stamps: no tracker resets
+    img->header.stamp.fromNSec(stamp_ns);
+    img->height = static_cast<uint32_t>(f.rows);
+    img->width = static_cast<uint32_t>(f.cols);
+    img->encoding = sensor_msgs::image_encodings::MONO8;
+    img->step = static_cast<uint32_t>(f.cols);
+    img->data.assign(f.data, f.data + f.total());
+    {
+      std::lock_guard<std::mutex> lock(m);
+      if (sent.size() > 100000)
+        sent.clear();  // never answered (dropped by the queue): keep the bookkeeping bounded
+      sent[stamp_ns] = Clock::now();
+    }
+    pub.publish(img);
+    ++published;
+    if (timing)
+      ++timed_published;
+    t_next += period;
+    if (t_next < Clock::now() - period * 4)
+      t_next = Clock::now();  // the publisher itself fell behind: do not burst
+  }
+  const double timed_s = std::chrono::duration<double>(Clock::now() - t_timed).count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the last answers arrive
+  timing = false;
+  const long rss_end = rssKb();
+  std::vector<double> lat;
+  {
+    std::lock_guard<std::mutex> lock(m);
+    lat = latency_ms;
+  }
+  const double sent_rate = static_cast<double>(timed_published) / timed_s;
+  const double answered_rate = static_cast<double>(lat.size()) / timed_s;
+  const double dropped = timed_published > 0 ? 1.0 - static_cast<double>(lat.size()) / timed_published : 0.0;
+  std::printf("latency_probe: %dx%d, rate %.0f Hz (sent %.1f/s), %s, queue_size %d, %.1f s timed\n", o.width, o.height,
+              o.rate, sent_rate, o.debug ? "debug_image subscribed" : "no debug_image subscriber", o.queue_size,
+              timed_s);
+  std::printf("  sent %lu, answered %zu (%.1f/s), dropped %.1f %%, debug images %lu\n",
+              static_cast<unsigned long>(timed_published), lat.size(), answered_rate, 100.0 * dropped,
+              static_cast<unsigned long>(debug_images.load()));
+  std::printf("  latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", pct(lat, 0.5), pct(lat, 0.9), pct(lat, 0.99),
+              lat.empty() ? -1.0 : *std::max_element(lat.begin(), lat.end()));
+  std::printf("  RSS kB: start %ld end %ld\n", rss_start, rss_end);
+  if (!o.json.empty())
+  {
+    std::ofstream j(o.json);
+    j << "{\"width\": " << o.width << ", \"height\": " << o.height << ", \"rate\": " << o.rate
+      << ", \"sent_rate\": " << sent_rate << ", \"debug\": " << (o.debug ? "true" : "false")
+      << ", \"queue_size\": " << o.queue_size << ", \"seconds\": " << timed_s << ", \"sent\": " << timed_published
+      << ", \"answered\": " << lat.size() << ", \"answered_rate\": " << answered_rate << ", \"dropped_fraction\": "
+      << dropped << ", \"p50_ms\": " << pct(lat, 0.5) << ", \"p90_ms\": " << pct(lat, 0.9)
+      << ", \"p99_ms\": " << pct(lat, 0.99)
+      << ", \"max_ms\": " << (lat.empty() ? -1.0 : *std::max_element(lat.begin(), lat.end()))
+      << ", \"rss_start_kb\": " << rss_start << ", \"rss_end_kb\": " << rss_end << "}\n";
+  }
+  spinner.stop();
+  loader.clear();
+  return 0;
+}
