@@ -1,6 +1,7 @@
 // The pipeline facade: cv::Mat silhouette in, segments and tracked torso out. ROS-free.
 #pragma once
 
+#include <torso_tracker/body_labelling.hpp>
 #include <torso_tracker/contour_sampling.hpp>
 #include <torso_tracker/flow_segmentation.hpp>
 #include <torso_tracker/preprocessing.hpp>
@@ -18,6 +19,8 @@ struct PipelineParams
   SamplingParams sampling;
   SegmentationParams segmentation;
   TrackerParams tracker;
+  LabellingParams labelling;
+  bool label_parts = true;          ///< label head, arms and legs (thesis 6.1); false: only "torso"
   int max_image_side = 8192;        ///< larger images are refused (documented size limit) [px]
   long max_image_pixels = 25000000; ///< larger images are refused [px]
 };
@@ -58,6 +61,7 @@ public:
 private:
   PipelineParams params_;
   TorsoTracker tracker_;
+  BodyLabeller labeller_;
 };
 
 }  // namespace torso_tracker

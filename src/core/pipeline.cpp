@@ -110,6 +110,8 @@ std::string validateParams(const PipelineParams& p)
     err << "search_radius must be in [0, 1000]; ";
   if (bad(p.tracker.accept_distance, 0.0, 1e6) || bad(p.tracker.max_match_distance, 0.0, 1e6))
     err << "match distances must be >= 0; ";
+  if (p.labelling.window_size < 1 || p.labelling.window_size > 10000 || bad(p.labelling.tolerance, 0.0, 1000.0))
+    err << "labelling window_size must be in [1, 10000] and tolerance in [0, 1000]; ";
   if (p.tracker.max_missed_frames < 0)
     err << "max_missed_frames must be >= 0; ";
   if (p.max_image_side < 1 || p.max_image_pixels < 1)
@@ -120,7 +122,8 @@ std::string validateParams(const PipelineParams& p)
   return s;
 }
 
-Pipeline::Pipeline(const PipelineParams& params) : params_(params), tracker_(params.tracker)
+Pipeline::Pipeline(const PipelineParams& params)
+  : params_(params), tracker_(params.tracker), labeller_(params.labelling)
 {
 }
 
@@ -132,14 +135,16 @@ std::string Pipeline::setParams(const PipelineParams& params)
   const bool reset_needed = segmentationChanged(params_, params);
   params_ = params;
   tracker_.setParams(params.tracker);
+  labeller_.setParams(params.labelling);
   if (reset_needed)
-    tracker_.reset();
+    reset();
   return {};
 }
 
 void Pipeline::reset()
 {
   tracker_.reset();
+  labeller_.reset();
 }
 
 Segmentation Pipeline::segment(const cv::Mat& silhouette, PreprocessResult* preprocessed) const
@@ -196,8 +201,10 @@ FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
     }
     r.segmentation = segment(silhouette, &r.preprocess);
     r.torso = tracker_.update(r.segmentation, stamp);
-    if (r.torso.valid && r.torso.segment_index >= 0 &&
-        r.torso.segment_index < static_cast<int>(r.segmentation.segments.size()))
+    if (params_.label_parts)
+      labeller_.label(r.segmentation, r.torso);  // thesis 6.1: head, arms, legs beside the torso
+    else if (r.torso.valid && r.torso.segment_index >= 0 &&
+             r.torso.segment_index < static_cast<int>(r.segmentation.segments.size()))
       r.segmentation.segments[r.torso.segment_index].label = "torso";
     r.ok = true;
   }
