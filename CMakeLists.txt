@@ -44,6 +44,7 @@ add_library(torso_tracker_core
   src/core/flow_segmentation.cpp
   src/core/torso_model.cpp
   src/core/matching.cpp
+  src/core/body_labelling.cpp
   src/core/pipeline.cpp
   src/core/debug_drawing.cpp
   src/core/background_subtraction.cpp)
