@@ -343,8 +343,8 @@ def lsan_track_bag(n, work, results):
     bag = os.path.join(work, 'soak_%d.bag' % n)
     if not os.path.exists(bag):
         write_bag(bag, n)
-    exe = subprocess.run(['catkin_find', '--first-only', 'torso_tracker', 'track_bag'], capture_output=True,
-                         text=True).stdout.strip()
+    exe = next((os.path.join(d, 'lib/torso_tracker/track_bag') for d in os.environ.get('CMAKE_PREFIX_PATH', '').split(':')
+                if d and os.path.exists(os.path.join(d, 'lib/torso_tracker/track_bag'))), 'track_bag')
     start = time.time()
     proc = subprocess.run([exe, '--input', bag, '--output', os.path.join(work, 'lsan_out.bag'), '--quiet'],
                           capture_output=True, text=True, env=lsan_env(os.environ))
