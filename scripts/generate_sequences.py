@@ -44,20 +44,21 @@ def write_sequence(spec, out_dir, bag=True, json_out=True, compression='bz2', lo
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument('--motion', choices=sorted(MOTIONS), default='walk_across')
+    p.add_argument('--motion', choices=sorted(MOTIONS), default='walk_across',
+                   help='the movement to render (default walk_across; --list describes each)')
     p.add_argument('--frames', type=int, help='frame count (default: the motion\'s own length)')
-    p.add_argument('--seed', type=int, default=1)
+    p.add_argument('--seed', type=int, default=1, help='seed of the motion\'s variation (phase offsets, speed) and of the corruptions (default 1)')
     p.add_argument('--corrupt', default='none', help=corrupt.HELP)
-    p.add_argument('--width', type=int, default=320)
-    p.add_argument('--height', type=int, default=240)
+    p.add_argument('--width', type=int, default=320, help='image width [px] (default 320)')
+    p.add_argument('--height', type=int, default=240, help='image height [px] (default 240)')
     p.add_argument('--name', help='output base name (default: MOTION_sSEED)')
-    p.add_argument('--out-dir', default='.')
+    p.add_argument('--out-dir', default='.', help='folder for NAME.bag and NAME.json (default: .)')
     p.add_argument('--all', action='store_true', help='the standard evaluation set: each motion clean and noisy')
     p.add_argument('--demo', action='store_true', help='write rosbag/demo.bag (%s, %d frames, corrupt=%s)'
                    % (sequences.DEMO.motion, sequences.DEMO.frames, sequences.DEMO.corrupt))
     p.add_argument('--list', action='store_true', help='list motions, corruptions and the standard set')
     p.add_argument('--no-bag', action='store_true', help='JSON only (needs no ROS)')
-    p.add_argument('--no-json', action='store_true')
+    p.add_argument('--no-json', action='store_true', help='bag only (ground truth stays in its /torso_ground_truth topic)')
     a = p.parse_args(argv)
 
     if a.list:
