@@ -10,6 +10,7 @@ import argparse
 import json
 import math
 import os
+import re
 
 import cv2
 import numpy as np
@@ -32,9 +33,9 @@ def load(path):
         if b.get('aggregate_name') != 'median':
             continue
         name = b['run_name']
-        fam, _, arg = name.partition('/')
-        arg = arg.split(':')[-1]
-        med[(fam, int(arg))] = b
+        fam, _, rest = name.partition('/')
+        m = re.search(r':(\d+)', rest)  # 'size_...:1/repeats:3' -> 1
+        med[(fam, int(m.group(1)))] = b
     return data, med
 
 

@@ -14,23 +14,52 @@ cv::Rect grow(const cv::Rect& r, int margin, const cv::Size& bounds)
   return g & cv::Rect(0, 0, bounds.width, bounds.height);
 }
 
+// Per-thread work buffers that only grow: the ROI changes size every frame, views into these keep the hot
+// path free of image allocations once the largest ROI has been seen.
+struct WorkBuffers
+{
+  cv::Mat a, b;
+  cv::Mat element;
+  int element_size = -1;
+  cv::Mat view(cv::Mat& buf, const cv::Size& size)
+  {
+    if (buf.rows < size.height || buf.cols < size.width)
+      buf.create(std::max(buf.rows, size.height), std::max(buf.cols, size.width), CV_8UC1);
+    return buf(cv::Rect(0, 0, size.width, size.height));
+  }
+};
+
 // Thesis 4.4.1.4: sigma >= 1.0 means a corrupted silhouette: close with the W_m square, then smooth.
-// Then threshold at t. Works in `roi` only; returns the binary ROI.
+// Then threshold at t. Works in `roi` only; returns the binary ROI (a view into a per-thread buffer, valid
+// until the next call on this thread). BORDER_ISOLATED: the ROI's surroundings are not read, exactly as if
+// the ROI had been copied out first.
 cv::Mat cleanRoi(const cv::Mat& silhouette, const cv::Rect& roi, const PreprocessParams& p)
 {
-  cv::Mat work = silhouette(roi).clone();
+  thread_local WorkBuffers buf;
+  const cv::Mat src = silhouette(roi);
+  cv::Mat a = buf.view(buf.a, roi.size()), b = buf.view(buf.b, roi.size());
+  cv::Mat work = src;  // read-only until the first filter writes into a or b
   if (p.sigma >= 1.0 && p.morph_size > 1)
   {
-    const cv::Mat element = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.morph_size, p.morph_size));
-    cv::morphologyEx(work, work, cv::MORPH_CLOSE, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+    if (buf.element_size != p.morph_size)
+    {
+      buf.element = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.morph_size, p.morph_size));
+      buf.element_size = p.morph_size;
+    }
+    cv::morphologyEx(src, a, cv::MORPH_CLOSE, buf.element, cv::Point(-1, -1), 1,
+                     cv::BORDER_CONSTANT | cv::BORDER_ISOLATED, 0);
+    work = a;
   }
   if (p.sigma > 0.0)
   {
     const int w = 1 + 2 * static_cast<int>(2.5 * p.sigma);  // kernel width, eq. 4.2
-    cv::GaussianBlur(work, work, cv::Size(w, w), p.sigma, p.sigma, cv::BORDER_CONSTANT);
+    cv::Mat& out = work.data == a.data ? b : a;
+    cv::GaussianBlur(work, out, cv::Size(w, w), p.sigma, p.sigma, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
+    work = out;
   }
-  cv::threshold(work, work, p.threshold, 255, cv::THRESH_BINARY);
-  return work;
+  cv::Mat& out = work.data == a.data ? a : (work.data == b.data ? b : a);
+  cv::threshold(work, out, p.threshold, 255, cv::THRESH_BINARY);
+  return out;
 }
 
 // Difference of Gaussians, eq. 4.4, on the binary figure: the zero crossing is a 1-px contour.
