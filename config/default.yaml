@@ -24,6 +24,17 @@ max_match_distance: 4.0
 drift_correction: true
 regression: true
 max_missed_frames: 10
+tracker_method: 1      # 0 Thesis (window-weighted box, eq. 3.7), 1 Improved (body-proportion box)
+box_model: 1           # 0 Bounding (thesis), 1 Equivalent rectangle
+torso_top: 0.18
+torso_bottom: 0.49
+torso_half_width: 1.05
+head_band: 0.5
+run_weight: 0.5
+run_quantile: 0.7
+label_parts: true      # thesis 6.1: head, arms, legs
+part_window: 7
+part_tolerance: 2.0
 # ROS layer (read once at start):
 queue_size: 1
 lazy: true

@@ -46,6 +46,17 @@ PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
   tr.drift_correction = config.drift_correction;
   tr.regression = config.regression;
   tr.max_missed_frames = config.max_missed_frames;
+  tr.method = config.tracker_method == 0 ? TrackerMethod::Thesis : TrackerMethod::Improved;
+  tr.box_model = config.box_model == 0 ? BoxModel::Bounding : BoxModel::Equivalent;
+  tr.torso_top = config.torso_top;
+  tr.torso_bottom = config.torso_bottom;
+  tr.torso_half_width = config.torso_half_width;
+  tr.head_band = config.head_band;
+  tr.run_weight = config.run_weight;
+  tr.run_quantile = config.run_quantile;
+  params.label_parts = config.label_parts;
+  params.labelling.window_size = config.part_window;
+  params.labelling.tolerance = config.part_tolerance;
   return params;
 }
 
@@ -80,6 +91,17 @@ void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
   config->drift_correction = tr.drift_correction;
   config->regression = tr.regression;
   config->max_missed_frames = tr.max_missed_frames;
+  config->tracker_method = tr.method == TrackerMethod::Thesis ? 0 : 1;
+  config->box_model = tr.box_model == BoxModel::Bounding ? 0 : 1;
+  config->torso_top = tr.torso_top;
+  config->torso_bottom = tr.torso_bottom;
+  config->torso_half_width = tr.torso_half_width;
+  config->head_band = tr.head_band;
+  config->run_weight = tr.run_weight;
+  config->run_quantile = tr.run_quantile;
+  config->label_parts = params.label_parts;
+  config->part_window = params.labelling.window_size;
+  config->part_tolerance = params.labelling.tolerance;
 }
 
 TorsoTrackerConfig defaultConfig()

@@ -1,0 +1,4 @@
+# The thesis variant of every stage where an improved default exists (see README, Accuracy).
+tracker_method: 0
+box_model: 0
+label_parts: false
