@@ -4,4 +4,10 @@
       Tracks the human torso in silhouette images (image -> torso, debug_image).
     </description>
   </class>
+  <class name="torso_tracker/silhouette" type="torso_tracker::SilhouetteNodelet" base_class_type="nodelet::Nodelet">
+    <description>
+      Camera front end: background subtraction (MOG2 or KNN), shadow removal and morphology turn camera
+      images into silhouettes (image -> silhouette, debug_image).
+    </description>
+  </class>
 </library>

@@ -1,0 +1,12 @@
+# Parameters of the camera front end torso_tracker/silhouette (see cfg/Silhouette.cfg).
+method: 0             # 0 = MOG2, 1 = KNN
+history: 300          # frames in the background model
+var_threshold: 16.0   # MOG2 squared Mahalanobis distance
+dist2_threshold: 400.0  # KNN squared distance
+remove_shadows: true
+shadow_threshold: 0.5
+learning_rate: -1.0   # automatic
+open_size: 3
+close_size: 7
+queue_size: 1         # read once: input queue
+lazy: true            # read once: subscribe the camera only while an output has a subscriber

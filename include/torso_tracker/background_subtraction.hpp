@@ -1,0 +1,82 @@
+// Camera front end: an ordinary camera image -> the 0/255 silhouette the torso tracker needs.
+// ROS-free: OpenCV only (video module: BackgroundSubtractorMOG2 / BackgroundSubtractorKNN).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/video/background_segm.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace torso_tracker
+{
+
+enum class BackgroundMethod
+{
+  MOG2 = 0,  ///< Zivkovic's adaptive Gaussian mixture (cv::BackgroundSubtractorMOG2)
+  KNN = 1    ///< Zivkovic & van der Heijden's K-nearest-neighbours model (cv::BackgroundSubtractorKNN)
+};
+
+struct BackgroundSubtractionParams
+{
+  BackgroundMethod method = BackgroundMethod::MOG2;
+  int history = 300;                ///< frames that make up the background model (1..100000)
+  double var_threshold = 16.0;      ///< MOG2: squared Mahalanobis distance for "matches the background" (> 0)
+  double dist2_threshold = 400.0;   ///< KNN: squared distance to a sample for "close to it" (> 0)
+  bool remove_shadows = true;       ///< classify shadows (darker, same chromaticity) and drop them
+  double shadow_threshold = 0.5;    ///< darkest brightness ratio still taken for a shadow (0 < tau < 1)
+  double learning_rate = -1.0;      ///< -1: automatic (1 / min(frames seen, history)); 0: frozen; else 0..1
+  int open_size = 3;                ///< elliptic opening (removes speckle) [px]; 0 or 1 = none
+  int close_size = 7;               ///< elliptic closing after the opening (fills cracks) [px]; 0 or 1 = none
+};
+
+/// Empty when the parameters are usable; otherwise what is wrong with them.
+std::string validateBackgroundParams(const BackgroundSubtractionParams& p);
+
+/// The raw mask value MOG2 and KNN give to shadow pixels.
+constexpr uint8_t kShadowValue = 127;
+
+/// Keeps a background model of a camera stream and turns each frame into a silhouette.
+/// Not thread-safe: one instance per stream, called from one thread at a time.
+class BackgroundSubtraction
+{
+public:
+  /// Throws std::invalid_argument if `params` fail validateBackgroundParams().
+  explicit BackgroundSubtraction(const BackgroundSubtractionParams& params = BackgroundSubtractionParams());
+
+  /// Changes the parameters. Method, history and shadow detection rebuild the model (it learns again
+  /// from the next frame); the thresholds, the learning rate and the morphology apply to the existing
+  /// model. Returns the validation error and keeps the old parameters when they are invalid.
+  std::string setParams(const BackgroundSubtractionParams& params);
+  const BackgroundSubtractionParams& params() const { return params_; }
+
+  /// Feeds one frame (CV_8UC3 BGR or CV_8UC1 grey) to the model and writes the silhouette into
+  /// `silhouette`: CV_8UC1, 255 = foreground, 0 = background and shadow, opened and closed.
+  /// If `raw` is given it receives the subtractor's own mask before shadow removal and morphology
+  /// (0 background, 127 shadow, 255 foreground). A frame whose size or channel count differs from the
+  /// previous one restarts the model. Throws std::invalid_argument for an empty image or another type.
+  void apply(const cv::Mat& image, cv::Mat& silhouette, cv::Mat* raw = nullptr);
+
+  /// Forgets the background: the next frame starts a new model.
+  void reset();
+
+  /// Frames fed to the current model since it was (re)built.
+  uint64_t framesSeen() const { return frames_seen_; }
+
+private:
+  void build();
+  void applyThresholds();
+
+  BackgroundSubtractionParams params_;
+  cv::Ptr<cv::BackgroundSubtractor> model_;
+  cv::Size size_;
+  int type_ = -1;
+  uint64_t frames_seen_ = 0;
+  cv::Mat raw_;
+};
+
+/// A BGR picture of what the front end did: the frame, foreground tinted green with its outline,
+/// shadow pixels tinted blue. `raw` is the mask from BackgroundSubtraction::apply(..., &raw).
+cv::Mat drawSilhouetteDebug(const cv::Mat& image, const cv::Mat& raw, const cv::Mat& silhouette);
+
+}  // namespace torso_tracker
