@@ -13,6 +13,8 @@ struct SamplingParams
   double spacing = 3.0;         ///< arc-length distance between samples [px]
   double smoothing_sigma = 1.0; ///< 1-D Gaussian on the pixel chain before resampling [px]; 0 = none
   int max_samples = 4000;       ///< upper bound; the spacing grows to respect it
+  bool densify = false;         ///< resample at half the spacing when boundary edges are not Delaunay edges
+                                ///< (else they are constrained); doubles the cost on most real frames
 };
 
 /// Resamples a closed pixel chain at uniform arc length. Returns an ordered closed loop (last -> first

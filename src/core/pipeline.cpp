@@ -156,9 +156,9 @@ Segmentation Pipeline::segment(const cv::Mat& silhouette, PreprocessResult* prep
     double spacing = params_.sampling.spacing;
     auto curves = boundaryCurves(pre, params_, spacing);
     seg = segmentCurves(curves, params_.segmentation);
-    // A boundary edge that is not a Delaunay edge means the sample is too sparse there: resample denser
-    // once; whatever is still missing is enforced as a constraint by the triangulation.
-    if (seg.missing_delaunay_edges > 0 && spacing > 1.0)
+    // A boundary edge that is not a Delaunay edge means the sample is too sparse there. The triangulation
+    // enforces it as a constraint; with `densify` the whole contour is resampled denser once first.
+    if (params_.sampling.densify && seg.missing_delaunay_edges > 0 && spacing > 1.0)
     {
       spacing = std::max(1.0, spacing / 2.0);
       curves = boundaryCurves(pre, params_, spacing);

@@ -261,3 +261,55 @@ TEST(FlowSegmentation, EquivalentRectangleIgnoresMostOfAThinProtrusion)
   EXPECT_GT(torso.core_box.y, torso.box.y);
   EXPECT_TRUE((torso.box & torso.core_box) == torso.core_box);
 }
+
+namespace
+{
+// A "U" of two 6-px bars with a 3-px gap: every boundary point has sample points on both sides within less
+// than the spacing, so edges along the gap are not Delaunay edges (an empty circle exists on neither side).
+cv::Mat slitBlock()
+{
+  cv::Mat m = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::rectangle(m, cv::Rect(100, 100, 100, 6), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(100, 109, 100, 6), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(194, 100, 6, 15), 255, cv::FILLED);
+  return m;
+}
+
+PipelineParams rawParams()
+{
+  PipelineParams p;  // no smoothing or closing, which would fill the slit
+  p.preprocess.sigma = 0.0;
+  p.preprocess.morph_size = 0;
+  p.sampling.smoothing_sigma = 0.0;
+  p.sampling.spacing = 12.0;
+  p.preprocess.min_figure_area = 10.0;
+  return p;
+}
+}  // namespace
+
+TEST(FlowSegmentation, NonDelaunayBoundaryEdgesAreConstrainedSoAreasStillSumToThePolygon)
+{
+  Pipeline pipeline(rawParams());
+  const Segmentation seg = pipeline.segment(slitBlock());
+  ASSERT_GT(seg.missing_delaunay_edges, 0);
+  double sum = 0.0;
+  for (const auto& s : seg.segments)
+    sum += s.area;
+  // The slit is outside: constraints keep every triangle inside the polygon.
+  const double polygon = std::abs(cv::contourArea(seg.contours[0]));
+  EXPECT_NEAR(sum, polygon, 0.01 * polygon);
+  EXPECT_LT(sum, 100.0 * 15.0 - 100.0);  // the gap is not filled
+}
+
+TEST(FlowSegmentation, DensifyResamplesWhenBoundaryEdgesAreMissing)
+{
+  PipelineParams p = rawParams();
+  Pipeline sparse(p);
+  p.sampling.densify = true;
+  Pipeline dense(p);
+  const Segmentation a = sparse.segment(slitBlock());
+  const Segmentation b = dense.segment(slitBlock());
+  ASSERT_GT(a.missing_delaunay_edges, 0);
+  EXPECT_LT(b.missing_delaunay_edges, a.missing_delaunay_edges);
+  EXPECT_GT(b.contours[0].size(), 1.8 * a.contours[0].size());
+}
