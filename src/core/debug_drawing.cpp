@@ -64,15 +64,22 @@ cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
   cv::resize(small, img, cv::Size(), s, s, cv::INTER_NEAREST);
 
   const auto& segs = result.segmentation.segments;
-  cv::Mat overlay = img.clone();
-  for (size_t i = 0; i < segs.size(); ++i)
+  // Segment fills blended over the figure's box only (the rest of the frame is untouched): the debug image
+  // must stay cheap. Outlines carry the anti-aliasing.
+  const cv::Rect fig = scaledRect(cv::Rect2f(result.segmentation.figure_box), s) & cv::Rect(0, 0, img.cols, img.rows);
+  if (fig.area() > 0 && !segs.empty())
   {
-    if (segs[i].outline.size() < 3)
-      continue;
-    const std::vector<std::vector<cv::Point>> poly{scaled(segs[i].outline, s)};
-    cv::fillPoly(overlay, poly, kPalette[i % 8], cv::LINE_AA);
+    cv::Mat roi = img(fig);
+    cv::Mat overlay = roi.clone();
+    for (size_t i = 0; i < segs.size(); ++i)
+    {
+      if (segs[i].outline.size() < 3)
+        continue;
+      const std::vector<std::vector<cv::Point>> poly{scaled(segs[i].outline, s)};
+      cv::fillPoly(overlay, poly, kPalette[i % 8], cv::LINE_8, 0, -fig.tl());
+    }
+    cv::addWeighted(overlay, 0.45, roi, 0.55, 0.0, roi);
   }
-  cv::addWeighted(overlay, 0.45, img, 0.55, 0.0, img);
   for (size_t i = 0; i < segs.size(); ++i)
     if (segs[i].outline.size() >= 3)
       cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(segs[i].outline, s)}, true, kPalette[i % 8], 1,
