@@ -5,7 +5,7 @@ var_threshold: 16.0   # MOG2 squared Mahalanobis distance
 dist2_threshold: 400.0  # KNN squared distance
 remove_shadows: true
 shadow_threshold: 0.5
-learning_rate: -1.0   # automatic
+learning_rate: 0.002  # time constant 500 frames; -1 = automatic (1/n: absorbs a figure that stands still)
 open_size: 3
 close_size: 7
 queue_size: 1         # read once: input queue
