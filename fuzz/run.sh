@@ -11,7 +11,7 @@ SECONDS_EACH=${FUZZ_SECONDS:-30}
 JUNIT=${1:-}
 mkdir -p "$OUT" "$ROOT/fuzz/crashes"
 FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -frounding-math -I$ROOT/include -I/usr/include/opencv4"
-CORE="preprocessing contour_sampling curve_reconstruction flow_segmentation torso_model matching pipeline debug_drawing"
+CORE=$(cd "$ROOT/src/core" && ls *.cpp | sed "s/\.cpp$//")  # every core stage
 objs=()
 for f in $CORE; do
   o="$OUT/$f.o"
