@@ -60,7 +60,7 @@ class CameraPipeline(unittest.TestCase):
         motion = rospy.get_param('~motion', 'walk_across')
         seed = int(rospy.get_param('~seed', 1))
         frames = int(rospy.get_param('~frames', 60))
-        floor = float(rospy.get_param('~min_mean_iou', 0.5))
+        floor = float(rospy.get_param('~min_mean_iou', 0.6))
         path = os.path.join(self.tmp, 'camera.bag')
         subprocess.run([sys.executable, os.path.join(SCRIPTS, 'generate_camera_bag.py'), '--motion', motion,
                         '--seed', str(seed), '--frames', str(frames), '--lead-in', str(LEAD_IN), '--out', path],

@@ -152,8 +152,9 @@ class SilhouetteNodelet(unittest.TestCase):
         sub = self._subscribe()
         try:
             client = Client('/silhouette', timeout=10)
-            cfg = client.update_configuration({'method': 1, 'close_size': 5})
-            self.assertEqual((cfg['method'], cfg['close_size']), (1, 5))
+            # KNN builds its sample model only with the automatic rate (docs/camera_front_end.md).
+            cfg = client.update_configuration({'method': 1, 'close_size': 5, 'learning_rate': -1.0})
+            self.assertEqual((cfg['method'], cfg['close_size'], cfg['learning_rate']), (1, 5, -1.0))
             msgs = [image('bgr8', self._next_stamp()) for _ in range(20)]
             msgs.append(image('bgr8', self._next_stamp(), with_square=True))
             got = self._send(msgs, len(msgs))
