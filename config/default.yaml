@@ -32,7 +32,8 @@ torso_half_width: 1.05
 head_band: 0.5
 run_weight: 0.5
 run_quantile: 0.7
-label_parts: true      # thesis 6.1: head, arms, legs
+# thesis 6.1: label head, arms, legs
+label_parts: true
 part_window: 7
 part_tolerance: 2.0
 # ROS layer (read once at start):

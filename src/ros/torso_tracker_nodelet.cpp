@@ -90,8 +90,8 @@ void TorsoTrackerNodelet::onInit()
     std::lock_guard<std::mutex> lock(connect_mutex_);
     auto it_connect = [this](const image_transport::SingleSubscriberPublisher&) { connectCb(); };
     auto ros_connect = [this](const ros::SingleSubscriberPublisher&) { connectCb(); };
-    // Queue 10 for the small TorsoStamped: a recorder that falls behind must not lose one (one output per frame).
-    torso_pub_ = nh.advertise<TorsoStamped>("torso", 10, ros_connect, ros_connect);
+    // Queue 100 for the small TorsoStamped: a recorder that falls behind must not lose one (one output per frame).
+    torso_pub_ = nh.advertise<TorsoStamped>("torso", 100, ros_connect, ros_connect);
     debug_pub_ = it_->advertise("debug_image", 1, it_connect, it_connect);
     if (!lazy_)
       subscribe();

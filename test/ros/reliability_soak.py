@@ -79,7 +79,7 @@ def rss_kb(pid):
 class RssSampler(threading.Thread):
     """Samples a process's VmRSS with a progress value (0..1) given by `progress()`."""
 
-    def __init__(self, pid, progress, period=0.25):
+    def __init__(self, pid, progress, period=0.02):
         super().__init__(daemon=True)
         self.pid, self.progress, self.period = pid, progress, period
         self.samples = []  # (seconds, progress, rss_kb)
