@@ -21,7 +21,7 @@ for f in $CORE; do
   objs+=("$o")
 done
 wait
-LIBS="-lopencv_core -lopencv_imgproc -lgmp -lmpfr"
+LIBS="-lopencv_core -lopencv_imgproc -lopencv_video -lgmp -lmpfr"
 results=()
 for h in fuzz_pipeline fuzz_segmentation; do
   clang++ $FLAGS "$ROOT/fuzz/$h.cpp" "${objs[@]}" $LIBS -o "$OUT/$h"
