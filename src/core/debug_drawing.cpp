@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
+#include <cstring>
 
 namespace torso_tracker
 {
@@ -10,6 +11,20 @@ namespace
 {
 const cv::Scalar kPalette[] = {{60, 180, 255}, {255, 160, 60}, {90, 220, 90}, {220, 90, 220},
                                {80, 80, 240},  {240, 230, 80}, {160, 120, 60}, {200, 200, 200}};
+
+// Labelled segments get their part's colour (the same in every frame); unlabelled ones a palette colour.
+cv::Scalar segmentColour(const Segment& s, size_t index)
+{
+  if (s.label == "torso")
+    return cv::Scalar(60, 180, 255);
+  if (s.label == "head")
+    return cv::Scalar(220, 90, 220);
+  if (s.label == "arm")
+    return cv::Scalar(255, 160, 60);
+  if (s.label == "leg")
+    return cv::Scalar(90, 220, 90);
+  return kPalette[(index + 4) % 8];
+}
 
 std::vector<cv::Point> scaled(const std::vector<cv::Point2f>& pts, double s)
 {
@@ -76,13 +91,13 @@ cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
       if (segs[i].outline.size() < 3)
         continue;
       const std::vector<std::vector<cv::Point>> poly{scaled(segs[i].outline, s)};
-      cv::fillPoly(overlay, poly, kPalette[i % 8], cv::LINE_8, 0, -fig.tl());
+      cv::fillPoly(overlay, poly, segmentColour(segs[i], i), cv::LINE_8, 0, -fig.tl());
     }
     cv::addWeighted(overlay, 0.45, roi, 0.55, 0.0, roi);
   }
   for (size_t i = 0; i < segs.size(); ++i)
     if (segs[i].outline.size() >= 3)
-      cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(segs[i].outline, s)}, true, kPalette[i % 8], 1,
+      cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(segs[i].outline, s)}, true, segmentColour(segs[i], i), 1,
                     cv::LINE_AA);
   for (const auto& c : result.segmentation.contours)
     cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(c, s)}, true, cv::Scalar(255, 255, 255), 1,
@@ -93,7 +108,7 @@ cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
     std::snprintf(text, sizeof(text), "%zu%s %.0f", i, segs[i].label.empty() ? "" : (" " + segs[i].label).c_str(),
                   segs[i].area);
     label(img, text, cv::Point(cvRound(segs[i].centroid.x * s) - 10, cvRound(segs[i].centroid.y * s)),
-          kPalette[i % 8], 0.35);
+          segmentColour(segs[i], i), 0.35);
   }
 
   const TorsoEstimate& t = result.torso;
@@ -116,7 +131,15 @@ cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
   cv::rectangle(img, cv::Rect(4, y0 - 12, 230, 52), cv::Scalar(30, 30, 30), cv::FILLED);
   label(img, result.ok ? (t.valid ? "torso box (conf. source)" : "no torso") : ("refused: " + result.error),
         cv::Point(10, y0), t.valid ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 140, 255));
-  label(img, "white: contour  colours: segments", cv::Point(10, y0 + 14), cv::Scalar(255, 255, 255));
+  label(img, "white: contour", cv::Point(10, y0 + 14), cv::Scalar(255, 255, 255));
+  int x = 110;
+  for (const char* part : {"torso", "head", "arm", "leg"})
+  {
+    Segment probe;
+    probe.label = part;
+    label(img, part, cv::Point(x, y0 + 14), segmentColour(probe, 0));
+    x += 8 * static_cast<int>(std::strlen(part)) + 10;
+  }
   label(img, "dashed: match search  dots: torso vertices", cv::Point(10, y0 + 28), cv::Scalar(0, 200, 255));
   return img;
 }
