@@ -103,10 +103,11 @@ public:
 
 private:
   ros::NodeHandle nh_;
-  ros::Subscriber sub_;
   std::mutex mutex_;
   std::vector<M> received_;
   std::vector<ros::WallTime> arrival_;
+  // Last member, so it is destroyed first: its callbacks use the members above.
+  ros::Subscriber sub_;
 };
 
 // /rosout messages of the nodelet manager.
@@ -154,9 +155,10 @@ public:
 
 private:
   ros::NodeHandle nh_;
-  ros::Subscriber sub_;
   std::mutex mutex_;
   std::vector<rosgraph_msgs::Log> logs_;
+  // Last member, so it is destroyed first: its callbacks use the members above.
+  ros::Subscriber sub_;
 };
 
 /// Nodes subscribed to `topic` according to the master (getSystemState).

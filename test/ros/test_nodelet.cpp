@@ -67,9 +67,10 @@ public:
 
 private:
   ros::NodeHandle nh_;
-  ros::Subscriber sub_;
   std::mutex mutex_;
   std::vector<M> received_;
+  // Last member, so it is destroyed first: its callbacks use the members above.
+  ros::Subscriber sub_;
 };
 
 class NodeletTest : public testing::Test
