@@ -1,4 +1,5 @@
 // torso_tracker/silhouette: camera images in, mono8 0/255 silhouettes (+ debug image) out.
+#include <torso_tracker/ros/lazy_input.hpp>
 #include <torso_tracker/SilhouetteConfig.h>
 #include <torso_tracker/background_subtraction.hpp>
 
@@ -79,18 +80,17 @@ private:
 
   void onInit() override;
   void connectCb();
-  void subscribe();
   void imageCb(const sensor_msgs::ImageConstPtr& msg);
   void configCb(Config& config, uint32_t level);
 
   boost::shared_ptr<image_transport::ImageTransport> it_;
-  image_transport::Subscriber sub_;
+  LazyImageInput input_;
   image_transport::Publisher silhouette_pub_, debug_pub_;
   std::string input_topic_;
   int queue_size_ = 1;
   bool lazy_ = true;
 
-  std::mutex connect_mutex_;  // guards sub_ and the publishers against connectCb during advertise()
+  std::mutex connect_mutex_;  // guards input_ and the publishers against connectCb during advertise()
 
   boost::recursive_mutex config_mutex_;  // shared with the reconfigure server
   std::unique_ptr<ReconfigureServer> reconfigure_server_;
@@ -126,12 +126,13 @@ void SilhouetteNodelet::onInit()
 
     it_ = boost::make_shared<image_transport::ImageTransport>(nh);
     std::lock_guard<std::mutex> lock(connect_mutex_);
+    input_.configure(it_, getPrivateNodeHandle(), static_cast<uint32_t>(queue_size_), lazy_,
+                     [this](const sensor_msgs::ImageConstPtr& msg) { imageCb(msg); });
     auto connect = [this](const image_transport::SingleSubscriberPublisher&) { connectCb(); };
     // Queue 10: the tracker downstream must get every silhouette even when it lags a little.
     silhouette_pub_ = it_->advertise("silhouette", 10, connect, connect);
     debug_pub_ = it_->advertise("debug_image", 1, connect, connect);
-    if (!lazy_)
-      subscribe();
+    input_.update(false);  // opens the input now unless lazy
     NODELET_INFO("silhouette: input %s, outputs %s and %s, %s", input_topic_.c_str(),
                  silhouette_pub_.getTopic().c_str(), debug_pub_.getTopic().c_str(),
                  lazy_ ? "lazy (subscribes when an output has a subscriber)" : "always subscribed");
@@ -142,32 +143,15 @@ void SilhouetteNodelet::onInit()
   }
 }
 
-void SilhouetteNodelet::subscribe()
-{
-  if (sub_)
-    return;
-  image_transport::TransportHints hints("raw", ros::TransportHints(), getPrivateNodeHandle());
-  sub_ = it_->subscribe("image", static_cast<uint32_t>(queue_size_), &SilhouetteNodelet::imageCb, this, hints);
-  NODELET_DEBUG("silhouette: subscribed to %s (transport %s)", sub_.getTopic().c_str(), sub_.getTransport().c_str());
-}
-
 void SilhouetteNodelet::connectCb()
 {
   try
   {
     std::lock_guard<std::mutex> lock(connect_mutex_);
-    if (!lazy_)
-      return;
-    const bool wanted = silhouette_pub_.getNumSubscribers() > 0 || debug_pub_.getNumSubscribers() > 0;
-    if (!wanted && sub_)
-    {
-      sub_.shutdown();
-      NODELET_DEBUG("silhouette: no subscribers left: unsubscribed from %s", input_topic_.c_str());
-    }
-    else if (wanted)
-    {
-      subscribe();
-    }
+    const std::string change =
+        input_.update(silhouette_pub_.getNumSubscribers() > 0 || debug_pub_.getNumSubscribers() > 0);
+    if (!change.empty())
+      NODELET_DEBUG("silhouette: %s", change.c_str());
   }
   catch (const std::exception& e)
   {

@@ -1,6 +1,7 @@
 // torso_tracker/torso_tracker: silhouette images in, TorsoStamped (+ debug image) out.
 #include <torso_tracker/TorsoTrackerConfig.h>
 #include <torso_tracker/ros/frame_processor.hpp>
+#include <torso_tracker/ros/lazy_input.hpp>
 #include <torso_tracker/ros/parameters.hpp>
 
 #include <cv_bridge/cv_bridge.h>
@@ -38,17 +39,16 @@ private:
   void connectCb();
   void imageCb(const sensor_msgs::ImageConstPtr& msg);
   void configCb(Config& config, uint32_t level);
-  void subscribe();
 
   boost::shared_ptr<image_transport::ImageTransport> it_;
-  image_transport::Subscriber sub_;
+  LazyImageInput input_;
   image_transport::Publisher debug_pub_;
   ros::Publisher torso_pub_;
   std::string input_topic_;
   int queue_size_ = 1;
   bool lazy_ = true;
 
-  // Guards sub_ and the publishers while connectCb may already run (called from advertise()).
+  // Guards input_ and the publishers while connectCb may already run (called from advertise()).
   std::mutex connect_mutex_;
 
   // Shared with the reconfigure server, which locks it around configCb and its own updates.
@@ -88,13 +88,14 @@ void TorsoTrackerNodelet::onInit()
     it_ = boost::make_shared<image_transport::ImageTransport>(nh);
     // Make sure connectCb() does not run between advertising and assigning the publishers.
     std::lock_guard<std::mutex> lock(connect_mutex_);
+    input_.configure(it_, pnh, static_cast<uint32_t>(queue_size_), lazy_,
+                     [this](const sensor_msgs::ImageConstPtr& msg) { imageCb(msg); });
     auto it_connect = [this](const image_transport::SingleSubscriberPublisher&) { connectCb(); };
     auto ros_connect = [this](const ros::SingleSubscriberPublisher&) { connectCb(); };
     // Queue 100 for the small TorsoStamped: a recorder that falls behind must not lose one (one output per frame).
     torso_pub_ = nh.advertise<TorsoStamped>("torso", 100, ros_connect, ros_connect);
     debug_pub_ = it_->advertise("debug_image", 1, it_connect, it_connect);
-    if (!lazy_)
-      subscribe();
+    input_.update(false);  // opens the input now unless lazy
     NODELET_INFO("torso_tracker: input %s, outputs %s and %s, %s", input_topic_.c_str(),
                  torso_pub_.getTopic().c_str(), debug_pub_.getTopic().c_str(),
                  lazy_ ? "lazy (subscribes when an output has a subscriber)" : "always subscribed");
@@ -105,32 +106,15 @@ void TorsoTrackerNodelet::onInit()
   }
 }
 
-void TorsoTrackerNodelet::subscribe()
-{
-  if (sub_)
-    return;
-  image_transport::TransportHints hints("raw", ros::TransportHints(), getPrivateNodeHandle());
-  sub_ = it_->subscribe("image", static_cast<uint32_t>(queue_size_), &TorsoTrackerNodelet::imageCb, this, hints);
-  NODELET_DEBUG("subscribed to %s (transport %s)", sub_.getTopic().c_str(), sub_.getTransport().c_str());
-}
-
 void TorsoTrackerNodelet::connectCb()
 {
   try
   {
     std::lock_guard<std::mutex> lock(connect_mutex_);
-    if (!lazy_)
-      return;
-    const bool wanted = torso_pub_.getNumSubscribers() > 0 || debug_pub_.getNumSubscribers() > 0;
-    if (!wanted && sub_)
-    {
-      sub_.shutdown();
-      NODELET_DEBUG("no subscribers left: unsubscribed from %s", input_topic_.c_str());
-    }
-    else if (wanted)
-    {
-      subscribe();
-    }
+    const std::string change =
+        input_.update(torso_pub_.getNumSubscribers() > 0 || debug_pub_.getNumSubscribers() > 0);
+    if (!change.empty())
+      NODELET_DEBUG("torso_tracker: %s", change.c_str());
   }
   catch (const std::exception& e)
   {
