@@ -1,5 +1,5 @@
 #!/bin/bash
-# test_install.sh XML [IBUILD]: configures a build of this repository in IBUILD (default build/install-test)
+# test_install.sh XML [IBUILD]: configures a build of this repository in IBUILD (default build/.install-test)
 # with CMAKE_INSTALL_PREFIX=IBUILD/prefix, runs its install target (`cmake --build IBUILD --target install`;
 # the prefix is emptied first), then checks in a clean environment (env -i, only <prefix>/setup.bash
 # sourced) that the package works from the install space. Writes one JUnit case per check to XML; exit
@@ -10,7 +10,7 @@ set -eo pipefail
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
 REPO=$(cd "$(dirname "$0")/.." && pwd)
 XML=${1:?usage: test_install.sh XML [IBUILD]}
-IBUILD=${2:-$REPO/build/install-test}
+IBUILD=${2:-$REPO/build/.install-test}  # dot-named: roslaunch would find its launch files beside the source ones
 mkdir -p "$IBUILD"
 IBUILD=$(cd "$IBUILD" && pwd)
 PREFIX=$IBUILD/prefix
