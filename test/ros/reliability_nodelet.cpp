@@ -4,6 +4,7 @@
 //
 // Every bad input is checked the same way: the manager survives, /rosout gets an ERROR from the manager
 // naming the input topic and the reason, and the next good frame is answered normally.
+#include "ros_test_helpers.hpp"
 #include "test_images.hpp"
 
 #include <torso_tracker/TorsoTrackerConfig.h>
@@ -37,78 +38,11 @@ namespace enc = sensor_msgs::image_encodings;
 
 namespace
 {
-const ros::WallDuration kTimeout(20.0);
+using torso_tracker::test::Collector;
+using torso_tracker::test::kTimeout;
+using torso_tracker::test::waitFor;
 const std::string kInput = "/silhouette";
 const std::string kManager = "/manager";
-
-bool waitFor(const std::function<bool()>& condition, ros::WallDuration timeout = kTimeout)
-{
-  const ros::WallTime deadline = ros::WallTime::now() + timeout;
-  while (ros::WallTime::now() < deadline)
-  {
-    if (condition())
-      return true;
-    ros::WallDuration(0.005).sleep();
-  }
-  return condition();
-}
-
-// Everything published on a topic, with the wall time it arrived.
-template <typename M>
-class Collector
-{
-public:
-  explicit Collector(const std::string& topic, uint32_t queue = 1000)
-  {
-    sub_ = nh_.subscribe<M>(topic, queue, [this](const boost::shared_ptr<const M>& m) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      received_.push_back(*m);
-      arrival_.push_back(ros::WallTime::now());
-    });
-  }
-  size_t size()
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return received_.size();
-  }
-  bool find(const ros::Time& stamp, M* out = nullptr, ros::WallTime* when = nullptr)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (size_t i = 0; i < received_.size(); ++i)
-      if (received_[i].header.stamp == stamp)
-      {
-        if (out)
-          *out = received_[i];
-        if (when)
-          *when = arrival_[i];
-        return true;
-      }
-    return false;
-  }
-  size_t count(const ros::Time& stamp)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return std::count_if(received_.begin(), received_.end(), [&](const M& m) { return m.header.stamp == stamp; });
-  }
-  std::vector<ros::WallTime> arrivals()
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return arrival_;
-  }
-  std::vector<M> received()
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return received_;
-  }
-
-private:
-  ros::NodeHandle nh_;
-  std::mutex mutex_;
-  std::vector<M> received_;
-  std::vector<ros::WallTime> arrival_;
-  // Last member, so it is destroyed first: its callbacks use the members above.
-  ros::Subscriber sub_;
-};
 
 // /rosout messages of the nodelet manager.
 class RosoutWatch

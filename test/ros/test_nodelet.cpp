@@ -1,4 +1,5 @@
 // rostest: the nodelet in a manager, driven through its real topics.
+#include "ros_test_helpers.hpp"
 #include "test_images.hpp"
 
 #include <torso_tracker/ros/msgs.hpp>
@@ -21,57 +22,9 @@ namespace enc = sensor_msgs::image_encodings;
 
 namespace
 {
-const ros::WallDuration kTimeout(20.0);
-
-bool waitFor(const std::function<bool()>& condition, ros::WallDuration timeout = kTimeout)
-{
-  const ros::WallTime deadline = ros::WallTime::now() + timeout;
-  while (ros::WallTime::now() < deadline)
-  {
-    if (condition())
-      return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return condition();
-}
-
-// Collects everything published on a topic.
-template <typename M>
-class Collector
-{
-public:
-  explicit Collector(const std::string& topic)
-  {
-    sub_ = nh_.subscribe<M>(topic, 100, [this](const boost::shared_ptr<const M>& m) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      received_.push_back(*m);
-    });
-  }
-  std::vector<M> received()
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return received_;
-  }
-  /// The first message stamped `stamp`, if one arrived. (Not by seq: roscpp rewrites header.seq on the wire.)
-  bool find(const ros::Time& stamp, M* out)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const M& m : received_)
-      if (m.header.stamp == stamp)
-      {
-        *out = m;
-        return true;
-      }
-    return false;
-  }
-
-private:
-  ros::NodeHandle nh_;
-  std::mutex mutex_;
-  std::vector<M> received_;
-  // Last member, so it is destroyed first: its callbacks use the members above.
-  ros::Subscriber sub_;
-};
+using torso_tracker::test::Collector;
+using torso_tracker::test::kTimeout;
+using torso_tracker::test::waitFor;
 
 class NodeletTest : public testing::Test
 {
