@@ -1,8 +1,12 @@
 #!/usr/bin/python3
 """Render synthetic human silhouette sequences with torso ground truth, as bags and JSON.
 
+A motion moves one figure; a scene (cross_two, three_people, meet_part) several, whose bags also carry
+every person's ground truth in /torsos_ground_truth.
+
 Examples:
   generate_sequences.py --motion genie --corrupt standard --frames 90 --out-dir /tmp/seq
+  generate_sequences.py --motion cross_two --seed 4 --out-dir /tmp/seq   # two people crossing
   generate_sequences.py --all --out-dir /tmp/eval_data       # the standard evaluation set
   generate_sequences.py --demo                               # rewrites rosbag/demo.bag
 """
@@ -14,7 +18,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
 from torso_eval import corrupt, sequences  # noqa: E402
-from torso_eval.motions import MOTIONS  # noqa: E402
+from torso_eval.motions import MOTIONS, SCENES  # noqa: E402
 
 PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 
@@ -37,15 +41,17 @@ def write_sequence(spec, out_dir, bag=True, json_out=True, compression='bz2', lo
         with open(json_path, 'w') as f:
             json.dump(doc, f, separators=(',', ':'))
     n_fig = sum(t['figure_present'] for _, _, t in rendered)
-    log('%-22s %4d frames (%d with a figure) -> %s' % (spec.name, spec.frames, n_fig,
-                                                         bag_path or json_path))
+    people = sequences.persons(spec.motion)
+    what = '%d people' % people if people > 1 else '%d with a figure' % n_fig
+    log('%-22s %4d frames (%s) -> %s' % (spec.name, spec.frames, what, bag_path or json_path))
     return bag_path, json_path
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument('--motion', choices=sorted(MOTIONS), default='walk_across',
-                   help='the movement to render (default walk_across; --list describes each)')
+    p.add_argument('--motion', choices=sorted(MOTIONS) + sorted(SCENES), default='walk_across',
+                   help='the movement (or scene of several people) to render (default walk_across; --list '
+                        'describes each)')
     p.add_argument('--frames', type=int, help='frame count (default: the motion\'s own length)')
     p.add_argument('--seed', type=int, default=1, help='seed of the motion\'s variation (phase offsets, speed) and of the corruptions (default 1)')
     p.add_argument('--corrupt', default='none', help=corrupt.HELP)
@@ -56,7 +62,7 @@ def main(argv=None):
     p.add_argument('--all', action='store_true', help='the standard evaluation set: each motion clean and noisy')
     p.add_argument('--demo', action='store_true', help='write rosbag/demo.bag (%s, %d frames, corrupt=%s)'
                    % (sequences.DEMO.motion, sequences.DEMO.frames, sequences.DEMO.corrupt))
-    p.add_argument('--list', action='store_true', help='list motions, corruptions and the standard set')
+    p.add_argument('--list', action='store_true', help='list motions, scenes, corruptions and the standard set')
     p.add_argument('--no-bag', action='store_true', help='JSON only (needs no ROS)')
     p.add_argument('--no-json', action='store_true', help='bag only (ground truth stays in its /torso_ground_truth topic)')
     a = p.parse_args(argv)
@@ -64,6 +70,9 @@ def main(argv=None):
     if a.list:
         for name, (_, n, desc) in MOTIONS.items():
             print('%-13s %4d frames  %s' % (name, n, desc))
+        print('\nscenes of several people (ground truth per person in /torsos_ground_truth):')
+        for name, (_, n, persons, desc) in SCENES.items():
+            print('%-13s %4d frames  %d people: %s' % (name, n, persons, desc))
         print('\ncorruptions: ' + corrupt.HELP)
         print('\nstandard set (--all):')
         for s in sequences.standard_set(a.width, a.height):
@@ -83,7 +92,7 @@ def main(argv=None):
     if a.all:
         specs = sequences.standard_set(a.width, a.height)
     else:
-        frames = a.frames if a.frames is not None else MOTIONS[a.motion][1]
+        frames = a.frames if a.frames is not None else {**MOTIONS, **SCENES}[a.motion][1]
         if frames < 1:
             p.error('--frames must be positive')
         specs = [sequences.SequenceSpec(a.name or '%s_s%d' % (a.motion, a.seed), a.motion, frames, a.seed,

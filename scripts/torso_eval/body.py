@@ -223,8 +223,11 @@ def polygon_area_px(polygon):
 GROUPS = ('head', 'arm_r', 'arm_l', 'leg_r', 'leg_l')
 
 
-def render(pose, width, height):
-    """Silhouette (uint8 0/255) and the frame's ground truth dict (see docs/evaluation.md)."""
+def render(pose, width, height, cover=None):
+    """Silhouette (uint8 0/255) and the frame's ground truth dict (see docs/evaluation.md).
+
+    cover: optional mask of what stands in front of the figure (other figures); those pixels count as
+    covering its torso, like its own limbs."""
     fig = Figure(pose, width, height)
     sil = np.zeros((height, width), np.uint8)
     for _, _, poly in fig.parts:
@@ -233,6 +236,8 @@ def render(pose, width, height):
     occ = np.zeros_like(sil)
     for poly in fig.occluders:
         fill(occ, poly)
+    if cover is not None:
+        occ = cv2.bitwise_or(occ, cover)
     torso_area = polygon_area_px(fig.torso_polygon)
     visible = cv2.countNonZero(cv2.bitwise_and(torso_mask, cv2.bitwise_not(occ)))
     parts = {}
@@ -256,6 +261,25 @@ def render(pose, width, height):
         'dropped': False,
     }
     return sil, truth
+
+
+def render_scene(figures, width, height):
+    """Several figures in one silhouette (their union; binary, so overlapping figures merge).
+
+    figures: [(pose, depth), ...] in person order, smaller depth nearer the camera. Returns the
+    silhouette and, in the same order, each figure's ground truth dict as render() makes it, plus
+    'figure_box' (its own silhouette's box) and 'depth'. A figure's visible_fraction is also reduced
+    by every figure in front of it."""
+    order = sorted(range(len(figures)), key=lambda k: figures[k][1])
+    front = np.zeros((height, width), np.uint8)      # union of the figures rendered so far
+    truths = [None] * len(figures)
+    for k in order:
+        pose, depth = figures[k]
+        sil, truth = render(pose, width, height, cover=front)
+        truth.update(figure_box=list(box_of_mask(sil)), depth=depth)
+        truths[k] = truth
+        front = cv2.bitwise_or(front, sil)
+    return front, truths
 
 
 def reference_torso_fractions(width=320, height=240):

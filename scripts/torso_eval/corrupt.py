@@ -16,8 +16,8 @@ PRESETS = {
     'standard': 'ragged:1,holes:2,blobs:2,bars:1,salt:0.004,drop:0.03',
     'heavy': 'ragged:1.5,holes:3,blobs:3,bars:2,salt:0.01,drop:0.06',
 }
-HELP = ('ragged[:s] edge noise of amplitude s; holes[:k] up to k holes inside the figure; '
-        'blobs[:k] up to k blobs and bars[:k] up to k bars away from the figure; '
+HELP = ('ragged[:s] edge noise of amplitude s; holes[:k] up to k holes inside the figures; '
+        'blobs[:k] up to k blobs and bars[:k] up to k bars away from the figures; '
         'salt[:p] fraction p of pixels flipped; drop[:p] probability of an all-black frame; '
         'presets: ' + ', '.join('%s=%s' % (k, v or '-') for k, v in PRESETS.items()))
 
@@ -42,14 +42,14 @@ def parse(spec):
     return out
 
 
-def _away_from(box, shape, margin):
-    """Mask of the pixels at least margin away from box (x, y, w, h)."""
+def _away_from(boxes, shape, margin):
+    """Mask of the pixels at least margin away from every box (x, y, w, h)."""
     h, w = shape
     ok = np.full(shape, 255, np.uint8)
-    x, y, bw, bh = box
-    if bw > 0:
-        cv2.rectangle(ok, (max(0, x - margin), max(0, y - margin)),
-                      (min(w - 1, x + bw + margin), min(h - 1, y + bh + margin)), 0, -1)
+    for x, y, bw, bh in boxes:
+        if bw > 0:
+            cv2.rectangle(ok, (max(0, x - margin), max(0, y - margin)),
+                          (min(w - 1, x + bw + margin), min(h - 1, y + bh + margin)), 0, -1)
     return ok
 
 
@@ -61,8 +61,9 @@ def _random_point(rng, mask):
     return int(xs[k]), int(ys[k])
 
 
-def apply(sil, figure_box, spec, seed, frame):
-    """Corrupt one silhouette. Returns (image, dropped). figure_box is the clean figure's box."""
+def apply(sil, figure_boxes, spec, seed, frame):
+    """Corrupt one silhouette. Returns (image, dropped). figure_boxes: the clean box of each figure in
+    it (a list of one for a single figure); blobs and bars keep their margin from each of them."""
     img = sil.copy()
     h, w = img.shape
     unit = h / 240.0                       # sizes are given for 240 rows and scale with the image
@@ -88,7 +89,7 @@ def apply(sil, figure_box, spec, seed, frame):
                 axes = tuple(int(a) for a in rng.uniform(2, 6, 2) * unit)
                 cv2.ellipse(img, p, axes, float(rng.uniform(0, 180)), 0, 360, 0, -1)
         elif name in ('blobs', 'bars'):
-            free = _away_from(figure_box, (h, w), int(15 * unit))
+            free = _away_from(figure_boxes, (h, w), int(15 * unit))
             extra = np.zeros_like(img)
             for _ in range(rng.integers(0, s + 1)):
                 p = _random_point(rng, free)

@@ -1,4 +1,4 @@
-"""Scoring of torso boxes against ground truth.
+"""Scoring of torso boxes against ground truth: one figure per frame, and several people (CLEAR-MOT).
 
 Boxes are (x, y, w, h) in pixels, w = h = 0 meaning "no torso". Each frame falls in one class:
   visible  - the torso is there and at least HIDDEN_BELOW of it is uncovered: the main scores;
@@ -78,4 +78,100 @@ def score(records):
         'absent_ok': _mean([r['absent_ok'] for r in absent]),
         'hidden_mean_iou': _mean([r['iou'] for r in hid]),
         'hidden_success': _mean([r['iou'] >= SUCCESS_IOU for r in hid]),
+    }
+
+
+# Several people (CLEAR-MOT, Bernardin & Stiefelhagen 2008), on torso boxes.
+MATCH_IOU = 0.3
+
+
+def match_frame(truths, preds, last):
+    """Correspondence of one frame: {person id: index into preds}.
+
+    truths: {person id: torso box} of the persons whose torso is in the image; preds: [(track id, box,
+    confidence)] with non-empty boxes; last: {person id: track id} matched in the previous frame. A
+    correspondence of the previous frame is kept while its IoU is still >= MATCH_IOU (so a track that
+    stays on its person is not switched for a slightly better box); the rest are paired greedily by
+    highest IoU, down to MATCH_IOU."""
+    match, used = {}, set()
+    index = {}
+    for k, (track, _, _) in enumerate(preds):
+        index.setdefault(track, k)
+    for person, track in sorted(last.items()):
+        k = index.get(track)
+        if person in truths and k is not None and iou(preds[k][1], truths[person]) >= MATCH_IOU:
+            match[person] = k
+            used.add(k)
+    pairs = sorted(((iou(preds[k][1], box), person, k) for person, box in truths.items() if person not in match
+                    for k in range(len(preds)) if k not in used), key=lambda c: (-c[0], c[1], c[2]))
+    for value, person, k in pairs:
+        if value < MATCH_IOU:
+            break
+        if person not in match and k not in used:
+            match[person] = k
+            used.add(k)
+    return match
+
+
+def multi_records(frames):
+    """Per-frame records of one sequence, for multi_score().
+
+    frames: iterable of (truths, preds, primary), truths [(person id, torso box, visible fraction)] of
+    the persons in the image, preds [(track id, box, confidence)] as the tracker reported them (empty
+    boxes are ignored), primary the index in preds of the figure /torso publishes (-1: none).
+
+    A record holds 'pairs': (person, class as frame_class() gives it, IoU or 0 when unmatched) per
+    person whose torso is in the image; 'misses': visible pairs unmatched; 'false_positives':
+    unmatched predictions with confidence >= LOW_CONFIDENCE (a matched hidden person is no false
+    positive, an unmatched one no miss); 'switched': the persons matched to another track id than at
+    their previous match, however long ago (identity switches); 'primary_person': the person the
+    primary prediction is matched to (None); 'primary_change': it differs from the last frame's
+    primary person that was not None."""
+    last_frame, last_track, last_primary, out = {}, {}, None, []
+    for truths, preds, primary in frames:
+        index = [k for k, p in enumerate(preds) if not is_empty(p[1])]
+        live = [preds[k] for k in index]
+        match = match_frame({person: box for person, box, _ in truths if not is_empty(box)}, live, last_frame)
+        rec = {'pairs': [], 'misses': 0, 'false_positives': 0, 'switched': [], 'primary_change': False}
+        for person, box, visible in truths:
+            if is_empty(box):
+                continue
+            cls, k = frame_class(box, visible), match.get(person)
+            rec['pairs'].append((person, cls, iou(live[k][1], box) if k is not None else 0.0))
+            if k is None:
+                rec['misses'] += cls == 'visible'
+                continue
+            if person in last_track and last_track[person] != live[k][0]:
+                rec['switched'].append(person)
+            last_track[person] = live[k][0]
+        matched = set(match.values())
+        rec['false_positives'] = sum(1 for k, p in enumerate(live) if k not in matched and p[2] >= LOW_CONFIDENCE)
+        primary_person = {index[k]: person for person, k in match.items()}.get(primary)
+        if primary_person is not None:
+            rec['primary_change'] = last_primary is not None and primary_person != last_primary
+            last_primary = primary_person
+        rec['primary_person'] = primary_person
+        last_frame = {person: live[k][0] for person, k in match.items()}
+        out.append(rec)
+    return out
+
+
+def multi_score(records):
+    """Scores of multi_records() of one sequence, or of several pooled (concatenated).
+
+    mean_iou over the visible (person, frame) pairs, unmatched = 0; hidden_mean_iou the same over the
+    hidden pairs; MOTA = 1 - (misses + false positives + switches) / visible pairs."""
+    pairs = [p for r in records for p in r['pairs']]
+    vis = [v for _, cls, v in pairs if cls == 'visible']
+    hid = [v for _, cls, v in pairs if cls == 'hidden']
+    misses = sum(r['misses'] for r in records)
+    fps = sum(r['false_positives'] for r in records)
+    switches = sum(len(r['switched']) for r in records)
+    return {
+        'frames': len(records), 'visible_pairs': len(vis), 'hidden_pairs': len(hid),
+        'mean_iou': _mean(vis), 'success': _mean([v >= SUCCESS_IOU for v in vis]),
+        'hidden_mean_iou': _mean(hid),
+        'misses': misses, 'false_positives': fps, 'id_switches': switches,
+        'mota': 1.0 - (misses + fps + switches) / len(vis) if vis else None,
+        'primary_changes': sum(r['primary_change'] for r in records),
     }

@@ -22,12 +22,17 @@ def _gait(phase, swing=25.0, knee=55.0, arm=20.0, abd=8.0):
             {'r': leg(phase), 'l': leg(phase + math.pi)})
 
 
-def walk_across(i, n, v):
+def _walker(i, n, v, x0, dx, yaw=50.0, ground=0.92, height=0.72):
+    """Walking from x0 to x0 + dx over the sequence; yaw 50 walks right, -50 left."""
     t = i / FPS
     # A three-quarter view: in full profile the near arm covers most of the narrow torso.
     arms, legs = _gait(TAU * t / (1.1 * v['speed']) + v['phase'], abd=14.0)
-    return Pose(x=0.15 + 0.7 * i / max(1, n - 1), ground=0.92, height=0.72, yaw=50.0,
+    return Pose(x=x0 + dx * i / max(1, n - 1), ground=ground, height=height, yaw=yaw,
                 torso_pitch=4.0, arms=arms, legs=legs)
+
+
+def walk_across(i, n, v):
+    return _walker(i, n, v, 0.15, 0.7)
 
 
 def walk_towards(i, n, v):
@@ -108,4 +113,71 @@ MOTIONS = {
     'genie': (genie, 120, 'arms waving wildly, forearms crossing the torso: occlusion'),
     'tharp': (tharp, 120, 'slow clean turn (270 degrees), arms raised, leg lifts'),
     'dance': (dance, 150, 'fast spins, rolls and bending, limbs over the torso, leaves the frame at the end'),
+}
+
+
+# Several people (thesis 6.3.1). A scene maps (frame index, frame count, one variation per person) to
+# [(pose, depth), ...] in person order (person ids 1, 2, ...); smaller depth is nearer the camera. A
+# figure further back is drawn smaller and standing higher in the image.
+
+def cross_two(i, n, vs):
+    # Person 1 walks right in front, person 2 left behind it; they cross at mid-sequence.
+    return [(_walker(i, n, vs[0], 0.12, 0.76, 50.0, 0.95, 0.72), 0),
+            (_walker(i, n, vs[1], 0.88, -0.76, -50.0, 0.86, 0.62), 1)]
+
+
+def _waver(i, v, x, ground, height):
+    """Standing, waving the right arm overhead, the left at the side."""
+    t = i / FPS
+    wave = math.sin(TAU * 1.2 * t * v['speed'] + v['phase'])
+    arms = {'r': (15.0, 135.0 + 25.0 * wave, 40.0 + 30.0 * wave), 'l': (5.0, 12.0, 15.0)}
+    return Pose(x=x, ground=ground, height=height, yaw=15.0, torso_lean=-4.0 * wave, arms=arms)
+
+
+def three_people(i, n, vs):
+    # Person 1 walks right in front of everybody, person 2 (slower) left at the back; person 3 stands
+    # between them in depth, waving. 1 passes in front of 3 at about 0.29 of the sequence, 1 and 2 cross
+    # at 0.53, 2 passes behind 3 at 0.81 and is clear of it again at the end.
+    return [(_walker(i, n, vs[0], 0.08, 0.84, 50.0, 0.96, 0.70), 0),
+            (_walker(i, n, vs[1], 0.92, -0.74, -50.0, 0.84, 0.58), 2),
+            (_waver(i, vs[2], 0.32, 0.90, 0.64), 1)]
+
+
+def _smooth(u):
+    u = min(1.0, max(0.0, u))
+    return u * u * (3.0 - 2.0 * u)
+
+
+def _mix(a, b, u):
+    """Per-limb joint angles from a (u = 0) to b (u = 1)."""
+    return {side: tuple(p + (q - p) * u for p, q in zip(a[side], b[side])) for side in a}
+
+
+def meet_part(i, n, vs):
+    # Both walk in from the sides until 0.35 of the sequence, stop facing each other and gesture (their
+    # hands touch, so the blobs merge while neither torso is covered), turn round from 0.62 and walk
+    # back out from 0.70.
+    f, t, out = i / max(1, n - 1), i / FPS, []
+    for k, (side, ground, height) in enumerate(((1.0, 0.94, 0.70), (-1.0, 0.88, 0.64))):
+        v = vs[k]
+        start, meet = 0.5 - side * 0.40, 0.5 - side * 0.085
+        if f < 0.35:
+            x = start + (meet - start) * f / 0.35
+        else:
+            x = meet + (start - meet) * max(0.0, f - 0.70) / 0.30
+        stand = _smooth((f - 0.35) / 0.05) * (1.0 - _smooth((f - 0.66) / 0.04))
+        yaw = side * (50.0 + 25.0 * _smooth((f - 0.35) / 0.05) - 125.0 * _smooth((f - 0.62) / 0.08))
+        g = math.sin(TAU * 0.8 * t * v['speed'] + v['phase'])
+        gesture = ({'r': (45.0 + 25.0 * g, 15.0, 60.0 + 20.0 * g), 'l': (30.0 - 20.0 * g, 12.0, 50.0)},
+                   {'r': (0.0, 4.0, 3.0), 'l': (0.0, 4.0, 3.0)})
+        gait = _gait(TAU * t / (1.1 * v['speed']) + v['phase'], abd=14.0)
+        arms, legs = (_mix(a, b, stand) for a, b in zip(gait, gesture))
+        out.append((Pose(x=x, ground=ground, height=height, yaw=yaw, torso_pitch=4.0, arms=arms, legs=legs), k))
+    return out
+
+
+SCENES = {
+    'cross_two': (cross_two, 120, 2, 'two walkers in opposite directions, one in front; they cross mid-sequence'),
+    'three_people': (three_people, 150, 3, 'two walkers crossing, both passing a third figure standing and waving'),
+    'meet_part': (meet_part, 150, 2, 'two walk up to each other, stop and gesture (blobs merge), turn and walk back'),
 }

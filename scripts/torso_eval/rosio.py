@@ -9,16 +9,18 @@ try:
     from geometry_msgs.msg import Point32, Polygon
     from sensor_msgs.msg import Image, RegionOfInterest
     from std_msgs.msg import Header, String
-    from torso_tracker.msg import Segment, TorsoStamped
+    from torso_tracker.msg import Segment, TorsoArray, TorsoStamped, TrackedTorso
 except ImportError as e:                 # reported by require() with what to do about it
     _IMPORT_ERROR = e
 else:
     _IMPORT_ERROR = None
 
 IMAGE_TOPIC = '/silhouette'
-TRUTH_TOPIC = '/torso_ground_truth'
+TRUTH_TOPIC = '/torso_ground_truth'     # person 1 of a scene, so single-person tools read every bag
+TRUTHS_TOPIC = '/torsos_ground_truth'   # scenes only: every person, as a TorsoArray
 INFO_TOPIC = '/sequence_info'            # one std_msgs/String of JSON: name, motion, seed, corrupt
 TRACK_TOPIC = '/torso'
+TRACKS_TOPIC = '/torsos'
 DEBUG_TOPIC = '/debug_image'
 FRAME_ID = 'camera'
 PART_LABELS = (('head', 'head'), ('arm_r', 'arm'), ('arm_l', 'arm'), ('leg_r', 'leg'), ('leg_l', 'leg'))
@@ -52,16 +54,27 @@ def image_msg(img, hdr):
                  data=np.ascontiguousarray(img, dtype=np.uint8).tobytes())
 
 
-def truth_msg(truth, hdr):
-    """TorsoStamped ground truth: torso first (torso_segment 0), then head, arms, legs."""
-    msg = TorsoStamped(header=hdr, torso_segment=-1, confidence=0.0)
+def _roi(box):
+    x, y, w, h = box
+    return RegionOfInterest(x_offset=x, y_offset=y, width=w, height=h)
+
+
+def _set_torso(msg, truth):
+    """box, confidence = visible fraction, segments = [torso polygon], torso_segment 0 (when there is
+    a torso): the fields TorsoStamped and TrackedTorso share."""
+    msg.torso_segment, msg.confidence = -1, 0.0
     if truth['torso_present']:
-        x, y, w, h = truth['torso_box']
-        msg.box = RegionOfInterest(x_offset=x, y_offset=y, width=w, height=h)
+        msg.box = _roi(truth['torso_box'])
         msg.confidence = float(truth['visible_fraction'])
         msg.torso_segment = 0
         msg.segments.append(Segment(polygon=_polygon(truth['torso_polygon']),
                                     area=_area(truth['torso_polygon']), label='torso'))
+
+
+def truth_msg(truth, hdr):
+    """TorsoStamped ground truth: torso first (torso_segment 0), then head, arms, legs."""
+    msg = TorsoStamped(header=hdr)
+    _set_torso(msg, truth)
     if truth['figure_present']:
         for group, label in PART_LABELS:
             poly = truth['parts'][group]['polygon']
@@ -70,9 +83,26 @@ def truth_msg(truth, hdr):
     return msg
 
 
+def truth_array_msg(truth, hdr):
+    """TorsoArray ground truth of a scene: one TrackedTorso per person in the image, lowest id first
+    (track_id = person id, state "tracked", box = torso box, confidence = visible fraction, figure_box,
+    segments = [torso polygon], age and missed 0); primary = index of person 1, -1 when it is not in
+    the image."""
+    msg = TorsoArray(header=hdr, primary=-1)
+    for person in truth['persons']:
+        if not person['figure_present']:
+            continue
+        entry = TrackedTorso(track_id=person['id'], state='tracked', figure_box=_roi(person['figure_box']))
+        _set_torso(entry, person)
+        if person['id'] == 1:
+            msg.primary = len(msg.torsos)
+        msg.torsos.append(entry)
+    return msg
+
+
 def write_bag(path, items, info, compression='bz2'):
-    """items: iterable of (index, image, truth). Writes /silhouette, /torso_ground_truth and, at the
-    first stamp, /sequence_info (info as JSON)."""
+    """items: iterable of (index, image, truth). Writes /silhouette, /torso_ground_truth, for a scene
+    (truth has 'persons') /torsos_ground_truth, and at the first stamp /sequence_info (info as JSON)."""
     require()
     with rosbag.Bag(path, 'w', compression=compression) as bag:
         for index, img, truth in items:
@@ -81,6 +111,8 @@ def write_bag(path, items, info, compression='bz2'):
                 bag.write(INFO_TOPIC, String(data=json.dumps(info, sort_keys=True)), hdr.stamp)
             bag.write(IMAGE_TOPIC, image_msg(img, hdr), hdr.stamp)
             bag.write(TRUTH_TOPIC, truth_msg(truth, hdr), hdr.stamp)
+            if 'persons' in truth:
+                bag.write(TRUTHS_TOPIC, truth_array_msg(truth, hdr), hdr.stamp)
 
 
 def image_array(msg):

@@ -1,12 +1,13 @@
-"""Sequences: a motion, a seed and a corruption spec rendered frame by frame, and the standard sets."""
+"""Sequences: a motion (or a scene of several people), a seed and a corruption spec rendered frame by
+frame, and the standard sets."""
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import corrupt
-from .body import box_of_mask, render
-from .motions import FPS, MOTIONS
+from .body import box_of_mask, render, render_scene
+from .motions import FPS, MOTIONS, SCENES
 
 START_SECS = 1600000000                  # fixed stamp of frame 0, so bags are byte-for-byte reproducible
 
@@ -27,45 +28,77 @@ def stamp_ns(index):
     return START_SECS * 10 ** 9 + index * 10 ** 9 // int(FPS)
 
 
-def variation(seed):
-    rng = np.random.default_rng([seed, 7919])
+def variation(seed, person=0):
+    # Person 0 keeps the stream of a single motion, so a scene's first person varies as a motion does.
+    rng = np.random.default_rng([seed, 7919] if person == 0 else [seed, 7919, person])
     return {'speed': float(rng.uniform(0.9, 1.1)), 'phase': float(rng.uniform(0.0, 2 * math.pi))}
 
 
-def frames(spec):
-    """Yield (index, silhouette uint8 0/255, truth dict) for a sequence."""
-    if spec.motion not in MOTIONS:
-        raise ValueError('unknown motion %r (known: %s)' % (spec.motion, ', '.join(MOTIONS)))
-    func = MOTIONS[spec.motion][0]
-    corruptions = corrupt.parse(spec.corrupt)
-    v = variation(spec.seed)
+def persons(motion):
+    """How many figures a motion (1) or a scene has."""
+    if motion in MOTIONS:
+        return 1
+    if motion in SCENES:
+        return SCENES[motion][2]
+    raise ValueError('unknown motion %r (known: %s)' % (motion, ', '.join(list(MOTIONS) + list(SCENES))))
+
+
+def _render(spec):
+    """Yield (silhouette, truth, [truth per person] or None, [figure box per figure]) per frame."""
+    if spec.motion in MOTIONS:
+        func, v = MOTIONS[spec.motion][0], variation(spec.seed)
+        for i in range(spec.frames):
+            sil, truth = render(func(i, spec.frames, v), spec.width, spec.height)
+            yield sil, truth, None, [box_of_mask(sil)]
+        return
+    func, vs = SCENES[spec.motion][0], [variation(spec.seed, k) for k in range(persons(spec.motion))]
     for i in range(spec.frames):
-        sil, truth = render(func(i, spec.frames, v), spec.width, spec.height)
+        sil, people = render_scene(func(i, spec.frames, vs), spec.width, spec.height)
+        for k, p in enumerate(people):
+            p['id'] = k + 1
+        # The top level is person 1's, so what reads one figure reads a scene too.
+        yield sil, dict(people[0], persons=people), people, [p['figure_box'] for p in people]
+
+
+# Nothing to find in an empty frame: the right answer is "no torso".
+DROPPED = {'dropped': True, 'figure_present': False, 'torso_present': False, 'torso_box': [0, 0, 0, 0],
+           'visible_fraction': 0.0}
+
+
+def frames(spec):
+    """Yield (index, silhouette uint8 0/255, truth dict) for a sequence. For a scene, the truth dict
+    also has 'persons': one dict per person (ids 1..n, stable), each as render_scene() makes it."""
+    persons(spec.motion)                 # unknown names fail before the first frame
+    corruptions = corrupt.parse(spec.corrupt)
+    for i, (sil, truth, people, boxes) in enumerate(_render(spec)):
         truth['index'] = i
         truth['stamp_ns'] = stamp_ns(i)
         if corruptions:
-            sil, dropped = corrupt.apply(sil, box_of_mask(sil), corruptions, spec.seed, i)
+            sil, dropped = corrupt.apply(sil, boxes, corruptions, spec.seed, i)
             if dropped:
-                # Nothing to find in an empty frame: the right answer is "no torso".
-                truth.update(dropped=True, figure_present=False, torso_present=False, torso_box=[0, 0, 0, 0],
-                             visible_fraction=0.0)
+                for t in [truth] + (people or []):
+                    t.update(DROPPED)
+                    if 'figure_box' in t:
+                        t['figure_box'] = [0, 0, 0, 0]
         yield i, sil, truth
 
 
 def standard_set(width=320, height=240):
-    """The evaluation set: every motion clean and with the standard corruptions."""
+    """The evaluation set: every motion and every scene, clean and with the standard corruptions."""
     out = []
-    for k, (motion, (_, n, _)) in enumerate(MOTIONS.items()):
+    everything = [(name, entry[1]) for name, entry in list(MOTIONS.items()) + list(SCENES.items())]
+    for k, (motion, n) in enumerate(everything):
         out.append(SequenceSpec(motion + '_clean', motion, n, 100 + k, 'none', width, height))
         out.append(SequenceSpec(motion + '_noisy', motion, n, 200 + k, 'standard', width, height))
     return out
 
 
 def quick_set(width=320, height=240):
-    """Three short sequences for CI: easy, occluded+noisy, and turning."""
+    """Short sequences for CI: easy, occluded+noisy, turning, and two people crossing."""
     return [SequenceSpec('walk_across_clean_q', 'walk_across', 45, 100, 'none', width, height),
             SequenceSpec('genie_noisy_q', 'genie', 45, 204, 'standard', width, height),
-            SequenceSpec('tharp_clean_q', 'tharp', 45, 105, 'none', width, height)]
+            SequenceSpec('tharp_clean_q', 'tharp', 45, 105, 'none', width, height),
+            SequenceSpec('cross_two_clean_q', 'cross_two', 60, 107, 'none', width, height)]
 
 
 DEMO = SequenceSpec('demo', 'walk_across', 90, 1, 'light')

@@ -7,6 +7,8 @@ import sys
 import tempfile
 import unittest
 
+import numpy as np
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPTS = os.path.join(HERE, '..', '..', 'scripts')
 sys.path.insert(0, SCRIPTS)
@@ -99,6 +101,43 @@ class BagEndToEnd(unittest.TestCase):
         self.assertNotIn('old', text)
         self.assertIn('| corrupted | CSRT |', text)
         self.assertTrue(text.endswith('<!-- accuracy:end -->\n\nafter\n'))
+
+
+@unittest.skipUnless(HAVE_ROS, 'torso_tracker messages not importable: source the workspace setup.bash')
+class SceneBag(unittest.TestCase):
+    """/torsos_ground_truth of a corrupted three-person scene (dropped frames included)."""
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.frames = list(sequences.frames(sequences.SequenceSpec('t3', 'three_people', 30, 8, 'drop:0.15', 160, 120)))
+        cls.bag = os.path.join(cls.tmp.name, 't3.bag')
+        rosio.write_bag(cls.bag, cls.frames, {'name': 't3'})
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_round_trip(self):
+        data = rosio.read_topics(self.bag, [rosio.IMAGE_TOPIC, rosio.TRUTH_TOPIC, rosio.TRUTHS_TOPIC])
+        self.assertEqual([len(data[t]) for t in data], [30, 30, 30])
+        self.assertTrue(any(t['dropped'] for _, _, t in self.frames))
+        for (i, _, t), im, one, many in zip(self.frames, *data.values()):
+            self.assertEqual((many.header.seq, many.header.stamp), (im.header.seq, im.header.stamp))
+            present = [p for p in t['persons'] if p['figure_present']]
+            self.assertEqual([m.track_id for m in many.torsos], [p['id'] for p in present])
+            self.assertEqual(many.primary, 0 if present and present[0]['id'] == 1 else -1)
+            for m, p in zip(many.torsos, present):
+                self.assertEqual((m.state, m.age, m.missed), ('tracked', 0, 0))
+                self.assertEqual(list(rosio.box_tuple(m.box)), p['torso_box'])
+                self.assertEqual(list(rosio.box_tuple(m.figure_box)), p['figure_box'])
+                self.assertAlmostEqual(m.confidence, p['visible_fraction'], places=5)
+                self.assertEqual([s.label for s in m.segments], ['torso'] if p['torso_present'] else [])
+                self.assertEqual(m.torso_segment, 0 if p['torso_present'] else -1)
+                if p['torso_present']:
+                    pts = [(q.x, q.y) for q in m.segments[0].polygon.points]
+                    np.testing.assert_allclose(pts, p['torso_polygon'], atol=1e-4)
+            # /torso_ground_truth stays person 1's
+            self.assertEqual(list(rosio.box_tuple(one.box)), t['persons'][0]['torso_box'])
 
 
 if __name__ == '__main__':

@@ -7,7 +7,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'
 from torso_eval import corrupt, metrics, sequences  # noqa: E402
 from torso_eval.baselines import Anthropometric  # noqa: E402
 from torso_eval.body import Pose, box_of_mask, render  # noqa: E402
-from torso_eval.motions import MOTIONS  # noqa: E402
+from torso_eval.motions import MOTIONS, SCENES  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -96,7 +96,7 @@ class Corruptions(unittest.TestCase):
         self.box = box_of_mask(self.sil)
 
     def corrupt(self, spec, frame=0, seed=1):
-        return corrupt.apply(self.sil, self.box, corrupt.parse(spec), seed, frame)
+        return corrupt.apply(self.sil, [self.box], corrupt.parse(spec), seed, frame)
 
     def test_parse(self):
         self.assertEqual(corrupt.parse('holes:3,drop'), {'holes': 3, 'drop': 0.03})
@@ -149,6 +149,110 @@ class Corruptions(unittest.TestCase):
         holes, _ = self.corrupt('holes:3', 4)
         both, _ = self.corrupt('holes:3,salt:0.0', 4)
         self.assertTrue(np.array_equal(holes, both))
+
+
+def scene(name, n=None, seed=107, spec='none', w=160, h=120):
+    n = n or SCENES[name][1]
+    return list(sequences.frames(sequences.SequenceSpec('t', name, n, seed, spec, w, h)))
+
+
+def centre_x(person):
+    x, _, w, _ = person['torso_box']
+    return x + w / 2.0
+
+
+class SeveralPeople(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.cross = scene('cross_two')
+        cls.three = scene('three_people')
+
+    def alone(self, name, i, n, seed=107):
+        """Each person's visible fraction rendered without the others."""
+        func, _, persons, _ = SCENES[name]
+        vs = [sequences.variation(seed, k) for k in range(persons)]
+        return [(render(pose, 160, 120)[1]['visible_fraction'], depth) for pose, depth in func(i, n, vs)]
+
+    def test_ids_stable(self):
+        for frames in (self.cross, self.three):
+            n = len(frames[0][2]['persons'])
+            for _, _, t in frames:
+                self.assertEqual([p['id'] for p in t['persons']], list(range(1, n + 1)))
+                self.assertEqual(t['torso_box'], t['persons'][0]['torso_box'])     # top level = person 1
+            for k in range(n):
+                # each id stays on one figure: its torso moves a pixel or two a frame, never jumps
+                xs = [centre_x(t['persons'][k]) for _, _, t in frames]
+                self.assertLess(np.abs(np.diff(xs)).max(), 4, 'person %d' % (k + 1))
+
+    def test_walkers_cross(self):
+        for frames, (a, b) in ((self.cross, (0, 1)), (self.three, (0, 1)), (self.three, (0, 2))):
+            first, last = frames[0][2]['persons'], frames[-1][2]['persons']
+            self.assertLess(centre_x(first[a]), centre_x(first[b]) - 20)
+            self.assertGreater(centre_x(last[a]), centre_x(last[b]) + 20)
+
+    def test_front_figure_occludes_the_back_torso_in_the_middle_only(self):
+        n = len(self.cross)
+        drop = []
+        for i, _, t in self.cross:
+            (front, _), (back, back_depth) = self.alone('cross_two', i, n)
+            self.assertEqual(back_depth, 1)
+            # nothing stands in front of person 1; person 2 loses what person 1 covers
+            self.assertEqual(t['persons'][0]['visible_fraction'], round(front, 4))
+            drop.append(round(back, 4) - t['persons'][1]['visible_fraction'])
+        self.assertTrue(all(d == 0 for d in drop[:40] + drop[-40:]), drop)
+        self.assertGreater(max(drop), 0.5)
+        self.assertLess(abs(int(np.argmax(drop)) - n / 2), 0.1 * n)
+        hidden = [i for i, _, t in self.cross
+                  if metrics.frame_class(t['persons'][1]['torso_box'], t['persons'][1]['visible_fraction']) == 'hidden'
+                  and metrics.frame_class(t['torso_box'], self.alone('cross_two', i, n)[1][0]) == 'visible']
+        self.assertTrue(hidden and all(0.35 * n < i < 0.65 * n for i in hidden), hidden)
+
+    def test_three_people_unoccluded_at_the_ends(self):
+        n = len(self.three)
+        for i in list(range(5)) + list(range(n - 5, n)):
+            t = self.three[i][2]
+            self.assertEqual([p['visible_fraction'] for p in t['persons']],
+                             [round(v, 4) for v, _ in self.alone('three_people', i, n)], i)
+
+    def test_silhouette_is_the_union(self):
+        func, _, persons, _ = SCENES['three_people']
+        vs = [sequences.variation(107, k) for k in range(persons)]
+        for i in (0, 43, 81, 120):
+            union = np.zeros((120, 160), np.uint8)
+            for pose, _ in func(i, len(self.three), vs):
+                union |= render(pose, 160, 120)[0]
+            self.assertTrue(np.array_equal(union, self.three[i][1]), i)
+
+    def test_seed_changes_scene(self):
+        other = scene('cross_two', 10, 5)
+        self.assertFalse(all(np.array_equal(a[1], b[1]) for a, b in zip(self.cross[:10], other)))
+
+    def test_corrupted_scene(self):
+        frames = scene('three_people', 40, 208, 'blobs:3,bars:2,drop:0.2')
+        self.assertEqual([t for _, _, t in frames], [t for _, _, t in scene('three_people', 40, 208, 'blobs:3,bars:2,drop:0.2')])
+        clean = scene('three_people', 40, 208)
+        dropped = [i for i, _, t in frames if t['dropped']]
+        self.assertTrue(dropped)
+        for i in dropped:
+            self.assertEqual(frames[i][1].max(), 0)
+            self.assertTrue(all(not p['figure_present'] and p['torso_box'] == [0, 0, 0, 0]
+                                for p in frames[i][2]['persons']))
+        for (i, img, t), (_, sil, ct) in zip(frames, clean):
+            if t['dropped']:
+                continue
+            added = (img > 0) & (sil == 0)
+            for p in ct['persons']:
+                # no blob or bar within the margin (15 px at 240 rows, 7 at 120) of any person's box
+                x, y, w, h = p['figure_box']
+                self.assertEqual(added[max(0, y - 7):y + h + 8, max(0, x - 7):x + w + 8].sum(), 0, i)
+
+    def test_sets(self):
+        quick = [s for s in sequences.quick_set() if s.motion in SCENES]
+        self.assertEqual(len(quick), 1)
+        self.assertEqual((sequences.persons(quick[0].motion), quick[0].width, quick[0].height), (2, 320, 240))
+        self.assertLessEqual(quick[0].frames, 60)
+        names = {s.name for s in sequences.standard_set()}
+        self.assertLessEqual({m + v for m in SCENES for v in ('_clean', '_noisy')}, names)
 
 
 if __name__ == '__main__':

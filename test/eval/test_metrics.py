@@ -92,5 +92,72 @@ class Baselines(unittest.TestCase):
         self.assertEqual(box, (120, 70, 60, 50))
 
 
+class SeveralPeople(unittest.TestCase):
+    """Two persons A (id 1) and B (id 2) standing still, 4 frames; C (id 3) hidden in frames 0-1."""
+    A, B, C = (0, 0, 10, 10), (50, 0, 10, 10), (100, 50, 10, 10)
+
+    def frames(self):
+        truth = [(1, self.A, 1.0), (2, self.B, 1.0)]
+        fp = (9, (100, 100, 10, 10), 0.9)                # far from everybody, confident: a false positive
+        return [
+            # 0: 7 on A (IoU 1), 8 on B moved 2 px (IoU 80/120); 12 on hidden C; an empty box is ignored
+            (truth + [(3, self.C, 0.2)],
+             [(7, self.A, 1.0), (8, (52, 0, 10, 10), 1.0), (12, self.C, 1.0), (13, (0, 0, 0, 0), 0.9)], 0),
+            # 1: B missed; one false positive; a low-confidence box is none; C hidden and not found: no miss
+            (truth + [(3, self.C, 0.2)], [(7, self.A, 1.0), fp, (10, (200, 200, 5, 5), 0.1)], 0),
+            # 2: the tracker swaps its ids: A now on 8, B on 7 -> two identity switches
+            (truth, [(8, self.A, 1.0), (7, self.B, 1.0)], 1),
+            # 3: 7 stays on B (IoU 70/130 >= 0.3), so the exact box of the new track 11 is a false
+            # positive, not a third switch; no primary
+            (truth, [(8, self.A, 1.0), (7, (53, 0, 10, 10), 1.0), (11, self.B, 0.9)], -1),
+        ]
+
+    def test_records(self):
+        recs = metrics.multi_records(self.frames())
+        self.assertEqual([r['misses'] for r in recs], [0, 1, 0, 0])
+        self.assertEqual([r['false_positives'] for r in recs], [0, 1, 0, 1])
+        self.assertEqual([r['switched'] for r in recs], [[], [], [1, 2], []])
+        self.assertEqual([r['primary_person'] for r in recs], [1, 1, 2, None])
+        self.assertEqual([r['primary_change'] for r in recs], [False, False, True, False])
+        self.assertEqual(recs[0]['pairs'], [(1, 'visible', 1.0), (2, 'visible', 80 / 120), (3, 'hidden', 1.0)])
+        self.assertEqual(recs[3]['pairs'][1], (2, 'visible', 70 / 130))
+
+    def test_score(self):
+        s = metrics.multi_score(metrics.multi_records(self.frames()))
+        self.assertEqual((s['frames'], s['visible_pairs'], s['hidden_pairs']), (4, 8, 2))
+        self.assertEqual((s['misses'], s['false_positives'], s['id_switches'], s['primary_changes']), (1, 2, 2, 1))
+        # A: 1, 1, 1, 1; B: 80/120, missed, 1, 70/130
+        self.assertAlmostEqual(s['mean_iou'], (4 + 80 / 120 + 0 + 1 + 70 / 130) / 8)
+        self.assertAlmostEqual(s['success'], 7 / 8)
+        self.assertAlmostEqual(s['hidden_mean_iou'], 0.5)
+        self.assertAlmostEqual(s['mota'], 1 - (1 + 2 + 2) / 8)
+
+    def test_pooling_adds_up(self):
+        recs = metrics.multi_records(self.frames())
+        s = metrics.multi_score(recs + recs)
+        self.assertEqual((s['visible_pairs'], s['id_switches'], s['primary_changes']), (16, 4, 2))
+        self.assertAlmostEqual(s['mota'], 1 - 10 / 16)
+
+    def test_greedy_takes_the_best_pair_and_a_threshold(self):
+        # Two boxes near A: the better one is matched, the other is a false positive. B's only
+        # candidate overlaps it by 2/8 x 10 -> IoU 20/180 < 0.3: B missed, that box a false positive too.
+        recs = metrics.multi_records([([(1, self.A, 1.0), (2, self.B, 1.0)],
+                                       [(5, (1, 0, 10, 10), 1.0), (6, (0, 0, 10, 10), 1.0),
+                                        (7, (58, 0, 10, 10), 1.0)], 0)])
+        self.assertEqual(recs[0]['pairs'], [(1, 'visible', 1.0), (2, 'visible', 0.0)])
+        self.assertEqual((recs[0]['misses'], recs[0]['false_positives'], recs[0]['primary_person']), (1, 2, None))
+
+    def test_switch_counts_against_the_previous_match_however_old(self):
+        # A on track 1, then unmatched for a frame, then on track 2: one switch.
+        recs = metrics.multi_records([([(1, self.A, 1.0)], [(1, self.A, 1.0)], 0),
+                                      ([(1, self.A, 1.0)], [], -1),
+                                      ([(1, self.A, 1.0)], [(2, self.A, 1.0)], 0)])
+        self.assertEqual([r['switched'] for r in recs], [[], [], [1]])
+        self.assertEqual(metrics.multi_score(recs)['mota'], 1 - 2 / 3)
+
+    def test_no_visible_pairs(self):
+        self.assertIsNone(metrics.multi_score([])['mota'])
+
+
 if __name__ == '__main__':
     unittest.main()
