@@ -36,6 +36,14 @@ run_quantile: 0.7
 label_parts: true
 part_window: 7
 part_tolerance: 2.0
+# thesis 6.3.1: several people, one track per connected component
+max_figures: 4
+min_figure_fraction: 0.25
+gate_distance: 0.5
+gate_area_ratio: 3.0
+merge_area_ratio: 1.4
+hold_frames: 30
+confirm_frames: 3
 # ROS layer (read once at start):
 queue_size: 1
 lazy: true

@@ -3,6 +3,7 @@
 
 #include <torso_tracker/body_labelling.hpp>
 #include <torso_tracker/contour_sampling.hpp>
+#include <torso_tracker/figure_tracking.hpp>
 #include <torso_tracker/flow_segmentation.hpp>
 #include <torso_tracker/preprocessing.hpp>
 #include <torso_tracker/torso_model.hpp>
@@ -20,6 +21,7 @@ struct PipelineParams
   SegmentationParams segmentation;
   TrackerParams tracker;
   LabellingParams labelling;
+  FigureTrackingParams figures;     ///< several people (thesis 6.3.1)
   bool label_parts = true;          ///< label head, arms and legs (thesis 6.1); false: only "torso"
   int max_image_side = 8192;        ///< larger images are refused (documented size limit) [px]
   long max_image_pixels = 25000000; ///< larger images are refused [px]
@@ -32,9 +34,11 @@ struct FrameResult
 {
   bool ok = false;               ///< false: the frame was refused (error says why); nothing else is set
   std::string error;
-  PreprocessResult preprocess;
-  Segmentation segmentation;
-  TorsoEstimate torso;
+  PreprocessResult preprocess;   ///< of the largest figure
+  Segmentation segmentation;     ///< the primary figure's (empty when there is none)
+  TorsoEstimate torso;           ///< the primary figure's (invalid when there is none)
+  std::vector<FigureResult> figures;  ///< every live track, lowest id first (thesis 6.3.1)
+  int primary = -1;              ///< index into figures of the primary figure, -1 when no track was seen
 };
 
 class Pipeline
@@ -52,16 +56,16 @@ public:
   /// Never throws: bad input gives ok = false and an error.
   FrameResult process(const cv::Mat& silhouette, double stamp);
 
-  /// Segmentation only (no tracking state touched).
+  /// Segmentation of the largest figure only (no tracking state touched).
   Segmentation segment(const cv::Mat& silhouette, PreprocessResult* preprocessed = nullptr) const;
 
   void reset();
-  const TorsoTracker& tracker() const { return tracker_; }
 
 private:
+  Segmentation segmentFigure(const PreprocessResult& pre) const;
+
   PipelineParams params_;
-  TorsoTracker tracker_;
-  BodyLabeller labeller_;
+  FigureTracker figure_tracker_;
 };
 
 }  // namespace torso_tracker

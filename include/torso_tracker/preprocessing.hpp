@@ -39,4 +39,10 @@ struct PreprocessResult
 /// mask and boundary sample. Never throws for a valid CV_8UC1 image; an empty result means no figure.
 PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& params);
 
+/// Several people (thesis 6.3.1): every connected component of at least max(min_figure_area,
+/// min_fraction * the largest component's area) is a figure, largest first, at most max_figures of them.
+/// preprocess() is the first of these.
+std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const PreprocessParams& params,
+                                               int max_figures, double min_fraction);
+
 }  // namespace torso_tracker

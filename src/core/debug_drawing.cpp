@@ -60,6 +60,66 @@ void label(cv::Mat& img, const std::string& text, cv::Point at, const cv::Scalar
   cv::putText(img, text, at + cv::Point(1, 1), cv::FONT_HERSHEY_SIMPLEX, size, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, size, color, 1, cv::LINE_AA);
 }
+
+void drawSegments(cv::Mat& img, double s, const Segmentation& segmentation)
+{
+  const auto& segs = segmentation.segments;
+  // Segment fills blended over the figure's box only (the rest of the frame is untouched): the debug image
+  // must stay cheap. Outlines carry the anti-aliasing.
+  const cv::Rect fig = scaledRect(cv::Rect2f(segmentation.figure_box), s) & cv::Rect(0, 0, img.cols, img.rows);
+  if (fig.area() > 0 && !segs.empty())
+  {
+    cv::Mat roi = img(fig);
+    cv::Mat overlay = roi.clone();
+    for (size_t i = 0; i < segs.size(); ++i)
+    {
+      if (segs[i].outline.size() < 3)
+        continue;
+      const std::vector<std::vector<cv::Point>> poly{scaled(segs[i].outline, s)};
+      cv::fillPoly(overlay, poly, segmentColour(segs[i], i), cv::LINE_8, 0, -fig.tl());
+    }
+    cv::addWeighted(overlay, 0.45, roi, 0.55, 0.0, roi);
+  }
+  for (size_t i = 0; i < segs.size(); ++i)
+    if (segs[i].outline.size() >= 3)
+      cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(segs[i].outline, s)}, true, segmentColour(segs[i], i), 1,
+                    cv::LINE_AA);
+  for (const auto& c : segmentation.contours)
+    cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(c, s)}, true, cv::Scalar(255, 255, 255), 1,
+                  cv::LINE_AA);
+  for (size_t i = 0; i < segs.size(); ++i)
+  {
+    char text[64];
+    std::snprintf(text, sizeof(text), "%zu%s %.0f", i, segs[i].label.empty() ? "" : (" " + segs[i].label).c_str(),
+                  segs[i].area);
+    label(img, text, cv::Point(cvRound(segs[i].centroid.x * s) - 10, cvRound(segs[i].centroid.y * s)),
+          segmentColour(segs[i], i), 0.35);
+  }
+}
+
+// The matcher's search window and the torso vertices it matched.
+void drawMatching(cv::Mat& img, double s, const TorsoEstimate& t)
+{
+  if (t.search_window.area() > 0)
+    dashedRect(img, scaledRect(cv::Rect2f(t.search_window), s), cv::Scalar(0, 200, 255));
+  for (const auto& v : scaled(t.vertices, s))
+    cv::circle(img, v, 2, cv::Scalar(0, 255, 255), cv::FILLED, cv::LINE_AA);
+}
+
+void drawTorso(cv::Mat& img, double s, const TorsoEstimate& t, const std::string& name, bool predicted)
+{
+  if (!t.valid)
+    return;
+  const cv::Rect box = scaledRect(t.box, s);
+  const cv::Scalar color = t.confidence >= 0.5 ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 140, 255);
+  if (predicted)
+    dashedRect(img, box, color);
+  else
+    cv::rectangle(img, box, color, 2);
+  char text[96];
+  std::snprintf(text, sizeof(text), "%s %.2f %s", name.c_str(), t.confidence, t.source.c_str());
+  label(img, text, cv::Point(box.x, std::max(box.y - 4, 12)), color, 0.45);
+}
 }  // namespace
 
 cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
@@ -78,58 +138,32 @@ cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
   cv::Mat img;
   cv::resize(small, img, cv::Size(), s, s, cv::INTER_NEAREST);
 
-  const auto& segs = result.segmentation.segments;
-  // Segment fills blended over the figure's box only (the rest of the frame is untouched): the debug image
-  // must stay cheap. Outlines carry the anti-aliasing.
-  const cv::Rect fig = scaledRect(cv::Rect2f(result.segmentation.figure_box), s) & cv::Rect(0, 0, img.cols, img.rows);
-  if (fig.area() > 0 && !segs.empty())
+  if (result.figures.empty())
   {
-    cv::Mat roi = img(fig);
-    cv::Mat overlay = roi.clone();
-    for (size_t i = 0; i < segs.size(); ++i)
-    {
-      if (segs[i].outline.size() < 3)
-        continue;
-      const std::vector<std::vector<cv::Point>> poly{scaled(segs[i].outline, s)};
-      cv::fillPoly(overlay, poly, segmentColour(segs[i], i), cv::LINE_8, 0, -fig.tl());
-    }
-    cv::addWeighted(overlay, 0.45, roi, 0.55, 0.0, roi);
+    drawSegments(img, s, result.segmentation);
+    drawMatching(img, s, result.torso);
+    drawTorso(img, s, result.torso, "torso", false);
   }
-  for (size_t i = 0; i < segs.size(); ++i)
-    if (segs[i].outline.size() >= 3)
-      cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(segs[i].outline, s)}, true, segmentColour(segs[i], i), 1,
-                    cv::LINE_AA);
-  for (const auto& c : result.segmentation.contours)
-    cv::polylines(img, std::vector<std::vector<cv::Point>>{scaled(c, s)}, true, cv::Scalar(255, 255, 255), 1,
-                  cv::LINE_AA);
-  for (size_t i = 0; i < segs.size(); ++i)
+  for (size_t i = 0; i < result.figures.size(); ++i)
   {
-    char text[64];
-    std::snprintf(text, sizeof(text), "%zu%s %.0f", i, segs[i].label.empty() ? "" : (" " + segs[i].label).c_str(),
-                  segs[i].area);
-    label(img, text, cv::Point(cvRound(segs[i].centroid.x * s) - 10, cvRound(segs[i].centroid.y * s)),
-          segmentColour(segs[i], i), 0.35);
+    const FigureResult& f = result.figures[i];
+    const bool primary = static_cast<int>(i) == result.primary;
+    if (!f.confirmed && !primary)
+      continue;  // not published either
+    drawSegments(img, s, f.segmentation);
+    if (primary)
+      drawMatching(img, s, f.torso);
+    // Several people: every box is named by its track; a predicted one is dashed.
+    const std::string name = "#" + std::to_string(f.track_id) + (primary ? " torso" : "") +
+                             (f.state == TrackState::Tracked ? "" : std::string(" ") + toString(f.state));
+    drawTorso(img, s, f.torso, name, f.state != TrackState::Tracked);
   }
-
   const TorsoEstimate& t = result.torso;
-  if (t.search_window.area() > 0)
-    dashedRect(img, scaledRect(cv::Rect2f(t.search_window), s), cv::Scalar(0, 200, 255));
-  for (const auto& v : scaled(t.vertices, s))
-    cv::circle(img, v, 2, cv::Scalar(0, 255, 255), cv::FILLED, cv::LINE_AA);
-  if (t.valid)
-  {
-    const cv::Rect box = scaledRect(t.box, s);
-    const cv::Scalar color = t.confidence >= 0.5 ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 140, 255);
-    cv::rectangle(img, box, color, 2);
-    char text[64];
-    std::snprintf(text, sizeof(text), "torso %.2f %s", t.confidence, t.source.c_str());
-    label(img, text, cv::Point(box.x, std::max(box.y - 4, 12)), color, 0.45);
-  }
 
   // Legend.
   const int y0 = img.rows - 44;
   cv::rectangle(img, cv::Rect(4, y0 - 12, 230, 52), cv::Scalar(30, 30, 30), cv::FILLED);
-  label(img, result.ok ? (t.valid ? "torso box (conf. source)" : "no torso") : ("refused: " + result.error),
+  label(img, result.ok ? (t.valid ? "#track torso box (conf. source)" : "no torso") : ("refused: " + result.error),
         cv::Point(10, y0), t.valid ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 140, 255));
   label(img, "white: contour", cv::Point(10, y0 + 14), cv::Scalar(255, 255, 255));
   int x = 110;
@@ -140,7 +174,7 @@ cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
     label(img, part, cv::Point(x, y0 + 14), segmentColour(probe, 0));
     x += 8 * static_cast<int>(std::strlen(part)) + 10;
   }
-  label(img, "dashed: match search  dots: torso vertices", cv::Point(10, y0 + 28), cv::Scalar(0, 200, 255));
+  label(img, "dashed: search / predicted box  dots: vertices", cv::Point(10, y0 + 28), cv::Scalar(0, 200, 255));
   return img;
 }
 

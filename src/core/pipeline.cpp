@@ -23,7 +23,9 @@ bool segmentationChanged(const PipelineParams& a, const PipelineParams& b)
          pa.threshold != pb.threshold || pa.dog_delta != pb.dog_delta || pa.min_figure_area != pb.min_figure_area ||
          a.sampling.spacing != b.sampling.spacing || a.sampling.smoothing_sigma != b.sampling.smoothing_sigma ||
          sa.num_segments != sb.num_segments || sa.merge_rule != sb.merge_rule || sa.merge_ratio != sb.merge_ratio ||
-         sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction;
+         sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction ||
+         a.figures.max_figures != b.figures.max_figures ||
+         a.figures.min_figure_fraction != b.figures.min_figure_fraction;
 }
 
 // Raw edge pixels sit on a grid: ties between 1 px and sqrt(2) px neighbours make NN-crust branch at
@@ -112,6 +114,17 @@ std::string validateParams(const PipelineParams& p)
     err << "match distances must be >= 0; ";
   if (p.labelling.window_size < 1 || p.labelling.window_size > 10000 || bad(p.labelling.tolerance, 0.0, 1000.0))
     err << "labelling window_size must be in [1, 10000] and tolerance in [0, 1000]; ";
+  const FigureTrackingParams& f = p.figures;
+  if (f.max_figures < 1 || f.max_figures > 64)
+    err << "max_figures must be in [1, 64]; ";
+  if (bad(f.min_figure_fraction, 0.0, 1.0))
+    err << "min_figure_fraction must be in [0, 1]; ";
+  if (bad(f.gate_distance, 0.0, 100.0) || bad(f.gate_area_ratio, 1.0, 1000.0) || bad(f.merge_area_ratio, 1.0, 1000.0))
+    err << "gate_distance must be in [0, 100], gate_area_ratio and merge_area_ratio in [1, 1000]; ";
+  if (f.hold_frames < 0 || f.hold_frames > 100000 || f.confirm_frames < 1 || f.confirm_frames > 1000)
+    err << "hold_frames must be in [0, 100000] and confirm_frames in [1, 1000]; ";
+  if (bad(f.held_confidence_decay, 0.0, 1.0))
+    err << "held_confidence_decay must be in [0, 1]; ";
   if (p.tracker.max_missed_frames < 0)
     err << "max_missed_frames must be >= 0; ";
   if (p.max_image_side < 1 || p.max_image_pixels < 1)
@@ -123,7 +136,7 @@ std::string validateParams(const PipelineParams& p)
 }
 
 Pipeline::Pipeline(const PipelineParams& params)
-  : params_(params), tracker_(params.tracker), labeller_(params.labelling)
+  : params_(params), figure_tracker_(params.figures, params.tracker, params.labelling, params.label_parts)
 {
 }
 
@@ -134,8 +147,7 @@ std::string Pipeline::setParams(const PipelineParams& params)
     return err;
   const bool reset_needed = segmentationChanged(params_, params);
   params_ = params;
-  tracker_.setParams(params.tracker);
-  labeller_.setParams(params.labelling);
+  figure_tracker_.setParams(params.figures, params.tracker, params.labelling, params.label_parts);
   if (reset_needed)
     reset();
   return {};
@@ -143,13 +155,20 @@ std::string Pipeline::setParams(const PipelineParams& params)
 
 void Pipeline::reset()
 {
-  tracker_.reset();
-  labeller_.reset();
+  figure_tracker_.reset();
 }
 
 Segmentation Pipeline::segment(const cv::Mat& silhouette, PreprocessResult* preprocessed) const
 {
   PreprocessResult pre = preprocess(silhouette, params_.preprocess);
+  Segmentation seg = segmentFigure(pre);
+  if (preprocessed)
+    *preprocessed = std::move(pre);
+  return seg;
+}
+
+Segmentation Pipeline::segmentFigure(const PreprocessResult& pre) const
+{
   Segmentation seg;
   if (pre.has_figure())
   {
@@ -166,8 +185,6 @@ Segmentation Pipeline::segment(const cv::Mat& silhouette, PreprocessResult* prep
     }
     seg.figure_box = pre.figure_box;
   }
-  if (preprocessed)
-    *preprocessed = std::move(pre);
   return seg;
 }
 
@@ -199,13 +216,25 @@ FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
       r.error = "stamp is not finite";
       return r;
     }
-    r.segmentation = segment(silhouette, &r.preprocess);
-    r.torso = tracker_.update(r.segmentation, stamp);
-    if (params_.label_parts)
-      labeller_.label(r.segmentation, r.torso);  // thesis 6.1: head, arms, legs beside the torso
-    else if (r.torso.valid && r.torso.segment_index >= 0 &&
-             r.torso.segment_index < static_cast<int>(r.segmentation.segments.size()))
-      r.segmentation.segments[r.torso.segment_index].label = "torso";
+    // Thesis 6.3.1: each connected component is segmented alone and continues its own track.
+    std::vector<PreprocessResult> pre = preprocessFigures(silhouette, params_.preprocess, params_.figures.max_figures,
+                                                          params_.figures.min_figure_fraction);
+    std::vector<Segmentation> segmentations;
+    segmentations.reserve(pre.size());
+    for (const PreprocessResult& figure : pre)
+      segmentations.push_back(segmentFigure(figure));
+    if (!pre.empty())
+      r.preprocess = std::move(pre.front());
+    FigureFrame frame = figure_tracker_.update(std::move(segmentations), stamp);
+    r.figures = std::move(frame.figures);
+    r.primary = frame.primary;
+    if (r.primary >= 0)
+    {
+      const FigureResult& primary = r.figures[static_cast<size_t>(r.primary)];
+      r.segmentation = primary.segmentation;
+      r.torso = primary.torso;
+    }
+    r.torso.reset = r.torso.reset || frame.reset;
     r.ok = true;
   }
   catch (const std::exception& e)

@@ -99,51 +99,61 @@ std::vector<cv::Point2f> dogEdgePixels(const cv::Mat& binary, const cv::Point& o
 }
 }  // namespace
 
-PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p)
+std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const PreprocessParams& p, int max_figures,
+                                               double min_fraction)
 {
-  PreprocessResult result;
-  if (silhouette.empty() || silhouette.type() != CV_8UC1)
-    return result;
+  std::vector<PreprocessResult> figures;
+  if (silhouette.empty() || silhouette.type() != CV_8UC1 || max_figures < 1)
+    return figures;
 
   // Work only around the non-zero pixels: everything below is local, and a margin keeps the closing and
   // the blur from being cut at the ROI edge.
   const cv::Rect nonzero = cv::boundingRect(silhouette);
   if (nonzero.area() == 0)
-    return result;
+    return figures;
   const int margin = std::max(p.roi_margin, p.morph_size + static_cast<int>(3.0 * p.sigma + p.dog_delta) + 2);
   const cv::Rect roi = grow(nonzero, margin, silhouette.size());
   cv::Mat binary = cleanRoi(silhouette, roi, p);
 
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
-  int best = -1;
-  double best_area = 0.0;
+  std::vector<std::pair<double, size_t>> by_area;
+  by_area.reserve(contours.size());
   for (size_t i = 0; i < contours.size(); ++i)
+    by_area.emplace_back(cv::contourArea(contours[i]), i);
+  std::stable_sort(by_area.begin(), by_area.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (by_area.empty())
+    return figures;
+  // Thesis 6.3.1: each connected component big enough is a figure of its own, segmented alone, so no segment
+  // can bridge two people. A fraction of the largest keeps limbs cut off by noise from becoming people.
+  const double floor = std::max({p.min_figure_area, 1.0, min_fraction * by_area.front().first});
+  for (const auto& [area, i] : by_area)
   {
-    const double a = cv::contourArea(contours[i]);
-    if (a > best_area)
+    if (area < floor || static_cast<int>(figures.size()) >= max_figures)
+      break;
+    PreprocessResult result;
+    // A component with its holes filled is a figure (3.5.1: filling closes holes). Only the DoG path needs it
+    // as pixels; the contour path stays allocation-light.
+    result.figure_box = cv::boundingRect(contours[i]);
+    if (p.mode == PreprocessMode::ThesisDoG)
     {
-      best_area = a;
-      best = static_cast<int>(i);
+      const cv::Rect box = grow(result.figure_box, 2, silhouette.size());
+      result.mask_roi = box;
+      result.mask = cv::Mat::zeros(box.size(), CV_8UC1);
+      cv::drawContours(result.mask, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED, cv::LINE_8,
+                       cv::noArray(), 0, -box.tl());
+      result.edge_points = dogEdgePixels(result.mask, box.tl(), p);
     }
+    result.outer_contour = std::move(contours[i]);
+    figures.push_back(std::move(result));
   }
-  if (best < 0 || best_area < std::max(p.min_figure_area, 1.0))
-    return result;
+  return figures;
+}
 
-  // The largest component with its holes filled is the figure (3.5.1: filling closes holes). Only the DoG
-  // path needs it as pixels; the contour path stays allocation-light.
-  result.figure_box = cv::boundingRect(contours[best]);
-  if (p.mode == PreprocessMode::ThesisDoG)
-  {
-    const cv::Rect box = grow(result.figure_box, 2, silhouette.size());
-    result.mask_roi = box;
-    result.mask = cv::Mat::zeros(box.size(), CV_8UC1);
-    cv::drawContours(result.mask, contours, best, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
-                     -box.tl());
-    result.edge_points = dogEdgePixels(result.mask, box.tl(), p);
-  }
-  result.outer_contour = std::move(contours[best]);
-  return result;
+PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p)
+{
+  std::vector<PreprocessResult> figures = preprocessFigures(silhouette, p, 1, 0.0);
+  return figures.empty() ? PreprocessResult() : std::move(figures.front());
 }
 
 }  // namespace torso_tracker

@@ -74,29 +74,71 @@ Segment fromMsg(const SegmentMsg& msg)
   return segment;
 }
 
+namespace
+{
+// TorsoStamped and TrackedTorso share these fields.
+template <typename Msg>
+void fillTorso(const Segmentation& segmentation, const TorsoEstimate& torso, int image_width, int image_height, Msg* msg)
+{
+  msg->confidence = 0.f;
+  msg->torso_segment = -1;
+  const std::vector<Segment>& segments = segmentation.segments;
+  msg->segments.reserve(segments.size());
+  for (const Segment& segment : segments)
+    msg->segments.push_back(toMsg(segment));
+  if (!torso.valid)
+    return;
+  msg->box = toRoi(torso.box, image_width, image_height);
+  if (msg->box.width > 0 && msg->box.height > 0)
+  {
+    const float confidence = torso.confidence;
+    msg->confidence = std::isfinite(confidence) ? std::min(1.f, std::max(0.f, confidence)) : 0.f;
+  }
+  if (torso.segment_index >= 0 && torso.segment_index < static_cast<int>(segments.size()))
+    msg->torso_segment = torso.segment_index;
+}
+}  // namespace
+
 TorsoStamped toMsg(const FrameResult& result, const std_msgs::Header& header, int image_width, int image_height)
 {
   TorsoStamped msg;
   msg.header = header;
   msg.confidence = 0.f;
   msg.torso_segment = -1;
+  if (result.ok)
+    fillTorso(result.segmentation, result.torso, image_width, image_height, &msg);
+  return msg;
+}
+
+TrackedTorso toMsg(const FigureResult& figure, int image_width, int image_height)
+{
+  TrackedTorso msg;
+  msg.track_id = figure.track_id;
+  msg.state = toString(figure.state);
+  msg.figure_box = toRoi(figure.figure_box, image_width, image_height);
+  msg.age = static_cast<uint32_t>(std::max(0, figure.age));
+  msg.missed = static_cast<uint32_t>(std::max(0, figure.missed));
+  fillTorso(figure.segmentation, figure.torso, image_width, image_height, &msg);
+  return msg;
+}
+
+TorsoArray toArrayMsg(const FrameResult& result, const std_msgs::Header& header, int image_width, int image_height)
+{
+  TorsoArray msg;
+  msg.header = header;
+  msg.primary = -1;
   if (!result.ok)
     return msg;
-  const std::vector<Segment>& segments = result.segmentation.segments;
-  msg.segments.reserve(segments.size());
-  for (const Segment& segment : segments)
-    msg.segments.push_back(toMsg(segment));
-  const TorsoEstimate& torso = result.torso;
-  if (!torso.valid)
-    return msg;
-  msg.box = toRoi(torso.box, image_width, image_height);
-  if (msg.box.width > 0 && msg.box.height > 0)
+  for (size_t i = 0; i < result.figures.size(); ++i)
   {
-    const float confidence = torso.confidence;
-    msg.confidence = std::isfinite(confidence) ? std::min(1.f, std::max(0.f, confidence)) : 0.f;
+    const FigureResult& figure = result.figures[i];
+    const bool primary = static_cast<int>(i) == result.primary;
+    if (!figure.confirmed && !primary)
+      continue;  // a blob seen once or twice is noise until it persists
+    if (primary)
+      msg.primary = static_cast<int32_t>(msg.torsos.size());
+    msg.torsos.push_back(toMsg(figure, image_width, image_height));
   }
-  if (torso.segment_index >= 0 && torso.segment_index < static_cast<int>(segments.size()))
-    msg.torso_segment = torso.segment_index;
   return msg;
 }
 

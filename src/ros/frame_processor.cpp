@@ -3,6 +3,7 @@
 #include <torso_tracker/debug_drawing.hpp>
 #include <torso_tracker/ros/conversions.hpp>
 
+#include <algorithm>
 #include <exception>
 
 namespace torso_tracker
@@ -56,6 +57,7 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
       return frame;
     }
     frame.torso = toMsg(result, image.header, static_cast<int>(image.width), static_cast<int>(image.height));
+    frame.torsos = toArrayMsg(result, image.header, static_cast<int>(image.width), static_cast<int>(image.height));
     if (want_debug)
     {
       // A drawing failure must not cost the frame its TorsoStamped.
@@ -73,6 +75,8 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
     counters_.confidence_sum += frame.torso.confidence;
     if (frame.torso.box.width > 0)
       ++counters_.with_torso;
+    for (const TrackedTorso& t : frame.torsos.torsos)
+      counters_.tracks = std::max<uint64_t>(counters_.tracks, static_cast<uint64_t>(std::max(0, t.track_id)));
     return frame;
   }
   catch (const cv::Exception& e)

@@ -57,6 +57,15 @@ PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
   params.label_parts = config.label_parts;
   params.labelling.window_size = config.part_window;
   params.labelling.tolerance = config.part_tolerance;
+
+  FigureTrackingParams& fig = params.figures;
+  fig.max_figures = config.max_figures;
+  fig.min_figure_fraction = config.min_figure_fraction;
+  fig.gate_distance = config.gate_distance;
+  fig.gate_area_ratio = config.gate_area_ratio;
+  fig.merge_area_ratio = config.merge_area_ratio;
+  fig.hold_frames = config.hold_frames;
+  fig.confirm_frames = config.confirm_frames;
   return params;
 }
 
@@ -102,6 +111,15 @@ void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
   config->label_parts = params.label_parts;
   config->part_window = params.labelling.window_size;
   config->part_tolerance = params.labelling.tolerance;
+
+  const FigureTrackingParams& fig = params.figures;
+  config->max_figures = fig.max_figures;
+  config->min_figure_fraction = fig.min_figure_fraction;
+  config->gate_distance = fig.gate_distance;
+  config->gate_area_ratio = fig.gate_area_ratio;
+  config->merge_area_ratio = fig.merge_area_ratio;
+  config->hold_frames = fig.hold_frames;
+  config->confirm_frames = fig.confirm_frames;
 }
 
 TorsoTrackerConfig defaultConfig()

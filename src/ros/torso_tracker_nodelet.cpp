@@ -1,4 +1,5 @@
-// torso_tracker/torso_tracker: silhouette images in, TorsoStamped (+ debug image) out.
+// torso_tracker/torso_tracker: silhouette images in, TorsoStamped (primary figure), TorsoArray (every figure)
+// and the debug image out.
 #include <torso_tracker/TorsoTrackerConfig.h>
 #include <torso_tracker/ros/frame_processor.hpp>
 #include <torso_tracker/ros/lazy_input.hpp>
@@ -44,6 +45,7 @@ private:
   LazyImageInput input_;
   image_transport::Publisher debug_pub_;
   ros::Publisher torso_pub_;
+  ros::Publisher torsos_pub_;
   std::string input_topic_;
   int queue_size_ = 1;
   bool lazy_ = true;
@@ -94,10 +96,11 @@ void TorsoTrackerNodelet::onInit()
     auto ros_connect = [this](const ros::SingleSubscriberPublisher&) { connectCb(); };
     // Queue 100 for the small TorsoStamped: a recorder that falls behind must not lose one (one output per frame).
     torso_pub_ = nh.advertise<TorsoStamped>("torso", 100, ros_connect, ros_connect);
+    torsos_pub_ = nh.advertise<TorsoArray>("torsos", 100, ros_connect, ros_connect);
     debug_pub_ = it_->advertise("debug_image", 1, it_connect, it_connect);
     input_.update(false);  // opens the input now unless lazy
-    NODELET_INFO("torso_tracker: input %s, outputs %s and %s, %s", input_topic_.c_str(),
-                 torso_pub_.getTopic().c_str(), debug_pub_.getTopic().c_str(),
+    NODELET_INFO("torso_tracker: input %s, outputs %s, %s and %s, %s", input_topic_.c_str(),
+                 torso_pub_.getTopic().c_str(), torsos_pub_.getTopic().c_str(), debug_pub_.getTopic().c_str(),
                  lazy_ ? "lazy (subscribes when an output has a subscriber)" : "always subscribed");
   }
   catch (const std::exception& e)
@@ -112,7 +115,8 @@ void TorsoTrackerNodelet::connectCb()
   {
     std::lock_guard<std::mutex> lock(connect_mutex_);
     const std::string change =
-        input_.update(torso_pub_.getNumSubscribers() > 0 || debug_pub_.getNumSubscribers() > 0);
+        input_.update(torso_pub_.getNumSubscribers() > 0 || torsos_pub_.getNumSubscribers() > 0 ||
+                      debug_pub_.getNumSubscribers() > 0);
     if (!change.empty())
       NODELET_DEBUG("torso_tracker: %s", change.c_str());
   }
@@ -188,6 +192,7 @@ void TorsoTrackerNodelet::imageCb(const sensor_msgs::ImageConstPtr& msg)
       return;
     }
     torso_pub_.publish(frame.torso);
+    torsos_pub_.publish(frame.torsos);
     ++frames_out_;
     published = true;
     if (want_debug)

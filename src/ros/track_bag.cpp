@@ -40,7 +40,8 @@ const char* const kUsage =
     "                                      [--fps 30] [--start 0] [--frame-id camera]\n"
     "\n"
     "Runs the torso tracker (the same code as the nodelet) over every image of IN and writes /torso\n"
-    "(torso_tracker/TorsoStamped) to OUT.bag. IN is one of:\n"
+    "(torso_tracker/TorsoStamped, the primary figure) and /torsos (torso_tracker/TorsoArray, every tracked\n"
+    "figure) to OUT.bag. IN is one of:\n"
     "  IN.bag      every sensor_msgs/Image on --topic; the outputs keep the input headers and receive times\n"
     "  DIR/        a folder of .png files, taken in name order (use zero-padded numbers: 0001.png, 0002.png)\n"
     "  VIDEO       a video file (.avi, .mp4, .mkv, .mov, ...) read with OpenCV's VideoCapture\n"
@@ -579,6 +580,7 @@ int run(const Options& opt)
       continue;
     }
     out.write("/torso", frame.receive_time, result.torso);
+    out.write("/torsos", frame.receive_time, result.torsos);
     if (opt.debug && !result.debug.empty())
       out.write("/debug_image", frame.receive_time,
                 *cv_bridge::CvImage(image.header, "bgr8", result.debug).toImageMsg());
@@ -611,6 +613,7 @@ int run(const Options& opt)
   std::printf("  frames in:       %lu\n", static_cast<unsigned long>(c.in));
   std::printf("  frames out:      %lu (%lu with a torso)\n", static_cast<unsigned long>(c.out),
               static_cast<unsigned long>(c.with_torso));
+  std::printf("  tracks:          %lu (figures given an id on /torsos)\n", static_cast<unsigned long>(c.tracks));
   std::printf("  frames dropped:  %lu%s%s\n", static_cast<unsigned long>(c.dropped), first_error.empty() ? "" : ", first: ",
               first_error.c_str());
   if (kind == InputKind::Folder)

@@ -385,6 +385,70 @@ TEST(Conversions, OutOfRangeTorsoIndexAndConfidenceAreSanitised)
 
 // ---- parameters ----------------------------------------------------------------------------------
 
+namespace
+{
+FigureResult figureResult(int id, TrackState state, bool confirmed, float x)
+{
+  FigureResult f;
+  f.track_id = id;
+  f.state = state;
+  f.confirmed = confirmed;
+  f.age = 7;
+  f.missed = state == TrackState::Tracked ? 0 : 2;
+  f.figure_box = cv::Rect2f(x, 5, 30, 60);
+  f.torso.valid = true;
+  f.torso.box = cv::Rect2f(x + 5, 15, 20, 20);
+  f.torso.confidence = 0.5f;
+  return f;
+}
+}  // namespace
+
+TEST(Conversions, TorsoArrayHoldsConfirmedTracksInIdOrderAndIndexesThePrimary)
+{
+  FrameResult result;
+  result.ok = true;
+  result.figures = {figureResult(1, TrackState::Occluded, true, 10), figureResult(4, TrackState::Tracked, false, 50),
+                    figureResult(6, TrackState::Tracked, true, 60), figureResult(9, TrackState::Tracked, false, 80)};
+  result.figures[2].segmentation = twoSegmentResult().segmentation;
+  result.figures[2].torso.segment_index = 1;
+  result.primary = 2;
+  const TorsoArray msg = toArrayMsg(result, someHeader(), 100, 80);
+  EXPECT_EQ(msg.header.seq, 42u);
+  EXPECT_EQ(msg.header.frame_id, "silhouette_camera");
+  ASSERT_EQ(msg.torsos.size(), 2u);  // the unconfirmed, non-primary tracks 4 and 9 are left out
+  EXPECT_EQ(msg.torsos[0].track_id, 1);
+  EXPECT_EQ(msg.torsos[0].state, "occluded");
+  EXPECT_EQ(msg.torsos[0].missed, 2u);
+  EXPECT_TRUE(msg.torsos[0].segments.empty());
+  EXPECT_EQ(msg.torsos[1].track_id, 6);
+  EXPECT_EQ(msg.torsos[1].state, "tracked");
+  EXPECT_EQ(msg.torsos[1].age, 7u);
+  EXPECT_EQ(msg.primary, 1);
+  ASSERT_EQ(msg.torsos[1].segments.size(), 2u);
+  EXPECT_EQ(msg.torsos[1].torso_segment, 1);
+  EXPECT_EQ(msg.torsos[1].box.x_offset, 65u);
+  EXPECT_EQ(msg.torsos[1].box.width, 20u);
+  EXPECT_EQ(msg.torsos[1].figure_box.x_offset, 60u);
+  EXPECT_EQ(msg.torsos[1].figure_box.height, 60u);
+  EXPECT_FLOAT_EQ(msg.torsos[1].confidence, 0.5f);
+
+  result.primary = 3;  // an unconfirmed primary (the only figure seen at start-up) is published
+  const TorsoArray start = toArrayMsg(result, someHeader(), 100, 80);
+  ASSERT_EQ(start.torsos.size(), 3u);
+  EXPECT_EQ(start.torsos[start.primary].track_id, 9);
+}
+
+TEST(Conversions, RefusedFrameGivesAnEmptyTorsoArrayWithTheHeader)
+{
+  FrameResult refused;
+  refused.figures = {figureResult(1, TrackState::Tracked, true, 10)};
+  refused.primary = 0;
+  const TorsoArray msg = toArrayMsg(refused, someHeader(), 100, 80);
+  EXPECT_EQ(msg.header.seq, 42u);
+  EXPECT_TRUE(msg.torsos.empty());
+  EXPECT_EQ(msg.primary, -1);
+}
+
 TEST(Parameters, CfgDefaultsAreTheCoreDefaults)
 {
   const PipelineParams from_cfg = toPipelineParams(defaultConfig());
@@ -440,6 +504,13 @@ TEST(Parameters, EveryCfgFieldReachesTheCoreAndBack)
   config.drift_correction = false;
   config.regression = false;
   config.max_missed_frames = 3;
+  config.max_figures = 2;
+  config.min_figure_fraction = 0.4;
+  config.gate_distance = 0.8;
+  config.gate_area_ratio = 4.0;
+  config.merge_area_ratio = 1.7;
+  config.hold_frames = 12;
+  config.confirm_frames = 5;
   const PipelineParams p = toPipelineParams(config);
   EXPECT_EQ(p.preprocess.mode, PreprocessMode::ThesisDoG);
   EXPECT_DOUBLE_EQ(p.preprocess.sigma, 2.5);
@@ -464,6 +535,13 @@ TEST(Parameters, EveryCfgFieldReachesTheCoreAndBack)
   EXPECT_FALSE(p.tracker.drift_correction);
   EXPECT_FALSE(p.tracker.regression);
   EXPECT_EQ(p.tracker.max_missed_frames, 3);
+  EXPECT_EQ(p.figures.max_figures, 2);
+  EXPECT_DOUBLE_EQ(p.figures.min_figure_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(p.figures.gate_distance, 0.8);
+  EXPECT_DOUBLE_EQ(p.figures.gate_area_ratio, 4.0);
+  EXPECT_DOUBLE_EQ(p.figures.merge_area_ratio, 1.7);
+  EXPECT_EQ(p.figures.hold_frames, 12);
+  EXPECT_EQ(p.figures.confirm_frames, 5);
 
   TorsoTrackerConfig back = defaultConfig();
   toConfig(p, &back);

@@ -31,4 +31,11 @@ Segment fromMsg(const SegmentMsg& msg);
 /// one of the segments. Segments keep the core's order (largest area first).
 TorsoStamped toMsg(const FrameResult& result, const std_msgs::Header& header, int image_width, int image_height);
 
+/// One figure's track: id, state ("tracked", "occluded", "held"), boxes clipped like toRoi, segments.
+TrackedTorso toMsg(const FigureResult& figure, int image_width, int image_height);
+
+/// Every confirmed track (and the primary one, confirmed or not), lowest id first; primary indexes it (-1 if
+/// none). A refused frame gives an empty array with primary -1.
+TorsoArray toArrayMsg(const FrameResult& result, const std_msgs::Header& header, int image_width, int image_height);
+
 }  // namespace torso_tracker

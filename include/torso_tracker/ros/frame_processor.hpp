@@ -1,4 +1,4 @@
-// One input image -> one TorsoStamped, shared by the nodelet and track_bag so both run the same code.
+// One input image -> one TorsoStamped and one TorsoArray, shared by the nodelet and track_bag so both run the same code.
 #pragma once
 
 #include <torso_tracker/pipeline.hpp>
@@ -18,7 +18,8 @@ struct ProcessedFrame
   bool ok = false;          ///< false: the frame was dropped, `error` says why, nothing else is set
   std::string error;
   bool time_reset = false;  ///< the stamp went backwards: the pipeline was reset before this frame
-  TorsoStamped torso;       ///< header copied from the image
+  TorsoStamped torso;       ///< the primary figure; header copied from the image
+  TorsoArray torsos;        ///< every tracked figure (thesis 6.3.1); header copied from the image
   cv::Mat debug;            ///< CV_8UC3 bgr debug drawing, only when asked for
   std::string debug_error;  ///< why `debug` is empty although it was asked for
 };
@@ -29,6 +30,7 @@ struct FrameCounters
   uint64_t out = 0;      ///< TorsoStamped produced
   uint64_t dropped = 0;  ///< images refused (encoding, malformed, core error)
   uint64_t with_torso = 0;
+  uint64_t tracks = 0;   ///< highest track id published on torsos (ids count up from 1)
   double confidence_sum = 0.0;  ///< over all produced frames (no-torso frames count as 0)
   double meanConfidence() const { return out > 0 ? confidence_sum / static_cast<double>(out) : 0.0; }
 };

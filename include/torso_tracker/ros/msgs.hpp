@@ -4,7 +4,7 @@
 // which clashes with the core's `struct torso_tracker::Segment`. Renaming the typedef token while the
 // generated headers are read keeps both usable: the message is torso_tracker::SegmentMsg here
 // (Segment_<std::allocator<void>>, so the mangled names are unchanged). Include this header instead of
-// <torso_tracker/Segment.h> / <torso_tracker/TorsoStamped.h> in every file that also sees the core.
+// <torso_tracker/Segment.h>, TorsoStamped.h, TrackedTorso.h or TorsoArray.h in every file that also sees the core.
 #pragma once
 
 #ifdef Segment
@@ -12,5 +12,7 @@
 #endif
 #define Segment SegmentMsg
 #include <torso_tracker/Segment.h>
+#include <torso_tracker/TorsoArray.h>
 #include <torso_tracker/TorsoStamped.h>
+#include <torso_tracker/TrackedTorso.h>
 #undef Segment

@@ -1,0 +1,141 @@
+// Several people (thesis 6.3.1): one track per figure, each with its own torso tracker and body labeller,
+// associated frame to frame by position and area, held through short occlusions and dropped.
+#pragma once
+
+#include <torso_tracker/body_labelling.hpp>
+#include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/types.hpp>
+
+#include <string>
+#include <vector>
+
+namespace torso_tracker
+{
+
+struct FigureTrackingParams
+{
+  int max_figures = 4;               ///< connected components tracked at most, largest first (1: the thesis)
+  double min_figure_fraction = 0.25; ///< a component below this fraction of the largest one's area is no figure
+  double gate_distance = 0.5;        ///< gate: centroid within this many figure heights of the prediction
+  double gate_area_ratio = 3.0;      ///< gate: area within this factor of the track's (either way)
+  double merge_area_ratio = 1.4;     ///< a figure this much larger than a track, over two predictions, is a merge
+  int hold_frames = 30;              ///< frames a track is kept unseen (predicted) before it is dropped
+  int confirm_frames = 3;            ///< a track is published once it was seen this many frames in a row; before,
+                                     ///< its confidence is scaled by frames seen / confirm_frames
+  double held_confidence_decay = 0.9;///< confidence factor per unseen frame
+};
+
+/// What the association knows of a figure in the current frame.
+struct FigureObservation
+{
+  cv::Point2f centroid;  ///< area-weighted centroid of the figure's segments
+  double area = 0.0;     ///< figure area [px^2]
+  cv::Rect2f box;        ///< figure bounding box
+};
+
+/// Centroid, area and bounding box of a segmented figure (its segments' area-weighted centroid).
+FigureObservation observe(const Segmentation& segmentation);
+
+/// What the association knows of a track: where its figure is predicted this frame.
+struct TrackPrediction
+{
+  cv::Point2f centroid;  ///< predicted centroid
+  double area = 0.0;     ///< last seen area
+  float height = 0.f;    ///< last seen figure height [px], the unit of the distance gate
+  bool merged = false;   ///< its figure was merged with another's in the previous frame
+};
+
+/// The gating rule: a figure can continue a track when its centroid is within gate_distance track heights of
+/// the prediction and its area within a factor gate_area_ratio of the track's. Returns the cost of the pair
+/// (distance in heights + |ln(area ratio)|), or a negative value when the pair is outside the gate.
+double associationCost(const TrackPrediction& track, const FigureObservation& figure,
+                       const FigureTrackingParams& params);
+
+struct Association
+{
+  std::vector<int> track_of_figure;  ///< per figure: the track it continues, -1 for none (new or merged)
+  std::vector<int> figure_of_track;  ///< per track: the figure it continues, -1 when unseen this frame
+  std::vector<int> merge_of_track;   ///< per track: the figure it is merged into, -1 when none
+};
+
+/// Assigns figures to tracks. Merges first: a figure whose box holds the predicted centroids of two or more
+/// tracks, and is merge_area_ratio larger than the largest of them (or was a merge of them last frame), is a
+/// merge: those tracks are held, the figure starts no track. Then the cheapest gated pairs first, one to one.
+Association associate(const std::vector<TrackPrediction>& tracks, const std::vector<FigureObservation>& figures,
+                      const FigureTrackingParams& params);
+
+enum class TrackState
+{
+  Tracked,   ///< seen this frame
+  Occluded,  ///< its figure merged with another's: predicted
+  Held,      ///< not seen: predicted
+};
+const char* toString(TrackState state);
+
+/// One track's answer for one frame.
+struct FigureResult
+{
+  int track_id = 0;
+  TrackState state = TrackState::Tracked;
+  bool confirmed = false;     ///< seen confirm_frames in a row at least once
+  int age = 0;                ///< frames since creation
+  int missed = 0;             ///< consecutive unseen frames
+  cv::Rect2f figure_box;      ///< seen or predicted
+  Segmentation segmentation;  ///< this frame's segments (labelled); empty unless tracked
+  TorsoEstimate torso;        ///< tracked: the torso tracker's answer; else the last box moved by the prediction
+};
+
+struct FigureFrame
+{
+  std::vector<FigureResult> figures;  ///< every live track, lowest id first (unconfirmed ones included)
+  int primary = -1;                   ///< index of the primary figure, -1 when no track was seen this frame
+  bool reset = false;                 ///< the stamp went backwards: every track was dropped first
+};
+
+/// Tracks of several figures. Ids start at 1 and are never reused (until reset(), which keeps counting).
+class FigureTracker
+{
+public:
+  FigureTracker(const FigureTrackingParams& params, const TrackerParams& tracker, const LabellingParams& labelling,
+                bool label_parts);
+  void setParams(const FigureTrackingParams& params, const TrackerParams& tracker, const LabellingParams& labelling,
+                 bool label_parts);
+
+  /// One frame: one segmentation per figure (any order) at `stamp` [s]. The primary figure is the oldest
+  /// confirmed track seen (tracked or merged) this frame, else the track of the largest figure seen.
+  FigureFrame update(std::vector<Segmentation> figures, double stamp);
+
+  void reset();
+  size_t size() const { return tracks_.size(); }
+
+private:
+  struct Track
+  {
+    int id = 0;
+    TorsoTracker tracker;
+    BodyLabeller labeller;
+    cv::Point2f centroid;   ///< last seen
+    cv::Point2f velocity;   ///< px/s, smoothed
+    double area = 0.0;
+    cv::Rect2f figure_box;  ///< last seen
+    double seen_stamp = 0.0;
+    TorsoEstimate last_torso;  ///< last valid estimate while seen
+    int age = 0, hits = 0, missed = 0;
+    bool confirmed = false, merged = false;
+    Track(int id_, const TrackerParams& t, const LabellingParams& l) : id(id_), tracker(t), labeller(l) {}
+  };
+  TrackPrediction predict(const Track& track, double stamp) const;
+  FigureResult observed(Track& track, Segmentation segmentation, const FigureObservation& seen, double stamp);
+  FigureResult unseen(Track& track, TrackState state, double stamp);
+
+  FigureTrackingParams params_;
+  TrackerParams tracker_params_;
+  LabellingParams labelling_params_;
+  bool label_parts_ = true;
+  std::vector<Track> tracks_;
+  int next_id_ = 1;
+  bool has_stamp_ = false;
+  double last_stamp_ = 0.0;
+};
+
+}  // namespace torso_tracker

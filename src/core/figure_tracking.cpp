@@ -1,0 +1,297 @@
+#include <torso_tracker/figure_tracking.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+namespace torso_tracker
+{
+
+const char* toString(TrackState state)
+{
+  switch (state)
+  {
+    case TrackState::Tracked:
+      return "tracked";
+    case TrackState::Occluded:
+      return "occluded";
+    case TrackState::Held:
+      return "held";
+  }
+  return "";
+}
+
+FigureObservation observe(const Segmentation& segmentation)
+{
+  FigureObservation o;
+  double area = 0.0, x = 0.0, y = 0.0;
+  for (const Segment& s : segmentation.segments)
+  {
+    area += s.area;
+    x += s.area * s.centroid.x;
+    y += s.area * s.centroid.y;
+  }
+  o.area = segmentation.figure_area > 0.0 ? segmentation.figure_area : area;
+  if (area > 0.0)
+    o.centroid = cv::Point2f(static_cast<float>(x / area), static_cast<float>(y / area));
+  o.box = cv::Rect2f(segmentation.figure_box);
+  if (o.box.area() <= 0.f)
+  {
+    for (const Segment& s : segmentation.segments)
+      o.box = o.box.area() > 0.f ? (o.box | s.box) : s.box;
+  }
+  return o;
+}
+
+double associationCost(const TrackPrediction& track, const FigureObservation& figure,
+                       const FigureTrackingParams& params)
+{
+  if (!(track.area > 0.0) || !(figure.area > 0.0))
+    return -1.0;
+  const double unit = std::max(1.0, track.height > 0.f ? static_cast<double>(track.height) : std::sqrt(track.area));
+  const double distance = std::hypot(figure.centroid.x - track.centroid.x, figure.centroid.y - track.centroid.y) / unit;
+  const double log_ratio = std::abs(std::log(figure.area / track.area));
+  if (distance > params.gate_distance || log_ratio > std::log(std::max(1.0, params.gate_area_ratio)))
+    return -1.0;
+  return distance + log_ratio;
+}
+
+Association associate(const std::vector<TrackPrediction>& tracks, const std::vector<FigureObservation>& figures,
+                      const FigureTrackingParams& params)
+{
+  Association a;
+  a.track_of_figure.assign(figures.size(), -1);
+  a.figure_of_track.assign(tracks.size(), -1);
+  a.merge_of_track.assign(tracks.size(), -1);
+  std::vector<std::vector<double>> cost(tracks.size(), std::vector<double>(figures.size(), -1.0));
+  for (size_t t = 0; t < tracks.size(); ++t)
+    for (size_t f = 0; f < figures.size(); ++f)
+      cost[t][f] = associationCost(tracks[t], figures[f], params);
+
+  // Merges: people overlapping in a binary image are one blob. Updating either track from it would drag that
+  // track's position and speed towards the other person; holding both on their motion keeps the identities
+  // apart until the blob splits again.
+  std::vector<bool> merged_figure(figures.size(), false);
+  for (size_t f = 0; f < figures.size(); ++f)
+  {
+    std::vector<size_t> inside;
+    double largest = 0.0;
+    bool was_merged = false, elsewhere = false;
+    for (size_t t = 0; t < tracks.size(); ++t)
+    {
+      if (a.merge_of_track[t] >= 0 || !figures[f].box.contains(tracks[t].centroid))
+        continue;
+      inside.push_back(t);
+      largest = std::max(largest, tracks[t].area);
+      was_merged = was_merged || tracks[t].merged;
+      for (size_t g = 0; g < figures.size(); ++g)
+        elsewhere = elsewhere || (g != f && cost[t][g] >= 0.0);
+    }
+    // A merge goes on (however small the blob gets: full overlap) until one of its tracks has a figure of its
+    // own within the gate again.
+    const bool continues = was_merged && !elsewhere;
+    if (inside.size() < 2 || !(continues || figures[f].area >= params.merge_area_ratio * largest))
+      continue;
+    merged_figure[f] = true;
+    for (size_t t : inside)
+      a.merge_of_track[t] = static_cast<int>(f);
+  }
+
+  // Then one to one, cheapest gated pair first (a handful of figures: greedy is as good as optimal here).
+  std::vector<std::tuple<double, size_t, size_t>> pairs;
+  for (size_t t = 0; t < tracks.size(); ++t)
+    for (size_t f = 0; f < figures.size(); ++f)
+      if (cost[t][f] >= 0.0 && a.merge_of_track[t] < 0 && !merged_figure[f])
+        pairs.emplace_back(cost[t][f], t, f);
+  std::sort(pairs.begin(), pairs.end());
+  for (const auto& [c, t, f] : pairs)
+  {
+    if (a.figure_of_track[t] >= 0 || a.track_of_figure[f] >= 0)
+      continue;
+    a.figure_of_track[t] = static_cast<int>(f);
+    a.track_of_figure[f] = static_cast<int>(t);
+  }
+  // A merged figure is accounted for: mark it so no track is started from it.
+  for (size_t f = 0; f < figures.size(); ++f)
+    if (merged_figure[f])
+      a.track_of_figure[f] = -2;
+  return a;
+}
+
+FigureTracker::FigureTracker(const FigureTrackingParams& params, const TrackerParams& tracker,
+                             const LabellingParams& labelling, bool label_parts)
+{
+  setParams(params, tracker, labelling, label_parts);
+}
+
+void FigureTracker::setParams(const FigureTrackingParams& params, const TrackerParams& tracker,
+                              const LabellingParams& labelling, bool label_parts)
+{
+  params_ = params;
+  tracker_params_ = tracker;
+  labelling_params_ = labelling;
+  label_parts_ = label_parts;
+  for (Track& t : tracks_)
+  {
+    t.tracker.setParams(tracker);
+    t.labeller.setParams(labelling);
+  }
+}
+
+void FigureTracker::reset()
+{
+  tracks_.clear();
+  has_stamp_ = false;
+  last_stamp_ = 0.0;
+}
+
+TrackPrediction FigureTracker::predict(const Track& track, double stamp) const
+{
+  TrackPrediction p;
+  p.centroid = track.centroid + track.velocity * static_cast<float>(stamp - track.seen_stamp);
+  p.area = track.area;
+  p.height = track.figure_box.height;
+  p.merged = track.merged;
+  return p;
+}
+
+FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, const FigureObservation& seen,
+                                     double stamp)
+{
+  FigureResult r;
+  r.torso = track.tracker.update(segmentation, stamp);
+  if (label_parts_)
+    track.labeller.label(segmentation, r.torso);  // thesis 6.1: head, arms, legs beside the torso
+  else if (r.torso.valid && r.torso.segment_index >= 0 &&
+           r.torso.segment_index < static_cast<int>(segmentation.segments.size()))
+    segmentation.segments[static_cast<size_t>(r.torso.segment_index)].label = "torso";
+
+  const double dt = stamp - track.seen_stamp;
+  if (track.hits > 0 && dt > 0.0)
+  {
+    // Smoothed: the centroid swings with the limbs from frame to frame.
+    const cv::Point2f v = (seen.centroid - track.centroid) / static_cast<float>(dt);
+    track.velocity = track.hits == 1 ? v : 0.5f * (track.velocity + v);
+  }
+  track.centroid = seen.centroid;
+  track.area = seen.area;
+  track.figure_box = seen.box;
+  track.seen_stamp = stamp;
+  ++track.hits;
+  track.missed = 0;
+  track.merged = false;
+  track.confirmed = track.confirmed || track.hits >= params_.confirm_frames;
+  // Evidence grows with the frames seen: a blob that appears for one frame (noise, a person's cut-off limb) is
+  // reported, if at all, with a confidence below what a steady track gets.
+  if (!track.confirmed)
+    r.torso.confidence *= static_cast<float>(track.hits) / static_cast<float>(std::max(1, params_.confirm_frames));
+  if (r.torso.valid)
+    track.last_torso = r.torso;
+
+  r.state = TrackState::Tracked;
+  r.figure_box = seen.box;
+  r.segmentation = std::move(segmentation);
+  return r;
+}
+
+FigureResult FigureTracker::unseen(Track& track, TrackState state, double stamp)
+{
+  ++track.missed;
+  track.merged = state == TrackState::Occluded;
+  track.tracker.update(Segmentation(), stamp);  // counts the miss; resets its window after max_missed_frames
+
+  FigureResult r;
+  r.state = state;
+  const cv::Point2f shift = track.velocity * static_cast<float>(stamp - track.seen_stamp);
+  r.figure_box = track.figure_box + shift;
+  if (track.last_torso.valid)
+  {
+    r.torso.valid = true;
+    r.torso.box = track.last_torso.box + shift;
+    r.torso.confidence = track.last_torso.confidence *
+                         static_cast<float>(std::pow(params_.held_confidence_decay, track.missed));
+    r.torso.source = "predicted";
+  }
+  return r;
+}
+
+FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stamp)
+{
+  FigureFrame frame;
+  if (!std::isfinite(stamp))
+    return frame;
+  if (has_stamp_ && stamp < last_stamp_)
+  {
+    reset();  // a looping bag or a restarted driver: the predictions would mix two time lines
+    frame.reset = true;
+  }
+  has_stamp_ = true;
+  last_stamp_ = stamp;
+
+  figures.erase(std::remove_if(figures.begin(), figures.end(), [](const Segmentation& s) { return !s.has_figure(); }),
+                figures.end());
+  std::vector<FigureObservation> seen;
+  seen.reserve(figures.size());
+  for (const Segmentation& s : figures)
+    seen.push_back(observe(s));
+  std::vector<TrackPrediction> predicted;
+  predicted.reserve(tracks_.size());
+  for (const Track& t : tracks_)
+    predicted.push_back(predict(t, stamp));
+  const Association a = associate(predicted, seen, params_);
+
+  std::vector<FigureResult> results;
+  results.reserve(tracks_.size() + figures.size());
+  for (size_t t = 0; t < tracks_.size(); ++t)
+  {
+    const int f = a.figure_of_track[t];
+    if (f >= 0)
+      results.push_back(observed(tracks_[t], std::move(figures[static_cast<size_t>(f)]), seen[static_cast<size_t>(f)],
+                                 stamp));
+    else
+      results.push_back(unseen(tracks_[t], a.merge_of_track[t] >= 0 ? TrackState::Occluded : TrackState::Held, stamp));
+  }
+  for (size_t f = 0; f < figures.size(); ++f)
+  {
+    if (a.track_of_figure[f] != -1)
+      continue;
+    tracks_.emplace_back(next_id_++, tracker_params_, labelling_params_);
+    results.push_back(observed(tracks_.back(), std::move(figures[f]), seen[f], stamp));
+  }
+
+  // Age, drop, and the primary figure. Tracks were created in id order, so results stay sorted by id.
+  std::vector<Track> kept;
+  kept.reserve(tracks_.size());
+  double largest_seen = -1.0;
+  int oldest_confirmed = -1, largest = -1;
+  for (size_t t = 0; t < tracks_.size(); ++t)
+  {
+    Track& track = tracks_[t];
+    ++track.age;
+    const bool drop = track.missed > (track.confirmed ? params_.hold_frames : 0);
+    if (drop)
+      continue;
+    FigureResult& r = results[t];
+    r.track_id = track.id;
+    r.confirmed = track.confirmed;
+    r.age = track.age;
+    r.missed = track.missed;
+    const int index = static_cast<int>(frame.figures.size());
+    if (r.state != TrackState::Held && track.confirmed && oldest_confirmed < 0)
+      oldest_confirmed = index;
+    if (r.state == TrackState::Tracked && track.area > largest_seen)
+    {
+      largest_seen = track.area;
+      largest = index;
+    }
+    frame.figures.push_back(std::move(r));
+    kept.push_back(std::move(track));
+  }
+  tracks_ = std::move(kept);
+  frame.primary = oldest_confirmed >= 0 ? oldest_confirmed : largest;
+  if (frame.primary >= 0)
+    frame.figures[static_cast<size_t>(frame.primary)].torso.reset |= frame.reset;
+  return frame;
+}
+
+}  // namespace torso_tracker

@@ -1,0 +1,270 @@
+// Several people (thesis 6.3.1): figures from connected components, the gating rule, merges, and track
+// identities over crossing, occlusion, disappearance and noise.
+#include <torso_tracker/figure_tracking.hpp>
+#include <torso_tracker/pipeline.hpp>
+#include <torso_tracker/preprocessing.hpp>
+
+#include "shapes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+using namespace torso_tracker;
+
+namespace
+{
+constexpr double kDt = 1.0 / 30.0;
+
+// Two stick figures (each ~124 px wide) on a 640x240 canvas; they overlap into one blob when closer than that.
+cv::Mat twoFigures(int x_a, int x_b)
+{
+  cv::Mat m = test::stickFigure(x_a, 110, cv::Size(640, 240));
+  cv::bitwise_or(m, test::stickFigure(x_b, 110, cv::Size(640, 240)), m);
+  return m;
+}
+
+const FigureResult* byId(const FrameResult& r, int id)
+{
+  for (const FigureResult& f : r.figures)
+    if (f.track_id == id)
+      return &f;
+  return nullptr;
+}
+
+float centreX(const cv::Rect2f& box)
+{
+  return box.x + box.width / 2.f;
+}
+
+TrackPrediction track(float x, float y, double area, float height)
+{
+  TrackPrediction t;
+  t.centroid = cv::Point2f(x, y);
+  t.area = area;
+  t.height = height;
+  return t;
+}
+
+FigureObservation figure(float x, float y, double area, cv::Rect2f box = cv::Rect2f())
+{
+  FigureObservation f;
+  f.centroid = cv::Point2f(x, y);
+  f.area = area;
+  f.box = box;
+  return f;
+}
+}  // namespace
+
+TEST(FigureSeparation, EachConnectedComponentIsAFigureLargestFirst)
+{
+  cv::Mat m = twoFigures(150, 480);
+  cv::ellipse(m, cv::Point(480, 110), cv::Size(36, 55), 0, 0, 360, 255, cv::FILLED);  // B's torso bigger
+  const auto figures = preprocessFigures(m, PreprocessParams(), 4, 0.25);
+  ASSERT_EQ(figures.size(), 2u);
+  EXPECT_GT(figures[0].figure_box.x, 320);  // B, the larger one, first
+  EXPECT_LT(figures[1].figure_box.x, 320);
+  EXPECT_GT(cv::contourArea(figures[0].outer_contour), cv::contourArea(figures[1].outer_contour));
+}
+
+TEST(FigureSeparation, ComponentsBelowTheFractionOfTheLargestAreNotFigures)
+{
+  cv::Mat m = test::stickFigure(160, 110, cv::Size(640, 240));
+  cv::circle(m, {500, 120}, 20, 255, cv::FILLED);  // ~1260 px^2 against a figure of ~8000 px^2
+  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 4, 0.25).size(), 1u);
+  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 4, 0.1).size(), 2u);
+  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 1, 0.0).size(), 1u);  // max_figures caps the count
+}
+
+TEST(FigureSeparation, PreprocessIsTheLargestFigure)
+{
+  const cv::Mat m = twoFigures(150, 480);
+  const PreprocessResult one = preprocess(m, PreprocessParams());
+  const auto all = preprocessFigures(m, PreprocessParams(), 4, 0.25);
+  ASSERT_FALSE(all.empty());
+  EXPECT_EQ(one.figure_box, all.front().figure_box);
+}
+
+TEST(FigureAssociation, CostIsDistanceInHeightsPlusLogAreaRatio)
+{
+  FigureTrackingParams p;  // gate 0.5 heights, area factor 3
+  const TrackPrediction t = track(100, 100, 1000, 100);
+  // 50 px away = 0.5 heights, same area: 0.5 exactly, on the gate.
+  EXPECT_NEAR(associationCost(t, figure(130, 140, 1000), p), 0.5, 1e-9);
+  // 30 px away, twice the area: 0.3 + ln 2.
+  EXPECT_NEAR(associationCost(t, figure(100, 130, 2000), p), 0.3 + std::log(2.0), 1e-9);
+  EXPECT_NEAR(associationCost(t, figure(100, 130, 500), p), 0.3 + std::log(2.0), 1e-9);  // either way
+  EXPECT_LT(associationCost(t, figure(160, 100, 1000), p), 0.0);  // 0.6 heights: outside
+  EXPECT_LT(associationCost(t, figure(100, 100, 3100), p), 0.0);  // area factor 3.1: outside
+  EXPECT_LT(associationCost(t, figure(100, 100, 0), p), 0.0);
+}
+
+TEST(FigureAssociation, CheapestPairsWinOneToOne)
+{
+  FigureTrackingParams p;
+  const std::vector<TrackPrediction> tracks{track(100, 100, 1000, 100), track(140, 100, 1000, 100)};
+  // Figure 0 is near track 1, figure 1 near track 0; both are inside both gates.
+  const std::vector<FigureObservation> figures{figure(138, 100, 1000), figure(104, 100, 1000)};
+  const Association a = associate(tracks, figures, p);
+  EXPECT_EQ(a.figure_of_track, (std::vector<int>{1, 0}));
+  EXPECT_EQ(a.track_of_figure, (std::vector<int>{1, 0}));
+  EXPECT_EQ(a.merge_of_track, (std::vector<int>{-1, -1}));
+}
+
+TEST(FigureAssociation, BlobOverTwoPredictionsAndLargerThanEitherIsAMerge)
+{
+  FigureTrackingParams p;  // merge_area_ratio 1.4
+  const std::vector<TrackPrediction> tracks{track(100, 100, 1000, 100), track(160, 100, 1000, 100)};
+  const cv::Rect2f blob_box(60, 40, 140, 120);
+  Association a = associate(tracks, {figure(130, 100, 1700, blob_box)}, p);
+  EXPECT_EQ(a.merge_of_track, (std::vector<int>{0, 0}));
+  EXPECT_EQ(a.figure_of_track, (std::vector<int>{-1, -1}));  // neither is updated from the blob
+  EXPECT_EQ(a.track_of_figure, (std::vector<int>{-2}));      // and it starts no track
+  // Not larger than one person: one of them simply continues, the other is unseen.
+  a = associate(tracks, {figure(105, 100, 1100, blob_box)}, p);
+  EXPECT_EQ(a.figure_of_track, (std::vector<int>{0, -1}));
+  // ... unless the two were already merged: full overlap keeps the merge.
+  std::vector<TrackPrediction> merged = tracks;
+  merged[0].merged = merged[1].merged = true;
+  a = associate(merged, {figure(130, 100, 1000, blob_box)}, p);
+  EXPECT_EQ(a.merge_of_track, (std::vector<int>{0, 0}));
+  // A merge ends when one of its tracks has a figure of its own within the gate again.
+  a = associate(merged, {figure(100, 100, 1000, blob_box), figure(175, 100, 1000, cv::Rect2f(140, 40, 70, 120))}, p);
+  EXPECT_EQ(a.figure_of_track, (std::vector<int>{0, 1}));
+}
+
+TEST(FigureTracking, TwoPeopleCrossingKeepTheirIdsThroughTheMerge)
+{
+  Pipeline pipeline;
+  const int frames = 60;
+  bool merged_seen = false;
+  std::set<int> ids;
+  int id_a = 0, id_b = 0;  // A starts left, B right
+  FrameResult r;
+  for (int i = 0; i < frames; ++i)
+  {
+    const int x_a = 100 + 440 * i / (frames - 1), x_b = 540 - 440 * i / (frames - 1);
+    r = pipeline.process(twoFigures(x_a, x_b), i * kDt);
+    ASSERT_TRUE(r.ok) << r.error;
+    if (i == 0)
+    {
+      ASSERT_EQ(r.figures.size(), 2u);
+      const bool first_left = centreX(r.figures[0].figure_box) < 320.f;
+      id_a = r.figures[first_left ? 0 : 1].track_id;
+      id_b = r.figures[first_left ? 1 : 0].track_id;
+    }
+    for (const FigureResult& f : r.figures)
+    {
+      ids.insert(f.track_id);
+      merged_seen = merged_seen || f.state == TrackState::Occluded;
+    }
+    if (std::abs(x_a - x_b) > 160 && i >= 3)  // apart: both tracked, each where it should be
+    {
+      const FigureResult* a = byId(r, id_a);
+      const FigureResult* b = byId(r, id_b);
+      ASSERT_TRUE(a && b) << "frame " << i;
+      EXPECT_EQ(a->state, TrackState::Tracked) << "frame " << i;
+      EXPECT_EQ(b->state, TrackState::Tracked) << "frame " << i;
+      EXPECT_NEAR(centreX(a->torso.box), x_a, 12.f) << "frame " << i;
+      EXPECT_NEAR(centreX(b->torso.box), x_b, 12.f) << "frame " << i;
+    }
+  }
+  EXPECT_TRUE(merged_seen);
+  EXPECT_EQ(ids, (std::set<int>{1, 2}));  // no third track was started from the blob
+  ASSERT_NE(byId(r, id_a), nullptr);
+  EXPECT_GT(centreX(byId(r, id_a)->torso.box), 500.f);  // the one that started left ends right
+}
+
+TEST(FigureTracking, TrackIsHeldThroughAShortGapAndDroppedAfterHoldFrames)
+{
+  PipelineParams params;
+  params.figures.hold_frames = 5;
+  Pipeline pipeline(params);
+  const cv::Mat empty = cv::Mat::zeros(240, 640, CV_8UC1);
+  int i = 0;
+  for (; i < 10; ++i)
+    pipeline.process(test::stickFigure(100 + 6 * i, 110, cv::Size(640, 240)), i * kDt);
+  // Five empty frames: held, predicted along its motion, confidence decaying, not primary.
+  float last_confidence = 1.f;
+  for (int k = 0; k < 5; ++k, ++i)
+  {
+    const FrameResult r = pipeline.process(empty, i * kDt);
+    ASSERT_EQ(r.figures.size(), 1u);
+    EXPECT_EQ(r.figures[0].state, TrackState::Held);
+    EXPECT_EQ(r.primary, -1);
+    EXPECT_FALSE(r.torso.valid);  // `torso` reports what is seen
+    EXPECT_NEAR(centreX(r.figures[0].torso.box), 100 + 6 * i, 8.f);
+    EXPECT_LT(r.figures[0].torso.confidence, last_confidence);
+    last_confidence = r.figures[0].torso.confidence;
+  }
+  FrameResult r = pipeline.process(test::stickFigure(100 + 6 * i, 110, cv::Size(640, 240)), i * kDt);
+  ++i;
+  ASSERT_EQ(r.figures.size(), 1u);
+  EXPECT_EQ(r.figures[0].track_id, 1);  // found again where it was predicted
+  EXPECT_EQ(r.figures[0].state, TrackState::Tracked);
+  EXPECT_EQ(r.primary, 0);
+  for (int k = 0; k < 6; ++k, ++i)
+    r = pipeline.process(empty, i * kDt);
+  EXPECT_TRUE(r.figures.empty());  // six unseen frames > hold_frames
+  r = pipeline.process(test::stickFigure(200, 110, cv::Size(640, 240)), i * kDt);
+  ASSERT_EQ(r.figures.size(), 1u);
+  EXPECT_EQ(r.figures[0].track_id, 2);  // ids are not reused
+}
+
+TEST(FigureTracking, PrimaryIsTheOldestConfirmedTrackNotTheLargest)
+{
+  Pipeline pipeline;
+  int i = 0;
+  for (; i < 5; ++i)
+    pipeline.process(test::stickFigure(150, 110, cv::Size(640, 240)), i * kDt);
+  cv::Mat frame = twoFigures(150, 480);
+  cv::ellipse(frame, cv::Point(480, 110), cv::Size(40, 60), 0, 0, 360, 255, cv::FILLED);  // the newcomer is larger
+  FrameResult r;
+  for (; i < 12; ++i)
+    r = pipeline.process(frame, i * kDt);
+  ASSERT_EQ(r.figures.size(), 2u);
+  ASSERT_GE(r.primary, 0);
+  EXPECT_EQ(r.figures[static_cast<size_t>(r.primary)].track_id, 1);
+  EXPECT_LT(centreX(r.torso.box), 320.f);
+}
+
+TEST(FigureTracking, ABlobSeenOnceIsNeitherConfirmedNorKept)
+{
+  Pipeline pipeline;
+  int i = 0;
+  for (; i < 5; ++i)
+    pipeline.process(test::stickFigure(150, 110, cv::Size(640, 240)), i * kDt);
+  cv::Mat m = test::stickFigure(150, 110, cv::Size(640, 240));
+  cv::ellipse(m, cv::Point(500, 120), cv::Size(30, 50), 0, 0, 360, 255, cv::FILLED);
+  FrameResult r = pipeline.process(m, i++ * kDt);
+  ASSERT_EQ(r.figures.size(), 2u);
+  EXPECT_TRUE(r.figures[0].confirmed);
+  EXPECT_FALSE(r.figures[1].confirmed);
+  r = pipeline.process(test::stickFigure(150, 110, cv::Size(640, 240)), i++ * kDt);
+  EXPECT_EQ(r.figures.size(), 1u);  // an unconfirmed track is dropped at its first miss
+}
+
+TEST(FigureTracking, StampGoingBackwardsDropsEveryTrack)
+{
+  Pipeline pipeline;
+  for (int i = 0; i < 5; ++i)
+    pipeline.process(twoFigures(150, 480), 10.0 + i * kDt);
+  const FrameResult r = pipeline.process(twoFigures(150, 480), 1.0);
+  EXPECT_TRUE(r.torso.reset);
+  ASSERT_EQ(r.figures.size(), 2u);
+  EXPECT_EQ(r.figures[0].track_id, 3);  // new tracks, new ids
+  EXPECT_EQ(r.figures[0].age, 1);
+}
+
+TEST(FigureTracking, OneFigureAllowedTracksOnlyTheLargest)
+{
+  PipelineParams params;
+  params.figures.max_figures = 1;
+  Pipeline pipeline(params);
+  cv::Mat m = twoFigures(150, 480);
+  cv::ellipse(m, cv::Point(480, 110), cv::Size(36, 55), 0, 0, 360, 255, cv::FILLED);
+  const FrameResult r = pipeline.process(m, 0.0);
+  ASSERT_EQ(r.figures.size(), 1u);
+  EXPECT_GT(centreX(r.torso.box), 320.f);
+}
