@@ -10,10 +10,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <mutex>
 #include <vector>
 
+using torso_tracker::TorsoArray;
 using torso_tracker::TorsoStamped;
 using torso_tracker::test::drawFigure;
 using torso_tracker::test::supportedEncodings;
@@ -91,6 +93,11 @@ TEST_F(NodeletTest, LazySubscriptionFollowsTheOutputs)
   {
     Collector<sensor_msgs::Image> debug("/debug_image");
     EXPECT_TRUE(waitForNodelet()) << "did not subscribe when /debug_image got a subscriber";
+  }
+  EXPECT_TRUE(waitFor([this] { return image_pub_.getNumSubscribers() == 0; }));
+  {
+    Collector<TorsoArray> torsos("/torsos");
+    EXPECT_TRUE(waitForNodelet()) << "did not subscribe when /torsos got a subscriber";
   }
   EXPECT_TRUE(waitFor([this] { return image_pub_.getNumSubscribers() == 0; }));
 }
@@ -241,6 +248,44 @@ TEST_F(NodeletTest, ReconfiguredThresholdAppliesToTheNextFrame)
   image.header.stamp.fromSec(701.0);
   ASSERT_TRUE(sendAndReceive(&image, &torso, &answer));
   EXPECT_FALSE(answer.segments.empty()) << "grey 150 is above threshold 80";
+}
+
+TEST_F(NodeletTest, TwoPeopleGetTwoTracksOnTorsosAndTorsoIsThePrimary)
+{
+  Collector<TorsoStamped> torso("/torso");
+  Collector<TorsoArray> torsos("/torsos");
+  ASSERT_TRUE(waitForNodelet());
+  cv::Mat two = drawFigure(320, 120, -80);
+  cv::bitwise_or(two, drawFigure(320, 120, 80), two);
+  sensor_msgs::Image image = toImageMsg(two, enc::MONO8);
+  image.header.frame_id = "two_people";
+  TorsoStamped answer;
+  // A track is published once confirmed (three frames seen); send until the answer has both.
+  TorsoArray array;
+  for (int i = 0; i < 20 && array.torsos.size() < 2; ++i)
+  {
+    image.header.stamp.fromSec(800.0 + 0.1 * i);
+    ASSERT_TRUE(sendAndReceive(&image, &torso, &answer));
+    ASSERT_TRUE(waitFor([&] { return torsos.find(image.header.stamp, &array); }));
+  }
+  EXPECT_EQ(array.header.frame_id, "two_people");
+  EXPECT_EQ(array.header.stamp, image.header.stamp);
+  ASSERT_EQ(array.torsos.size(), 2u);
+  EXPECT_NE(array.torsos[0].track_id, array.torsos[1].track_id);
+  EXPECT_LT(array.torsos[0].track_id, array.torsos[1].track_id);  // oldest first
+  float centre[2];
+  for (size_t k = 0; k < 2; ++k)
+  {
+    const auto& t = array.torsos[k];
+    EXPECT_EQ(t.state, "tracked");
+    EXPECT_GT(t.box.width, 0u);
+    EXPECT_FALSE(t.segments.empty());
+    centre[k] = t.box.x_offset + t.box.width / 2.f;
+  }
+  EXPECT_GT(std::abs(centre[0] - centre[1]), 100.f) << "the two boxes are on the two people";
+  ASSERT_GE(array.primary, 0);
+  ASSERT_LT(array.primary, 2);
+  EXPECT_EQ(answer.box, array.torsos[static_cast<size_t>(array.primary)].box);
 }
 
 int main(int argc, char** argv)

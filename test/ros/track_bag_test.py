@@ -46,17 +46,30 @@ class TrackBag(unittest.TestCase):
         return subprocess.run([self.exe] + list(args), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, universal_newlines=True, timeout=180)
 
-    def read(self, path):
+    def read(self, path, topic=None):
         with rosbag.Bag(path) as bag:
-            return [(topic, msg, t) for topic, msg, t in bag.read_messages()]
+            return [(topic, msg, t) for topic, msg, t in bag.read_messages(topics=[topic] if topic else None)]
 
     def test_one_torso_per_frame_with_input_headers_and_times_and_nothing_else(self):
         out = os.path.join(self.tmp, 'out.bag')
         r = self.run_tool('--input', self.walk, '--output', out)
         self.assertEqual(r.returncode, 0, r.stderr)
-        records = self.read(out)
-        self.assertEqual({t for t, _, _ in records}, {'/torso'}, 'only /torso is written without --debug')
+        self.assertEqual({t for t, _, _ in self.read(out)}, {'/torso', '/torsos'},
+                         'only /torso and /torsos are written without --debug')
+        records = self.read(out, '/torso')
+        arrays = self.read(out, '/torsos')
         self.assertEqual(len(records), len(self.walk_headers))
+        self.assertEqual(len(arrays), len(self.walk_headers))
+        def box(b):
+            return (b.x_offset, b.y_offset, b.width, b.height)
+
+        for (_, torso, t), (_, array, t_array) in zip(records, arrays):
+            header = (array.header.seq, array.header.stamp, array.header.frame_id)
+            self.assertEqual((header, t_array), ((torso.header.seq, torso.header.stamp, torso.header.frame_id), t))
+            if array.primary >= 0:
+                self.assertEqual(box(array.torsos[array.primary].box), box(torso.box), 'torso is not the primary figure')
+            else:
+                self.assertEqual(torso.box.width, 0)
         with rosbag.Bag(self.walk) as bag:
             in_times = [t for _, _, t in bag.read_messages(topics=['/silhouette'])]
         for (topic, msg, t), want, t_in in zip(records, self.walk_headers, in_times):
@@ -98,11 +111,11 @@ class TrackBag(unittest.TestCase):
         out = os.path.join(self.tmp, 'dim_out.bag')
         r = self.run_tool('--input', dim, '--output', out, '--params', params)
         self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertTrue(all(not m.segments for _, m, _ in self.read(out)), 'threshold 254 was not applied')
+        self.assertTrue(all(not m.segments for _, m, _ in self.read(out, '/torso')), 'threshold 254 was not applied')
         r = self.run_tool('--input', dim, '--output', out,
                           '--params', os.path.join(self.pkg_dir, 'config', 'default.yaml'))
         self.assertEqual(r.returncode, 0, r.stderr)
-        self.assertTrue(all(m.segments for _, m, _ in self.read(out)), 'default threshold 80 lost the figure')
+        self.assertTrue(all(m.segments for _, m, _ in self.read(out, '/torso')), 'default threshold 80 lost the figure')
 
     def test_committed_demo_bag_gives_one_torso_per_frame(self):
         demo = os.path.join(self.pkg_dir, 'rosbag', 'demo.bag')
@@ -113,9 +126,30 @@ class TrackBag(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         with rosbag.Bag(demo) as bag:
             n_in = bag.get_message_count(topic_filters=['/silhouette'])
-        records = self.read(out)
+        records = self.read(out, '/torso')
         self.assertEqual(len(records), n_in)
         self.assertGreater(sum(1 for _, m, _ in records if m.box.width > 0), 0, 'no torso in the whole demo bag')
+
+    def test_two_people_keep_two_track_ids_on_torsos(self):
+        # Two figures walking towards each other, 100 px apart at the end: two tracks, ids fixed from the third frame.
+        path = os.path.join(self.tmp, 'two.bag')
+        with rosbag.Bag(path, 'w') as bag:
+            for i in range(20):
+                img = np.maximum(bag_test_utils.figure(320, 120, -130 + 4 * i), bag_test_utils.figure(320, 120, 130 - 4 * i))
+                stamp = rospy.Time(1600000000) + rospy.Duration(0.1 * i)
+                bag.write('/silhouette', bag_test_utils.image_msg(img, stamp, i), stamp)
+        out = os.path.join(self.tmp, 'two_out.bag')
+        r = self.run_tool('--input', path, '--output', out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn('tracks:          2', r.stdout)
+        arrays = [m for _, m, _ in self.read(out, '/torsos')]
+        self.assertEqual(len(arrays), 20)
+        def left_id(array):
+            return min(array.torsos, key=lambda t: t.box.x_offset).track_id
+
+        for i, array in enumerate(arrays[2:], 2):
+            self.assertEqual([t.track_id for t in array.torsos], [1, 2], 'frame %d' % i)
+            self.assertEqual(left_id(array), left_id(arrays[2]), 'the ids swapped at frame %d' % i)
 
     def test_missing_file_is_a_clear_error(self):
         r = self.run_tool('--input', os.path.join(self.tmp, 'nope.bag'), '--output', os.path.join(self.tmp, 'x.bag'))
@@ -222,7 +256,7 @@ class TrackBag(unittest.TestCase):
         out = os.path.join(self.tmp, 'mixed.bag')
         r = self.run_tool('--input', folder, '--output', out)
         self.assertEqual(r.returncode, 0, r.stderr)
-        torsos = [m for _, m, _ in self.read(out)]
+        torsos = [m for _, m, _ in self.read(out, '/torso')]
         self.assertEqual(len(torsos), 4)
         self.assertEqual([round(m.header.stamp.to_sec() * 30) for m in torsos], [0, 1, 2, 3])
         self.assertEqual(torsos[0].header.frame_id, 'camera')
@@ -238,7 +272,7 @@ class TrackBag(unittest.TestCase):
         self.assertIn('skipped', r.stderr)
         self.assertIn('0002.png', r.stderr)
         self.assertIn('unreadable:      1', r.stdout)
-        self.assertEqual([m.header.seq for _, m, _ in self.read(out)], [0, 1, 3, 4])
+        self.assertEqual([m.header.seq for _, m, _ in self.read(out, '/torso')], [0, 1, 3, 4])
 
     def test_folder_without_pngs_is_a_clear_error(self):
         folder = os.path.join(self.tmp, 'empty')
