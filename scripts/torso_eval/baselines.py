@@ -19,15 +19,18 @@ def polygon_box(points):
     return (min(xs), min(ys), max(xs) - min(xs) + 1, max(ys) - min(ys) + 1)
 
 
+def component_boxes(img, min_fraction=MIN_FIGURE_FRACTION):
+    """Boxes of the 8-connected components of a binary image, largest first, those below min_fraction
+    of the image left out."""
+    n, _, stats, _ = cv2.connectedComponentsWithStats((img > 127).astype(np.uint8), connectivity=8)
+    order = sorted(range(1, n), key=lambda k: -stats[k, cv2.CC_STAT_AREA])
+    return [tuple(int(v) for v in stats[k, :4]) for k in order if stats[k, cv2.CC_STAT_AREA] >= min_fraction * img.size]
+
+
 def largest_component_box(img, min_fraction=MIN_FIGURE_FRACTION):
     """Box of the largest 8-connected component of a binary image, or None."""
-    n, _, stats, _ = cv2.connectedComponentsWithStats((img > 127).astype(np.uint8), connectivity=8)
-    if n < 2:
-        return None
-    k = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    if stats[k, cv2.CC_STAT_AREA] < min_fraction * img.size:
-        return None
-    return tuple(int(v) for v in stats[k, :4])
+    boxes = component_boxes(img, min_fraction)
+    return boxes[0] if boxes else None
 
 
 class Anthropometric:
@@ -38,12 +41,41 @@ class Anthropometric:
 
     def __call__(self, img):
         box = largest_component_box(img)
-        if box is None:
-            return None
+        return None if box is None else self.torso_box(box)
+
+    def torso_box(self, figure_box):
         top, bottom, left, right = self.fractions
-        x, y, w, h = box
+        x, y, w, h = figure_box
         x0, y0 = x + int(round(left * w)), y + int(round(top * h))
         return (x0, y0, max(1, x + int(round(right * w)) - x0), max(1, y + int(round(bottom * h)) - y0))
+
+
+class BlobTracks:
+    """Several people, naively: the anthropometric box of every component, ids carried over from the
+    last frame to the nearest box centre (greedy, closer than the old box's height), new ids for the
+    rest; an id not seen in a frame is dropped. Two people merged into one blob give one box."""
+
+    def __init__(self, fractions=None):
+        self.box_of = Anthropometric(fractions).torso_box
+        self.last = {}                   # track id -> torso box
+        self.next_id = 1
+
+    def __call__(self, img):
+        """[(track id, torso box, confidence 1.0)] largest blob first, and the primary index (the
+        largest blob, -1 when there is none)."""
+        boxes = [self.box_of(b) for b in component_boxes(img)]
+        centre = [(x + w / 2.0, y + h / 2.0) for x, y, w, h in boxes]
+        pairs = sorted((math.hypot(c[0] - (b[0] + b[2] / 2.0), c[1] - (b[1] + b[3] / 2.0)), k, track)
+                       for k, c in enumerate(centre) for track, b in self.last.items())
+        ids = {}
+        for dist, k, track in pairs:
+            if k not in ids and track not in ids.values() and dist < self.last[track][3]:
+                ids[k] = track
+        for k in range(len(boxes)):
+            if k not in ids:
+                ids[k], self.next_id = self.next_id, self.next_id + 1
+        self.last = {ids[k]: b for k, b in enumerate(boxes)}
+        return [(ids[k], b, 1.0) for k, b in enumerate(boxes)], (0 if boxes else -1)
 
 
 def opencv_tracker_names():

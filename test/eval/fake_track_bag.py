@@ -1,6 +1,12 @@
 #!/usr/bin/python3
-"""Stand-in for track_bag in tests: publishes the ground truth shifted right by SHIFT pixels on /torso,
-so the expected scores can be worked out by hand. Same options as track_bag."""
+"""Stand-in for track_bag in tests, with errors known in advance so the expected scores can be worked
+out by hand. Same options as track_bag.
+
+/torso: the ground truth shifted right by SHIFT pixels. /torsos (bags of several people): every true
+person's box shifted by SHIFT with track id 10 + person id, except that person 2 is left out in the
+frames DROP_P2, tracks 11 and 12 trade persons from frame SWAP_AT on, every FP_EVERY-th frame has a
+confident box in the corner where no torso is (a false positive) and the others one of low confidence
+(none); primary is the entry of track 11."""
 import argparse
 import copy
 import os
@@ -10,23 +16,56 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), '..
 from torso_eval import rosio  # noqa: E402
 
 import rosbag  # noqa: E402
+from sensor_msgs.msg import RegionOfInterest  # noqa: E402
+from torso_tracker.msg import TrackedTorso  # noqa: E402
 
 SHIFT = 4
+DROP_P2 = (2, 3)
+SWAP_AT = 6
+FP_EVERY = 10
+CORNER = RegionOfInterest(x_offset=0, y_offset=0, width=6, height=6)
 
-p = argparse.ArgumentParser()
-p.add_argument('--input', required=True)
-p.add_argument('--output', required=True)
-p.add_argument('--topic', required=True)
-p.add_argument('--params')
-p.add_argument('--debug', action='store_true')
-a = p.parse_args()
-with rosbag.Bag(a.input) as src, rosbag.Bag(a.output, 'w') as dst:
-    for topic, msg, t in src.read_messages(topics=[rosio.TRUTH_TOPIC, a.topic]):
-        if topic == a.topic:
-            if a.debug:
-                dst.write(rosio.DEBUG_TOPIC, msg, t)
+
+def tracks(truth, frame):
+    out = copy.deepcopy(truth)
+    out.torsos = []
+    for person in truth.torsos:
+        if person.track_id == 2 and frame in DROP_P2:
             continue
-        out = copy.deepcopy(msg)
-        if out.box.width > 0:
-            out.box.x_offset += SHIFT
-        dst.write(rosio.TRACK_TOPIC, out, t)
+        t = copy.deepcopy(person)
+        if t.box.width > 0:
+            t.box.x_offset += SHIFT
+        t.track_id = 10 + t.track_id
+        if frame >= SWAP_AT and t.track_id in (11, 12):
+            t.track_id = 23 - t.track_id
+        out.torsos.append(t)
+    corner = TrackedTorso(track_id=99, state='held', box=CORNER, confidence=0.9 if frame % FP_EVERY == 0 else 0.1)
+    out.torsos.append(corner)
+    out.primary = next((k for k, t in enumerate(out.torsos) if t.track_id == 11), -1)
+    return out
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument('--input', required=True)
+    p.add_argument('--output', required=True)
+    p.add_argument('--topic', required=True)
+    p.add_argument('--params')
+    p.add_argument('--debug', action='store_true')
+    a = p.parse_args()
+    with rosbag.Bag(a.input) as src, rosbag.Bag(a.output, 'w') as dst:
+        for topic, msg, t in src.read_messages(topics=[rosio.TRUTH_TOPIC, rosio.TRUTHS_TOPIC, a.topic]):
+            if topic == a.topic:
+                if a.debug:
+                    dst.write(rosio.DEBUG_TOPIC, msg, t)
+            elif topic == rosio.TRUTHS_TOPIC:
+                dst.write(rosio.TRACKS_TOPIC, tracks(msg, msg.header.seq), t)
+            else:
+                out = copy.deepcopy(msg)
+                if out.box.width > 0:
+                    out.box.x_offset += SHIFT
+                dst.write(rosio.TRACK_TOPIC, out, t)
+
+
+if __name__ == '__main__':
+    main()

@@ -103,15 +103,28 @@ class BagEndToEnd(unittest.TestCase):
         self.assertTrue(text.endswith('<!-- accuracy:end -->\n\nafter\n'))
 
 
+def evaluate(*args):
+    return subprocess.run([sys.executable, os.path.join(SCRIPTS, 'evaluate')] + list(args),
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
 @unittest.skipUnless(HAVE_ROS, 'torso_tracker messages not importable: source the workspace setup.bash')
 class SceneBag(unittest.TestCase):
-    """/torsos_ground_truth of a corrupted three-person scene (dropped frames included)."""
+    """/torsos_ground_truth of a corrupted three-person scene (dropped frames included), and evaluate's
+    scores of several people against the stand-in's known errors (fake_track_bag.py)."""
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.frames = list(sequences.frames(sequences.SequenceSpec('t3', 'three_people', 30, 8, 'drop:0.15', 160, 120)))
         cls.bag = os.path.join(cls.tmp.name, 't3.bag')
         rosio.write_bag(cls.bag, cls.frames, {'name': 't3'})
+        cls.cross = list(sequences.frames(sequences.SequenceSpec('t_cross', 'cross_two', 40, 7, 'none', 160, 120)))
+        cls.cross_bag = os.path.join(cls.tmp.name, 't_cross.bag')
+        rosio.write_bag(cls.cross_bag, cls.cross, {'name': 't_cross', 'corrupt': 'none'})
+        single = list(sequences.frames(sequences.SequenceSpec('t_walk', 'walk_across', 12, 1, 'none', 160, 120)))
+        cls.single_bag = os.path.join(cls.tmp.name, 't_walk.bag')
+        rosio.write_bag(cls.single_bag, single, {'name': 't_walk', 'corrupt': 'none'})
+        cls.single_visible = sum(t['visible_fraction'] >= 0.5 for _, _, t in single)
 
     @classmethod
     def tearDownClass(cls):
@@ -138,6 +151,69 @@ class SceneBag(unittest.TestCase):
                     np.testing.assert_allclose(pts, p['torso_polygon'], atol=1e-4)
             # /torso_ground_truth stays person 1's
             self.assertEqual(list(rosio.box_tuple(one.box)), t['persons'][0]['torso_box'])
+
+
+    def test_evaluate_several_people_with_known_errors(self):
+        sys.path.insert(0, HERE)
+        import fake_track_bag as fake                 # for its constants
+        readme = os.path.join(self.tmp.name, 'README.md')
+        with open(readme, 'w') as f:
+            f.write('<!-- accuracy:begin -->\n<!-- accuracy:end -->\n')
+        out = os.path.join(self.tmp.name, 'eval_cross')
+        proc = evaluate('--bags', self.single_bag, self.cross_bag, '--out', out, '--readme', readme,
+                        '--track-bag', os.path.join(HERE, 'fake_track_bag.py'), '--max-id-switches', '2')
+        self.assertEqual(proc.returncode, 0, proc.stdout)
+        with open(os.path.join(out, 'summary.json')) as f:
+            summary = json.load(f)
+        # The scene stays out of the single-person pools.
+        self.assertEqual([r['name'] for r in summary['sequences']], ['t_walk'])
+        self.assertEqual(summary['aggregates']['all']['tracker']['visible_frames'], self.single_visible)
+        scene = summary['several_people']['sequences'][0]
+        self.assertEqual((scene['name'], scene['persons']), ('t_cross', 2))
+        s = scene['scores']['tracker']
+        # By hand: every true box is reported shifted by 4 px, IoU (w - 4) / (w + 4), except person 2 in
+        # DROP_P2 (IoU 0, a miss where visible); tracks 11 and 12 trade persons once (2 switches, and
+        # the primary, track 11, changes person once); a confident corner box every FP_EVERY frames.
+        vis, hid, misses = [], [], 0
+        for i, _, t in self.cross:
+            for p in t['persons']:
+                w = p['torso_box'][2]
+                self.assertGreaterEqual(w, 8)          # so a shifted box still matches (IoU >= 0.3)
+                v = 0.0 if p['id'] == 2 and i in fake.DROP_P2 else (w - 4) / (w + 4)
+                (vis if p['visible_fraction'] >= 0.5 else hid).append(v)
+                misses += v == 0.0 and p['visible_fraction'] >= 0.5
+        fps = len(range(0, len(self.cross), fake.FP_EVERY))
+        self.assertGreater(misses, 0)
+        self.assertTrue(hid)                            # the crossing hides person 2
+        self.assertEqual((s['visible_pairs'], s['hidden_pairs']), (len(vis), len(hid)))
+        self.assertAlmostEqual(s['mean_iou'], sum(vis) / len(vis), places=9)
+        self.assertAlmostEqual(s['hidden_mean_iou'], sum(hid) / len(hid), places=9)
+        self.assertEqual((s['misses'], s['false_positives'], s['id_switches'], s['primary_changes']),
+                         (misses, fps, 2, 1))
+        self.assertAlmostEqual(s['mota'], 1 - (misses + fps + 2) / len(vis), places=9)
+        self.assertEqual(summary['several_people']['aggregates']['all']['tracker'], s)
+        self.assertEqual(scene['per_person']['persons']['1']['switches'], [fake.SWAP_AT])
+        self.assertIn('anthropometric', scene['scores'])
+        with open(os.path.join(out, 'accuracy.md')) as f:
+            self.assertIn('| t_cross | torso_tracker | 2 | %d |' % len(vis), f.read())
+        with open(readme) as f:
+            text = f.read()
+        self.assertIn('### Several people', text)
+        for link in ('t_cross_persons.png', 't_walk_parts.png', 'plots/parts.png'):
+            self.assertIn(link, text)
+            self.assertGreater(os.path.getsize(os.path.join(out, 'plots', os.path.basename(link))), 1000)
+
+    def test_max_id_switches_fails(self):
+        fake = os.path.join(HERE, 'fake_track_bag.py')
+        proc = evaluate('--bags', self.cross_bag, '--out', os.path.join(self.tmp.name, 'eval_sw'),
+                        '--track-bag', fake, '--max-id-switches', '1')
+        self.assertEqual(proc.returncode, 1, proc.stdout)
+        self.assertIn('FAIL: 2 identity switches', proc.stdout)
+        # with no sequence of several people there is nothing to check: that fails too
+        proc = evaluate('--bags', self.single_bag, '--out', os.path.join(self.tmp.name, 'eval_sw1'),
+                        '--track-bag', fake, '--max-id-switches', '5')
+        self.assertEqual(proc.returncode, 1, proc.stdout)
+        self.assertIn('no sequence of several people', proc.stdout)
 
 
 if __name__ == '__main__':
