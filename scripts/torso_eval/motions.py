@@ -136,11 +136,11 @@ def _waver(i, v, x, ground, height):
 
 def three_people(i, n, vs):
     # Person 1 walks right in front of everybody, person 2 (slower) left at the back; person 3 stands
-    # between them in depth, waving. 1 passes in front of 3 at about 0.29 of the sequence, 1 and 2 cross
-    # at 0.53, 2 passes behind 3 at 0.81 and is clear of it again at the end.
+    # between them in depth, waving. 1 passes in front of 3 at about 0.36 of the sequence, 1 and 2 cross
+    # at 0.53, 2 passes behind 3 at 0.73; all three are apart (three blobs) at both ends.
     return [(_walker(i, n, vs[0], 0.08, 0.84, 50.0, 0.96, 0.70), 0),
             (_walker(i, n, vs[1], 0.92, -0.74, -50.0, 0.84, 0.58), 2),
-            (_waver(i, vs[2], 0.32, 0.90, 0.64), 1)]
+            (_waver(i, vs[2], 0.38, 0.90, 0.64), 1)]
 
 
 def _smooth(u):
