@@ -143,7 +143,8 @@ def line_plot(path, title, lines, n, shade=(), legend=(), marks=(), width=760, h
 
 def iou_plot(path, name, series, classes):
     """IoU over time, one line per method; hidden frames shaded grey, absent frames dark."""
-    lines = [(label, COLOURS[key], series[key], 2 if key == 'tracker' else 1) for key, label in METHODS if key in series]
+    lines = [(label, COLOURS[key], series[key], 2 if key == 'tracker' else 1)
+             for key, label in METHODS if key in series]
     line_plot(path, '%s: torso box IoU per frame' % name, lines, len(classes), class_shading(classes),
               SHADING_LEGEND)
 

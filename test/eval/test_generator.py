@@ -229,7 +229,9 @@ class SeveralPeople(unittest.TestCase):
 
     def test_corrupted_scene(self):
         frames = scene('three_people', 40, 208, 'blobs:3,bars:2,drop:0.2')
-        self.assertEqual([t for _, _, t in frames], [t for _, _, t in scene('three_people', 40, 208, 'blobs:3,bars:2,drop:0.2')])
+        again = scene('three_people', 40, 208, 'blobs:3,bars:2,drop:0.2')
+        self.assertEqual([t for _, _, t in frames], [t for _, _, t in again])       # deterministic
+        self.assertTrue(all(np.array_equal(x[1], y[1]) for x, y in zip(frames, again)))
         clean = scene('three_people', 40, 208)
         dropped = [i for i, _, t in frames if t['dropped']]
         self.assertTrue(dropped)
