@@ -20,9 +20,11 @@ struct FigureTrackingParams
   double gate_area_ratio = 3.0;      ///< gate: area within this factor of the track's (either way)
   double merge_area_ratio = 1.4;     ///< a figure this much larger than a track, over two predictions, is a merge
   int hold_frames = 30;              ///< frames a track is kept unseen (predicted) before it is dropped
+  int occlusion_frames = 300;        ///< frames a track is kept inside a merge (its blob is still in view)
   int confirm_frames = 3;            ///< a track is published once it was seen this many frames in a row; before,
                                      ///< its confidence is scaled by frames seen / confirm_frames
   double held_confidence_decay = 0.9;///< confidence factor per unseen frame
+  double merge_velocity_decay = 0.95;///< speed factor per frame inside a merge
 };
 
 /// What the association knows of a figure in the current frame.
@@ -41,13 +43,17 @@ struct TrackPrediction
 {
   cv::Point2f centroid;  ///< predicted centroid
   double area = 0.0;     ///< last seen area
-  float height = 0.f;    ///< last seen figure height [px], the unit of the distance gate
+  cv::Rect2f box;        ///< predicted figure box (last seen size); its height is the unit of the distance gate
   bool merged = false;   ///< its figure was merged with another's in the previous frame
+  cv::Rect2f merge_box;  ///< that merged blob's box
 };
 
 /// The gating rule: a figure can continue a track when its centroid is within gate_distance track heights of
-/// the prediction and its area within a factor gate_area_ratio of the track's. Returns the cost of the pair
-/// (distance in heights + |ln(area ratio)|), or a negative value when the pair is outside the gate.
+/// the prediction and its area within a factor gate_area_ratio of the track's; the cost of the pair is the
+/// distance in heights + |ln(area ratio)|. A track coming out of a merge cannot trust its predicted position
+/// (people who meet may turn back or walk on): a figure overlapping the merge's box can continue it, at the
+/// cost |ln(height ratio)| + the feet's height difference in heights + a quarter of the distance to the
+/// prediction, with the height ratio gated by gate_area_ratio. Returns a negative value outside the gate.
 double associationCost(const TrackPrediction& track, const FigureObservation& figure,
                        const FigureTrackingParams& params);
 
@@ -114,19 +120,21 @@ private:
     int id = 0;
     TorsoTracker tracker;
     BodyLabeller labeller;
-    cv::Point2f centroid;   ///< last seen
+    cv::Point2f centroid;   ///< at `stamp`: seen, or predicted while unseen
     cv::Point2f velocity;   ///< px/s, smoothed
-    double area = 0.0;
-    cv::Rect2f figure_box;  ///< last seen
-    double seen_stamp = 0.0;
+    double area = 0.0;      ///< last seen
+    cv::Rect2f figure_box;  ///< last seen size, at `centroid`
+    double stamp = 0.0;
     TorsoEstimate last_torso;  ///< last valid estimate while seen
-    int age = 0, hits = 0, missed = 0;
+    cv::Point2f torso_offset;  ///< its box's top-left relative to the centroid then
+    cv::Rect2f merge_box;      ///< the blob it is merged into (while occluded)
+    int age = 0, hits = 0, missed = 0, occluded = 0;
     bool confirmed = false, merged = false;
     Track(int id_, const TrackerParams& t, const LabellingParams& l) : id(id_), tracker(t), labeller(l) {}
   };
   TrackPrediction predict(const Track& track, double stamp) const;
   FigureResult observed(Track& track, Segmentation segmentation, const FigureObservation& seen, double stamp);
-  FigureResult unseen(Track& track, TrackState state, double stamp);
+  FigureResult unseen(Track& track, const FigureObservation* merge, double stamp);
 
   FigureTrackingParams params_;
   TrackerParams tracker_params_;

@@ -48,8 +48,19 @@ double associationCost(const TrackPrediction& track, const FigureObservation& fi
 {
   if (!(track.area > 0.0) || !(figure.area > 0.0))
     return -1.0;
-  const double unit = std::max(1.0, track.height > 0.f ? static_cast<double>(track.height) : std::sqrt(track.area));
+  const double unit = std::max(1.0, track.box.height > 0.f ? static_cast<double>(track.box.height) : std::sqrt(track.area));
   const double distance = std::hypot(figure.centroid.x - track.centroid.x, figure.centroid.y - track.centroid.y) / unit;
+  if (track.merged)
+  {
+    // Out of a merge: what a silhouette keeps is its size and where its feet stand (the depth), not its
+    // position along the image, which may be anywhere within the blob.
+    if ((figure.box & track.merge_box).area() <= 0.f || !(figure.box.height > 0.f))
+      return -1.0;
+    const double height_ratio = std::abs(std::log(figure.box.height / std::max(1.f, track.box.height)));
+    if (height_ratio > std::log(std::max(1.0, params.gate_area_ratio)))
+      return -1.0;
+    return height_ratio + std::abs(figure.box.br().y - track.box.br().y) / unit + 0.25 * distance;
+  }
   const double log_ratio = std::abs(std::log(figure.area / track.area));
   if (distance > params.gate_distance || log_ratio > std::log(std::max(1.0, params.gate_area_ratio)))
     return -1.0;
@@ -148,10 +159,12 @@ void FigureTracker::reset()
 TrackPrediction FigureTracker::predict(const Track& track, double stamp) const
 {
   TrackPrediction p;
-  p.centroid = track.centroid + track.velocity * static_cast<float>(stamp - track.seen_stamp);
+  const cv::Point2f shift = track.velocity * static_cast<float>(stamp - track.stamp);
+  p.centroid = track.centroid + shift;
   p.area = track.area;
-  p.height = track.figure_box.height;
+  p.box = track.figure_box + shift;
   p.merged = track.merged;
+  p.merge_box = track.merge_box;
   return p;
 }
 
@@ -166,7 +179,7 @@ FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, co
            r.torso.segment_index < static_cast<int>(segmentation.segments.size()))
     segmentation.segments[static_cast<size_t>(r.torso.segment_index)].label = "torso";
 
-  const double dt = stamp - track.seen_stamp;
+  const double dt = stamp - track.stamp;
   if (track.hits > 0 && dt > 0.0)
   {
     // Smoothed: the centroid swings with the limbs from frame to frame.
@@ -176,9 +189,9 @@ FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, co
   track.centroid = seen.centroid;
   track.area = seen.area;
   track.figure_box = seen.box;
-  track.seen_stamp = stamp;
+  track.stamp = stamp;
   ++track.hits;
-  track.missed = 0;
+  track.missed = track.occluded = 0;
   track.merged = false;
   track.confirmed = track.confirmed || track.hits >= params_.confirm_frames;
   // Evidence grows with the frames seen: a blob that appears for one frame (noise, a person's cut-off limb) is
@@ -186,7 +199,10 @@ FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, co
   if (!track.confirmed)
     r.torso.confidence *= static_cast<float>(track.hits) / static_cast<float>(std::max(1, params_.confirm_frames));
   if (r.torso.valid)
+  {
     track.last_torso = r.torso;
+    track.torso_offset = r.torso.box.tl() - seen.centroid;
+  }
 
   r.state = TrackState::Tracked;
   r.figure_box = seen.box;
@@ -194,20 +210,35 @@ FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, co
   return r;
 }
 
-FigureResult FigureTracker::unseen(Track& track, TrackState state, double stamp)
+FigureResult FigureTracker::unseen(Track& track, const FigureObservation* merge, double stamp)
 {
   ++track.missed;
-  track.merged = state == TrackState::Occluded;
+  track.merged = merge != nullptr;
   track.tracker.update(Segmentation(), stamp);  // counts the miss; resets its window after max_missed_frames
 
+  // On along its motion; inside a merge, never out of the blob (a person who stops behind another stays).
+  const TrackPrediction p = predict(track, stamp);
+  cv::Point2f centroid = p.centroid;
+  if (merge)
+  {
+    ++track.occluded;
+    track.merge_box = merge->box;
+    // The longer a merge, the less the motion before it says where someone is: people meet, stop, turn.
+    track.velocity *= static_cast<float>(params_.merge_velocity_decay);
+    centroid.x = std::min(std::max(centroid.x, merge->box.x), merge->box.x + merge->box.width);
+    centroid.y = std::min(std::max(centroid.y, merge->box.y), merge->box.y + merge->box.height);
+  }
+  track.figure_box += centroid - track.centroid;
+  track.centroid = centroid;
+  track.stamp = stamp;
+
   FigureResult r;
-  r.state = state;
-  const cv::Point2f shift = track.velocity * static_cast<float>(stamp - track.seen_stamp);
-  r.figure_box = track.figure_box + shift;
+  r.state = merge ? TrackState::Occluded : TrackState::Held;
+  r.figure_box = track.figure_box;
   if (track.last_torso.valid)
   {
     r.torso.valid = true;
-    r.torso.box = track.last_torso.box + shift;
+    r.torso.box = cv::Rect2f(centroid + track.torso_offset, track.last_torso.box.size());
     r.torso.confidence = track.last_torso.confidence *
                          static_cast<float>(std::pow(params_.held_confidence_decay, track.missed));
     r.torso.source = "predicted";
@@ -244,12 +275,12 @@ FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stam
   results.reserve(tracks_.size() + figures.size());
   for (size_t t = 0; t < tracks_.size(); ++t)
   {
-    const int f = a.figure_of_track[t];
+    const int f = a.figure_of_track[t], m = a.merge_of_track[t];
     if (f >= 0)
       results.push_back(observed(tracks_[t], std::move(figures[static_cast<size_t>(f)]), seen[static_cast<size_t>(f)],
                                  stamp));
     else
-      results.push_back(unseen(tracks_[t], a.merge_of_track[t] >= 0 ? TrackState::Occluded : TrackState::Held, stamp));
+      results.push_back(unseen(tracks_[t], m >= 0 ? &seen[static_cast<size_t>(m)] : nullptr, stamp));
   }
   for (size_t f = 0; f < figures.size(); ++f)
   {
@@ -268,7 +299,10 @@ FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stam
   {
     Track& track = tracks_[t];
     ++track.age;
-    const bool drop = track.missed > (track.confirmed ? params_.hold_frames : 0);
+    // Inside a merge the blob is still in view: it is kept far longer than when it is lost altogether.
+    const bool drop = !track.confirmed ? track.missed > 0
+                                       : (track.merged ? track.occluded > params_.occlusion_frames
+                                                       : track.missed - track.occluded > params_.hold_frames);
     if (drop)
       continue;
     FigureResult& r = results[t];

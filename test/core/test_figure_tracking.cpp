@@ -43,7 +43,7 @@ TrackPrediction track(float x, float y, double area, float height)
   TrackPrediction t;
   t.centroid = cv::Point2f(x, y);
   t.area = area;
-  t.height = height;
+  t.box = cv::Rect2f(x - height / 4.f, y - height / 2.f, height / 2.f, height);
   return t;
 }
 
@@ -127,11 +127,30 @@ TEST(FigureAssociation, BlobOverTwoPredictionsAndLargerThanEitherIsAMerge)
   // ... unless the two were already merged: full overlap keeps the merge.
   std::vector<TrackPrediction> merged = tracks;
   merged[0].merged = merged[1].merged = true;
+  merged[0].merge_box = merged[1].merge_box = blob_box;
   a = associate(merged, {figure(130, 100, 1000, blob_box)}, p);
   EXPECT_EQ(a.merge_of_track, (std::vector<int>{0, 0}));
   // A merge ends when one of its tracks has a figure of its own within the gate again.
   a = associate(merged, {figure(100, 100, 1000, blob_box), figure(175, 100, 1000, cv::Rect2f(140, 40, 70, 120))}, p);
   EXPECT_EQ(a.figure_of_track, (std::vector<int>{0, 1}));
+}
+
+TEST(FigureAssociation, OutOfAMergeSizeAndFeetDecideNotPosition)
+{
+  FigureTrackingParams p;
+  TrackPrediction tall = track(100, 100, 1000, 100), small = track(160, 100, 700, 80);  // feet at 150 and 140
+  const cv::Rect2f blob_box(60, 40, 140, 120);
+  tall.merged = small.merged = true;
+  tall.merge_box = small.merge_box = blob_box;
+  // They turned back: the tall one is now right of where the small one was predicted, and the other way round.
+  const FigureObservation tall_figure = figure(165, 100, 1000, cv::Rect2f(140, 50, 50, 100));
+  const FigureObservation small_figure = figure(95, 100, 700, cv::Rect2f(75, 60, 40, 80));
+  // Same height and feet, 65 px = 0.65 heights from the prediction: 0.25 * 0.65.
+  EXPECT_NEAR(associationCost(tall, tall_figure, p), 0.25 * 0.65, 1e-6);
+  const Association a = associate({tall, small}, {tall_figure, small_figure}, p);
+  EXPECT_EQ(a.figure_of_track, (std::vector<int>{0, 1}));
+  // Outside the merge's box nothing continues it.
+  EXPECT_LT(associationCost(tall, figure(300, 100, 1000, cv::Rect2f(275, 50, 50, 100)), p), 0.0);
 }
 
 TEST(FigureTracking, TwoPeopleCrossingKeepTheirIdsThroughTheMerge)
