@@ -95,6 +95,7 @@ struct FigureFrame
 {
   std::vector<FigureResult> figures;  ///< every live track, lowest id first (unconfirmed ones included)
   int primary = -1;                   ///< index of the primary figure, -1 when no track was seen this frame
+  std::vector<Segmentation> merged;   ///< blobs of several overlapping people (their tracks are occluded)
   bool reset = false;                 ///< the stamp went backwards: every track was dropped first
 };
 

@@ -39,6 +39,7 @@ struct FrameResult
   TorsoEstimate torso;           ///< the primary figure's (invalid when there is none)
   std::vector<FigureResult> figures;  ///< every live track, lowest id first (thesis 6.3.1)
   int primary = -1;              ///< index into figures of the primary figure, -1 when no track was seen
+  std::vector<Segmentation> merged;   ///< blobs of several overlapping people (their tracks are occluded)
 };
 
 class Pipeline

@@ -106,7 +106,8 @@ void drawMatching(cv::Mat& img, double s, const TorsoEstimate& t)
     cv::circle(img, v, 2, cv::Scalar(0, 255, 255), cv::FILLED, cv::LINE_AA);
 }
 
-void drawTorso(cv::Mat& img, double s, const TorsoEstimate& t, const std::string& name, bool predicted)
+void drawTorso(cv::Mat& img, double s, const TorsoEstimate& t, const std::string& name, bool predicted,
+               bool text_below = false)
 {
   if (!t.valid)
     return;
@@ -118,7 +119,8 @@ void drawTorso(cv::Mat& img, double s, const TorsoEstimate& t, const std::string
     cv::rectangle(img, box, color, 2);
   char text[96];
   std::snprintf(text, sizeof(text), "%s %.2f %s", name.c_str(), t.confidence, t.source.c_str());
-  label(img, text, cv::Point(box.x, std::max(box.y - 4, 12)), color, 0.45);
+  label(img, text, text_below ? cv::Point(box.x, std::min(box.br().y + 14, img.rows - 4)) : cv::Point(box.x, std::max(box.y - 4, 12)),
+        color, 0.45);
 }
 }  // namespace
 
@@ -144,6 +146,8 @@ cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
     drawMatching(img, s, result.torso);
     drawTorso(img, s, result.torso, "torso", false);
   }
+  for (const Segmentation& blob : result.merged)
+    drawSegments(img, s, blob);
   for (size_t i = 0; i < result.figures.size(); ++i)
   {
     const FigureResult& f = result.figures[i];
@@ -156,7 +160,8 @@ cv::Mat drawDebugImage(const cv::Mat& silhouette, const FrameResult& result)
     // Several people: every box is named by its track; a predicted one is dashed.
     const std::string name = "#" + std::to_string(f.track_id) + (primary ? " torso" : "") +
                              (f.state == TrackState::Tracked ? "" : std::string(" ") + toString(f.state));
-    drawTorso(img, s, f.torso, name, f.state != TrackState::Tracked);
+    // Overlapping people have overlapping boxes: every other name goes below its box.
+    drawTorso(img, s, f.torso, name, f.state != TrackState::Tracked, i % 2 == 1);
   }
   const TorsoEstimate& t = result.torso;
 

@@ -284,6 +284,8 @@ FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stam
   }
   for (size_t f = 0; f < figures.size(); ++f)
   {
+    if (a.track_of_figure[f] == -2)
+      frame.merged.push_back(std::move(figures[f]));
     if (a.track_of_figure[f] != -1)
       continue;
     tracks_.emplace_back(next_id_++, tracker_params_, labelling_params_);

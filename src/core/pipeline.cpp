@@ -228,6 +228,7 @@ FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
     FigureFrame frame = figure_tracker_.update(std::move(segmentations), stamp);
     r.figures = std::move(frame.figures);
     r.primary = frame.primary;
+    r.merged = std::move(frame.merged);
     if (r.primary >= 0)
     {
       const FigureResult& primary = r.figures[static_cast<size_t>(r.primary)];

@@ -177,6 +177,8 @@ TEST(FigureTracking, TwoPeopleCrossingKeepTheirIdsThroughTheMerge)
     {
       ids.insert(f.track_id);
       merged_seen = merged_seen || f.state == TrackState::Occluded;
+      if (f.state == TrackState::Occluded)
+        EXPECT_EQ(r.merged.size(), 1u) << "the blob of the merge is kept, segmented, for the debug image";
     }
     if (std::abs(x_a - x_b) > 160 && i >= 3)  // apart: both tracked, each where it should be
     {
