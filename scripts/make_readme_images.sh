@@ -1,8 +1,10 @@
 #!/bin/bash
 # make_readme_images.sh [BAG]: the README's pictures from a real run. Runs track_bag --debug over BAG
 # (default rosbag/demo.bag) and makes, from its /debug_image frames:
-#   docs/images/debug_strip.png   a strip of 6 evenly spaced debug images, each labelled with its frame
-#   docs/images/demo.gif          every second frame as an animated GIF (needs ImageMagick's convert)
+#   docs/images/debug_strip.png     a strip of 6 evenly spaced debug images, each labelled with its frame
+#   docs/images/demo.gif            every second frame as an animated GIF (needs ImageMagick's convert)
+# and the same strip over the generator's two-person crossing (cross_two, seed 107, as in the standard set):
+#   docs/images/several_people.png
 # BUILD=<build dir> picks the devel space (default: the Makefile's .devel); OUT_DIR=<dir> writes elsewhere.
 set -eo pipefail
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
@@ -19,8 +21,11 @@ WORK=$(mktemp -d /tmp/readme_images.XXXXXX)
 trap 'rm -rf "$WORK"' EXIT
 mkdir -p "$OUT_DIR"
 
-rosrun torso_tracker track_bag --input "$BAG" --output "$WORK/debug.bag" --debug --quiet
-/usr/bin/python3 - "$WORK/debug.bag" "$WORK/frames" "$OUT_DIR/debug_strip.png" <<'PY'
+# strip BAG NAME: track_bag --debug over BAG, frames into $WORK/NAME/frames, the strip into $OUT_DIR/NAME.png.
+strip() {
+mkdir -p "$WORK/$2"
+rosrun torso_tracker track_bag --input "$1" --output "$WORK/$2/debug.bag" --debug --quiet
+/usr/bin/python3 - "$WORK/$2/debug.bag" "$WORK/$2/frames" "$OUT_DIR/$2.png" <<'PY'
 import os, sys
 import cv2, numpy as np, rosbag
 bag_path, frames_dir, strip_path = sys.argv[1:4]
@@ -60,10 +65,17 @@ rows = [np.hstack(tiles[r * 3:(r + 1) * 3]) for r in range(2)]
 cv2.imwrite(strip_path, np.vstack(rows), [cv2.IMWRITE_PNG_COMPRESSION, 9])
 print('make_readme_images: %d debug frames; strip of frames %s -> %s' % (len(frames), picks, strip_path))
 PY
+echo "make_readme_images: wrote $OUT_DIR/$2.png ($(du -k "$OUT_DIR/$2.png" | cut -f1) KB)"
+}
+
+strip "$BAG" debug_strip
+/usr/bin/python3 "$REPO/scripts/generate_sequences.py" --motion cross_two --seed 107 --name cross_two \
+  --out-dir "$WORK" --no-json > /dev/null
+strip "$WORK/cross_two.bag" several_people
 if command -v convert >/dev/null && convert -version 2>/dev/null | grep -q ImageMagick; then
   # Every second frame at 15 fps (the bag's 30 fps, halved), looped, 64 colours.
   # (A file list, not @list: Debian's ImageMagick policy forbids @ paths.)
-  all=("$WORK"/frames/*.png)
+  all=("$WORK"/debug_strip/frames/*.png)
   gif=()
   for ((i = 0; i < ${#all[@]}; i += 2)); do gif+=("${all[i]}"); done
   convert -delay 7 -loop 0 "${gif[@]}" -colors 64 -layers Optimize "$OUT_DIR/demo.gif"
@@ -71,4 +83,3 @@ if command -v convert >/dev/null && convert -version 2>/dev/null | grep -q Image
 else
   echo "make_readme_images: ImageMagick's convert missing (apt-get install imagemagick): no demo.gif" >&2
 fi
-echo "make_readme_images: wrote $OUT_DIR/debug_strip.png ($(du -k "$OUT_DIR/debug_strip.png" | cut -f1) KB)"
