@@ -11,6 +11,11 @@ COLOURS = {'tracker': (40, 40, 230), 'largest_segment': (0, 160, 255), 'anthropo
 BEGIN, END = '<!-- accuracy:begin -->', '<!-- accuracy:end -->'
 
 
+def _write(path, img):
+    # The plots are committed (docs/evaluation): smallest PNG, however long it takes.
+    cv2.imwrite(path, img, [cv2.IMWRITE_PNG_COMPRESSION, 9])
+
+
 def _f(v, pct=False):
     if v is None:
         return '–'
@@ -138,7 +143,7 @@ def line_plot(path, title, lines, n, shade=(), legend=(), marks=(), width=760, h
         _text(img, label, (left + pw + 35, y))
         y += 16
     _text(img, title, (left, 15), 0.45)
-    cv2.imwrite(path, img)
+    _write(path, img)
 
 
 def iou_plot(path, name, series, classes):
@@ -197,7 +202,7 @@ def parts_bar_chart(path, rows, width=760):
         cv2.rectangle(img, (x, 8), (x + 20, 18), colour, -1)
         _text(img, part, (x + 25, 18))
         x += 80
-    cv2.imwrite(path, img)
+    _write(path, img)
 
 
 def contact_sheet(path, frames, cols=4, count=12, tile_width=320):
@@ -225,7 +230,7 @@ def contact_sheet(path, frames, cols=4, count=12, tile_width=320):
     while len(tiles) % cols:
         tiles.append(np.zeros_like(tiles[0]))
     rows = [np.hstack(tiles[i:i + cols]) for i in range(0, len(tiles), cols)]
-    cv2.imwrite(path, np.vstack(rows))
+    _write(path, np.vstack(rows))
     return True
 
 
