@@ -133,6 +133,27 @@ void BM_SegmentVsSamples(benchmark::State& state)
     benchmark::DoNotOptimize(pipeline.segment(frames[i++ % frames.size()]));
 }
 
+// Several people (thesis 6.3.1): a 640x480 frame of 8 separate figures (4 x 2, each the 160x120 frame's
+// figure); max_figures = state.range(0) of them are segmented and tracked. The cost per extra figure.
+void BM_SeveralPeople(benchmark::State& state)
+{
+  cv::Mat frame = cv::Mat::zeros(480, 640, CV_8UC1);
+  for (int k = 0; k < 8; ++k)
+  {
+    cv::Mat tile = frame(cv::Rect((k % 4) * 160, (k / 4) * 240 + 60, 160, 120));
+    cv::bitwise_or(tile, figure(cv::Size(160, 120)), tile);
+  }
+  PipelineParams p;
+  p.figures.max_figures = static_cast<int>(state.range(0));
+  Pipeline pipeline(p);
+  double t = 0.0;
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(pipeline.process(frame, t));
+    t += 1.0 / 30.0;
+  }
+}
+
 void sizes(benchmark::internal::Benchmark* b)
 {
   for (int i = 0; i < 4; ++i)
@@ -150,6 +171,12 @@ BENCHMARK(BM_TriangulationAndFlowSegmentation)->Apply(sizes);
 BENCHMARK(BM_PreprocessPlusSegmentation)->Apply(sizes);
 BENCHMARK(BM_TrackingUpdateAndMatching)->Apply(sizes);
 BENCHMARK(BM_EndToEnd)->Apply(sizes);
+BENCHMARK(BM_SeveralPeople)
+    ->Arg(1)->Arg(2)->Arg(4)->Arg(8)
+    ->ArgName("max_figures")
+    ->Unit(benchmark::kMicrosecond)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
 BENCHMARK(BM_SegmentVsSamples)
     ->Arg(4)->Arg(6)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32)
     ->ArgName("spacing_x4")
