@@ -289,3 +289,20 @@ TEST(FigureTracking, OneFigureAllowedTracksOnlyTheLargest)
   ASSERT_EQ(r.figures.size(), 1u);
   EXPECT_GT(centreX(r.torso.box), 320.f);
 }
+
+TEST(FigureTracking, AFrameOfManyEqualBlobsIsCappedAtMaxFigures)
+{
+  cv::Mat m = cv::Mat::zeros(240, 640, CV_8UC1);
+  for (int k = 0; k < 20; ++k)
+    cv::circle(m, cv::Point(20 + 32 * k, 120), 12, 255, cv::FILLED);
+  Pipeline pipeline;
+  FrameResult r;
+  for (int i = 0; i < 5; ++i)
+  {
+    r = pipeline.process(m, i * kDt);
+    ASSERT_TRUE(r.ok) << r.error;
+  }
+  EXPECT_EQ(r.figures.size(), 4u);  // max_figures: the rest is not segmented at all
+  for (const FigureResult& f : r.figures)
+    EXPECT_EQ(f.state, TrackState::Tracked);
+}
