@@ -59,7 +59,7 @@ double associationCost(const TrackPrediction& track, const FigureObservation& fi
 
 struct Association
 {
-  std::vector<int> track_of_figure;  ///< per figure: the track it continues, -1 for none (new or merged)
+  std::vector<int> track_of_figure;  ///< per figure: the track it continues; -1: none (starts one); -2: a merge
   std::vector<int> figure_of_track;  ///< per track: the figure it continues, -1 when unseen this frame
   std::vector<int> merge_of_track;   ///< per track: the figure it is merged into, -1 when none
 };

@@ -108,7 +108,8 @@ Association associate(const std::vector<TrackPrediction>& tracks, const std::vec
       a.merge_of_track[t] = static_cast<int>(f);
   }
 
-  // Then one to one, cheapest gated pair first (a handful of figures: greedy is as good as optimal here).
+  // Then one to one, cheapest gated pair first (greedy: there are a handful of figures, and the gate leaves few
+  // pairs competing).
   std::vector<std::tuple<double, size_t, size_t>> pairs;
   for (size_t t = 0; t < tracks.size(); ++t)
     for (size_t f = 0; f < figures.size(); ++f)
