@@ -1,6 +1,6 @@
 #!/bin/bash
 # Demo: plays rosbag/demo.bag through the torso_tracker nodelet with its own roscore on a free port,
-# records /torso, saves a few debug images as PNG and prints a summary. RVIZ=1 also opens rviz.
+# records /torso and /torsos, saves a few debug images as PNG and prints a summary. RVIZ=1 also opens rviz.
 # Everything started here is stopped on exit, also on failure or Ctrl-C.
 set -eo pipefail                    # not -u: setup.bash reads unset variables
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
@@ -60,7 +60,7 @@ wait_for 30 "the ROS master" rostopic list
 roslaunch torso_tracker torso_tracker.launch image:="$TOPIC" queue_size:=100 >>"$LOG" 2>&1 < /dev/null &
 PIDS+=($!)
 # rosrun execs the C++ recorder: the rosbag wrapper script mishandles SIGINT in a background job.
-rosrun rosbag record -q -O "$OUT/torso.bag" /torso __name:=demo_torso_recorder >>"$LOG" 2>&1 < /dev/null &
+rosrun rosbag record -q -O "$OUT/torso.bag" /torso /torsos __name:=demo_torso_recorder >>"$LOG" 2>&1 < /dev/null &
 PIDS+=($!)
 FRAMES_IN=$(/usr/bin/python3 -c 'import sys, rosbag; print(rosbag.Bag(sys.argv[1]).get_message_count(topic_filters=[sys.argv[2]]))' "$BAG" "$TOPIC")
 # Saves PNGS debug images spread over the bag (the debug image is drawn only while this subscribes).
@@ -94,6 +94,7 @@ fi
 # The nodelet is lazy: it subscribes the input once the recorders subscribe its outputs.
 wait_for 30 "the tracker to subscribe $TOPIC" subscribed "$TOPIC"
 wait_for 30 "the recorder" subscribed /torso
+wait_for 30 "the recorder" subscribed /torsos
 wait_for 30 "the PNG saver" subscribed /debug_image
 
 echo "demo: playing $BAG"
@@ -110,15 +111,19 @@ for pid in "${PIDS[@]:2:2}"; do for _ in $(seq 100); do kill -0 "$pid" 2>/dev/nu
 rosrun torso_tracker track_bag --quiet --input "$BAG" --output "$OUT/track_bag.bag" --topic "$TOPIC" \
   > "$OUT/track_bag.txt" 2>>"$LOG"
 
-/usr/bin/python3 - "$BAG" "$TOPIC" "$OUT" "$PNGS" "$t0" "$t1" <<'PY'
+/usr/bin/python3 - "$BAG" "$TOPIC" "$OUT" "$PNGS" "$t0" "$t1" "$REPO" <<'PY'
 import os, sys
 import numpy as np, cv2, rosbag
 bag, topic, out, pngs, t0, t1 = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6])
 with rosbag.Bag(bag) as b:
     frames_in = b.get_message_count(topic_filters=[topic])
-torso, times = [], []
+torso, times, track_ids, most = [], [], set(), 0
 with rosbag.Bag(os.path.join(out, 'torso.bag')) as b:
-    for _, m, t in b.read_messages(topics=['/torso']):
+    for topic_name, m, t in b.read_messages(topics=['/torso', '/torsos']):
+        if topic_name == '/torsos':
+            track_ids.update(x.track_id for x in m.torsos)
+            most = max(most, len(m.torsos))
+            continue
         torso.append(m)
         times.append(t.to_sec())
 saved = sorted(f for f in os.listdir(os.path.join(out, 'png')) if f.endswith('.png'))
@@ -126,7 +131,7 @@ with_torso = [m for m in torso if m.box.width > 0]
 mean_conf = sum(m.confidence for m in torso) / len(torso) if torso else 0.0
 fps = (len(times) - 1) / (times[-1] - times[0]) if len(times) > 1 and times[-1] > times[0] else 0.0
 # Accuracy of what the nodelet published, against the bag's ground truth (same metrics as scripts/evaluate).
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(bag)), '..', 'scripts'))
+sys.path.insert(0, os.path.join(sys.argv[7], 'scripts'))  # the package's, wherever the bag is
 accuracy = 'no /torso_ground_truth in the bag'
 try:
     from torso_eval import metrics
@@ -153,12 +158,13 @@ lines = [
     '  bag:              %s (%s)' % (bag, topic),
     '  frames in:        %d' % frames_in,
     '  frames out:       %d /torso (%d with a torso box)' % (len(torso), len(with_torso)),
+    '  tracks:           %d ids on /torsos, at most %d in one frame' % (len(track_ids), most),
     '  mean confidence:  %.3f' % mean_conf,
     '  accuracy:         %s' % accuracy,
     '  fps (live):       %.1f /torso per second at bag rate, playback %.1f s' % (fps, t1 - t0),
     '  fps (offline):    %s (track_bag, same core, as fast as possible)' % offline_fps,
     '  output:           %s' % out,
-    '    torso.bag       /torso as published by the nodelet',
+    '    torso.bag       /torso and /torsos as published by the nodelet',
     '    png/            %d debug images' % len(saved),
     '    demo.log        roscore, nodelet and recorder output',
 ]
