@@ -39,6 +39,7 @@ part_tolerance: 2.0
 # thesis 6.3.1: several people, one track per connected component
 max_figures: 4
 min_figure_fraction: 0.25
+max_bridge: 0.2
 gate_distance: 0.5
 gate_area_ratio: 3.0
 merge_area_ratio: 1.4

@@ -16,6 +16,7 @@ struct FigureTrackingParams
 {
   int max_figures = 4;               ///< connected components tracked at most, largest first (1: the thesis)
   double min_figure_fraction = 0.25; ///< a component below this fraction of the largest one's area is no figure
+  double max_bridge = 0.2;           ///< two tracks in one component: cut it where it is this thin (x its height)
   double gate_distance = 0.5;        ///< gate: centroid within this many figure heights of the prediction
   double gate_area_ratio = 3.0;      ///< gate: area within this factor of the track's (either way)
   double merge_area_ratio = 1.4;     ///< a figure this much larger than a track, over two predictions, is a merge
@@ -114,6 +115,9 @@ public:
 
   void reset();
   size_t size() const { return tracks_.size(); }
+
+  /// Where every confirmed track's figure centroid is expected at `stamp` (for cutting bridges between people).
+  std::vector<cv::Point2f> predictedCentroids(double stamp) const;
 
 private:
   struct Track

@@ -41,8 +41,12 @@ PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p
 
 /// Several people (thesis 6.3.1): every connected component of at least max(min_figure_area,
 /// min_fraction * the largest component's area) is a figure, largest first, at most max_figures of them.
-/// preprocess() is the first of these.
+/// `people`: where figures are expected (the tracks' predicted centroids). A component whose box holds two of
+/// them is cut between them at its thinnest column when that column has at most max_bridge * the component's
+/// height figure pixels (hands touching, an arm on a shoulder): two people, not one blob.
+/// preprocess() is the first figure without any cut.
 std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const PreprocessParams& params,
-                                               int max_figures, double min_fraction);
+                                               int max_figures, double min_fraction,
+                                               const std::vector<cv::Point2f>& people, double max_bridge);
 
 }  // namespace torso_tracker

@@ -157,6 +157,18 @@ void FigureTracker::reset()
   last_stamp_ = 0.0;
 }
 
+std::vector<cv::Point2f> FigureTracker::predictedCentroids(double stamp) const
+{
+  std::vector<cv::Point2f> out;
+  out.reserve(tracks_.size());
+  if (has_stamp_ && stamp < last_stamp_)
+    return out;  // update() will drop them all
+  for (const Track& t : tracks_)
+    if (t.confirmed)  // a blob seen once or twice must not cut a person in two
+      out.push_back(predict(t, stamp).centroid);
+  return out;
+}
+
 TrackPrediction FigureTracker::predict(const Track& track, double stamp) const
 {
   TrackPrediction p;

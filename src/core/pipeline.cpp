@@ -25,7 +25,7 @@ bool segmentationChanged(const PipelineParams& a, const PipelineParams& b)
          sa.num_segments != sb.num_segments || sa.merge_rule != sb.merge_rule || sa.merge_ratio != sb.merge_ratio ||
          sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction ||
          a.figures.max_figures != b.figures.max_figures ||
-         a.figures.min_figure_fraction != b.figures.min_figure_fraction;
+         a.figures.min_figure_fraction != b.figures.min_figure_fraction || a.figures.max_bridge != b.figures.max_bridge;
 }
 
 // Raw edge pixels sit on a grid: ties between 1 px and sqrt(2) px neighbours make NN-crust branch at
@@ -119,6 +119,8 @@ std::string validateParams(const PipelineParams& p)
     err << "max_figures must be in [1, 64]; ";
   if (bad(f.min_figure_fraction, 0.0, 1.0))
     err << "min_figure_fraction must be in [0, 1]; ";
+  if (bad(f.max_bridge, 0.0, 1.0))
+    err << "max_bridge must be in [0, 1]; ";
   if (bad(f.gate_distance, 0.0, 100.0) || bad(f.gate_area_ratio, 1.0, 1000.0) || bad(f.merge_area_ratio, 1.0, 1000.0))
     err << "gate_distance must be in [0, 100], gate_area_ratio and merge_area_ratio in [1, 1000]; ";
   if (f.hold_frames < 0 || f.hold_frames > 100000 || f.confirm_frames < 1 || f.confirm_frames > 1000)
@@ -217,8 +219,11 @@ FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
       return r;
     }
     // Thesis 6.3.1: each connected component is segmented alone and continues its own track.
-    std::vector<PreprocessResult> pre = preprocessFigures(silhouette, params_.preprocess, params_.figures.max_figures,
-                                                          params_.figures.min_figure_fraction);
+    const FigureTrackingParams& fp = params_.figures;
+    std::vector<PreprocessResult> pre =
+        preprocessFigures(silhouette, params_.preprocess, fp.max_figures, fp.min_figure_fraction,
+                          fp.max_figures > 1 ? figure_tracker_.predictedCentroids(stamp) : std::vector<cv::Point2f>(),
+                          fp.max_bridge);
     std::vector<Segmentation> segmentations;
     segmentations.reserve(pre.size());
     for (const PreprocessResult& figure : pre)

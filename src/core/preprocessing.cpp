@@ -97,10 +97,63 @@ std::vector<cv::Point2f> dogEdgePixels(const cv::Mat& binary, const cv::Point& o
   }
   return edges;
 }
+
+// Two people whose hands touch are one component joined by a thin bridge. Between two expected people inside a
+// component, its thinnest column is cut when it holds at most max_bridge * the component's height pixels.
+void cutBridges(std::vector<std::vector<cv::Point>>& contours, const std::vector<cv::Point2f>& people,
+                double max_bridge)
+{
+  std::vector<std::vector<cv::Point>> out;
+  out.reserve(contours.size() + people.size());
+  for (auto& contour : contours)
+  {
+    const cv::Rect box = cv::boundingRect(contour);
+    std::vector<float> xs;
+    for (const cv::Point2f& q : people)
+      if (box.contains(cv::Point(cvFloor(q.x), cvFloor(q.y))))
+        xs.push_back(q.x - static_cast<float>(box.x));
+    if (xs.size() < 2)
+    {
+      out.push_back(std::move(contour));
+      continue;
+    }
+    cv::Mat mask = cv::Mat::zeros(box.size(), CV_8UC1);
+    cv::drawContours(mask, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(1), cv::FILLED, cv::LINE_8,
+                     cv::noArray(), 0, -box.tl());
+    cv::Mat columns;
+    cv::reduce(mask, columns, 0, cv::REDUCE_SUM, CV_32S);
+    std::sort(xs.begin(), xs.end());
+    bool cut = false;
+    for (size_t i = 0; i + 1 < xs.size(); ++i)
+    {
+      const int a = std::max(0, cvCeil(xs[i])), b = std::min(box.width - 1, cvFloor(xs[i + 1]));
+      int thinnest = -1;
+      for (int x = a; x <= b; ++x)
+        if (thinnest < 0 || columns.at<int>(0, x) < columns.at<int>(0, thinnest))
+          thinnest = x;
+      if (thinnest >= 0 && columns.at<int>(0, thinnest) <= max_bridge * box.height)
+      {
+        mask.col(thinnest).setTo(0);
+        cut = true;
+      }
+    }
+    if (!cut)
+    {
+      out.push_back(std::move(contour));
+      continue;
+    }
+    std::vector<std::vector<cv::Point>> pieces;
+    cv::findContours(mask, pieces, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
+    for (auto& piece : pieces)
+      out.push_back(std::move(piece));
+  }
+  contours = std::move(out);
+}
 }  // namespace
 
 std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const PreprocessParams& p, int max_figures,
-                                               double min_fraction)
+                                               double min_fraction, const std::vector<cv::Point2f>& people,
+                                               double max_bridge)
 {
   std::vector<PreprocessResult> figures;
   if (silhouette.empty() || silhouette.type() != CV_8UC1 || max_figures < 1)
@@ -117,6 +170,8 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
 
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+  if (people.size() >= 2 && max_bridge > 0.0)
+    cutBridges(contours, people, max_bridge);
   std::vector<std::pair<double, size_t>> by_area;
   by_area.reserve(contours.size());
   for (size_t i = 0; i < contours.size(); ++i)
@@ -152,7 +207,7 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
 
 PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p)
 {
-  std::vector<PreprocessResult> figures = preprocessFigures(silhouette, p, 1, 0.0);
+  std::vector<PreprocessResult> figures = preprocessFigures(silhouette, p, 1, 0.0, {}, 0.0);
   return figures.empty() ? PreprocessResult() : std::move(figures.front());
 }
 

@@ -61,7 +61,7 @@ TEST(FigureSeparation, EachConnectedComponentIsAFigureLargestFirst)
 {
   cv::Mat m = twoFigures(150, 480);
   cv::ellipse(m, cv::Point(480, 110), cv::Size(36, 55), 0, 0, 360, 255, cv::FILLED);  // B's torso bigger
-  const auto figures = preprocessFigures(m, PreprocessParams(), 4, 0.25);
+  const auto figures = preprocessFigures(m, PreprocessParams(), 4, 0.25, {}, 0.0);
   ASSERT_EQ(figures.size(), 2u);
   EXPECT_GT(figures[0].figure_box.x, 320);  // B, the larger one, first
   EXPECT_LT(figures[1].figure_box.x, 320);
@@ -72,16 +72,16 @@ TEST(FigureSeparation, ComponentsBelowTheFractionOfTheLargestAreNotFigures)
 {
   cv::Mat m = test::stickFigure(160, 110, cv::Size(640, 240));
   cv::circle(m, {500, 120}, 20, 255, cv::FILLED);  // ~1260 px^2 against a figure of ~8000 px^2
-  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 4, 0.25).size(), 1u);
-  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 4, 0.1).size(), 2u);
-  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 1, 0.0).size(), 1u);  // max_figures caps the count
+  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 4, 0.25, {}, 0.0).size(), 1u);
+  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 4, 0.1, {}, 0.0).size(), 2u);
+  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 1, 0.0, {}, 0.0).size(), 1u);  // max_figures caps the count
 }
 
 TEST(FigureSeparation, PreprocessIsTheLargestFigure)
 {
   const cv::Mat m = twoFigures(150, 480);
   const PreprocessResult one = preprocess(m, PreprocessParams());
-  const auto all = preprocessFigures(m, PreprocessParams(), 4, 0.25);
+  const auto all = preprocessFigures(m, PreprocessParams(), 4, 0.25, {}, 0.0);
   ASSERT_FALSE(all.empty());
   EXPECT_EQ(one.figure_box, all.front().figure_box);
 }
@@ -305,4 +305,46 @@ TEST(FigureTracking, AFrameOfManyEqualBlobsIsCappedAtMaxFigures)
   EXPECT_EQ(r.figures.size(), 4u);  // max_figures: the rest is not segmented at all
   for (const FigureResult& f : r.figures)
     EXPECT_EQ(f.state, TrackState::Tracked);
+}
+
+namespace
+{
+// Two stick figures walking towards each other until `touch_from`, then standing with their hands joined by a
+// 6 px bar: one component.
+cv::Mat holdingHands(int i, int touch_from)
+{
+  cv::Mat m = twoFigures(245 + std::min(i, touch_from), 395 - std::min(i, touch_from));
+  if (i >= touch_from)
+    cv::rectangle(m, cv::Rect(300, 117, 40, 6), 255, cv::FILLED);  // hands at y ~120 meet in the middle
+  return m;
+}
+}  // namespace
+
+TEST(FigureSeparation, AThinBridgeBetweenTwoExpectedPeopleIsCut)
+{
+  cv::Mat m = holdingHands(10, 10);
+  ASSERT_EQ(preprocessFigures(m, PreprocessParams(), 4, 0.25, {}, 0.2).size(), 1u);  // one component
+  const std::vector<cv::Point2f> people{{255.f, 120.f}, {385.f, 120.f}};
+  const auto cut = preprocessFigures(m, PreprocessParams(), 4, 0.25, people, 0.2);
+  ASSERT_EQ(cut.size(), 2u);
+  EXPECT_EQ((cut[0].figure_box & cut[1].figure_box).area(), 0);  // cut at one column: side by side
+  // Bodies that overlap (every column between them over the limit) stay one blob: a merge, not a bridge.
+  cv::rectangle(m, cv::Rect(250, 40, 140, 160), 255, cv::FILLED);
+  EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 4, 0.25, people, 0.2).size(), 1u);
+}
+
+TEST(FigureTracking, PeopleHoldingHandsStayTrackedNotMerged)
+{
+  for (const double bridge : {0.2, 0.0})
+  {
+    PipelineParams params;
+    params.figures.max_bridge = bridge;
+    Pipeline pipeline(params);
+    FrameResult r;
+    for (int i = 0; i < 30; ++i)
+      r = pipeline.process(holdingHands(i, 10), i * kDt);
+    ASSERT_EQ(r.figures.size(), 2u) << "bridge " << bridge;
+    for (const FigureResult& f : r.figures)
+      EXPECT_EQ(f.state, bridge > 0.0 ? TrackState::Tracked : TrackState::Occluded) << "bridge " << bridge;
+  }
 }

@@ -506,6 +506,7 @@ TEST(Parameters, EveryCfgFieldReachesTheCoreAndBack)
   config.max_missed_frames = 3;
   config.max_figures = 2;
   config.min_figure_fraction = 0.4;
+  config.max_bridge = 0.35;
   config.gate_distance = 0.8;
   config.gate_area_ratio = 4.0;
   config.merge_area_ratio = 1.7;
@@ -537,6 +538,7 @@ TEST(Parameters, EveryCfgFieldReachesTheCoreAndBack)
   EXPECT_EQ(p.tracker.max_missed_frames, 3);
   EXPECT_EQ(p.figures.max_figures, 2);
   EXPECT_DOUBLE_EQ(p.figures.min_figure_fraction, 0.4);
+  EXPECT_DOUBLE_EQ(p.figures.max_bridge, 0.35);
   EXPECT_DOUBLE_EQ(p.figures.gate_distance, 0.8);
   EXPECT_DOUBLE_EQ(p.figures.gate_area_ratio, 4.0);
   EXPECT_DOUBLE_EQ(p.figures.merge_area_ratio, 1.7);
