@@ -30,8 +30,8 @@ torso_top: 0.18
 torso_bottom: 0.49
 torso_half_width: 1.05
 head_band: 0.5
-run_weight: 0.5
-run_quantile: 0.7
+run_weight: 0.7     # was 0.5/0.7: sides closer to the median run, the torso without the arms (held-out seeds agree)
+run_quantile: 0.55
 # thesis 6.1: label head, arms, legs
 label_parts: true
 part_window: 7

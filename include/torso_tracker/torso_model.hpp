@@ -32,8 +32,8 @@ struct TrackerParams
   double torso_top = 0.18;          ///< Improved: torso top (neck base) as a fraction of the figure height
   double torso_bottom = 0.49;       ///< Improved: torso bottom (hips) as a fraction of the figure height
   double head_band = 0.5;           ///< Improved: the figure's top is read within +- this many radii of the ball
-  double run_weight = 0.5;          ///< Improved: weight of the rows' silhouette runs in the box's sides (0: off)
-  double run_quantile = 0.7;        ///< Improved: the sides are this outer quantile of the runs' ends
+  double run_weight = 0.7;          ///< Improved: weight of the rows' silhouette runs in the box's sides (0: off)
+  double run_quantile = 0.55;       ///< Improved: the sides are this outer quantile of the runs' ends
   BoxModel box_model = BoxModel::Equivalent;  ///< which box of a segment the model tracks
   int window_size = 7;            ///< W_s, frames in the back window (thesis 4.5)
   double tolerance = 1.0;         ///< t, in standard deviations (thesis 4.5)

@@ -367,7 +367,7 @@ TEST(TorsoModelProportion, RowRunsPullTheSidesTowardsTheSilhouette)
   cv::Rect2f b = bodyProportionBox(proportionFigure(), p);
   EXPECT_NEAR(b.x, 30.f, 1e-3);
   EXPECT_NEAR(b.x + b.width, 70.f, 1e-3);
-  p.run_weight = 0.5;  // the default: half-way
+  p.run_weight = 0.5;  // half-way between the capped box and the runs
   b = bodyProportionBox(proportionFigure(), p);
   EXPECT_NEAR(b.x, 34.75f, 1e-3);
   EXPECT_NEAR(b.x + b.width, 65.25f, 1e-3);
