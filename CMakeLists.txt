@@ -56,7 +56,7 @@ target_link_libraries(torso_tracker_core PUBLIC ${OpenCV_LIBS} PRIVATE CGAL::CGA
 include_directories(include ${catkin_INCLUDE_DIRS})
 
 add_library(torso_tracker_ros src/ros/conversions.cpp src/ros/parameters.cpp src/ros/image_input.cpp
-  src/ros/frame_processor.cpp src/ros/lazy_input.cpp)
+  src/ros/frame_processor.cpp src/ros/lazy_input.cpp src/ros/exceptions.cpp)
 target_link_libraries(torso_tracker_ros torso_tracker_core ${catkin_LIBRARIES})
 add_dependencies(torso_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 

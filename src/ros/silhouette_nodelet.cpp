@@ -1,4 +1,5 @@
 // torso_tracker/silhouette: camera images in, mono8 0/255 silhouettes (+ debug image) out.
+#include <torso_tracker/ros/exceptions.hpp>
 #include <torso_tracker/ros/lazy_input.hpp>
 #include <torso_tracker/SilhouetteConfig.h>
 #include <torso_tracker/background_subtraction.hpp>
@@ -153,13 +154,10 @@ void SilhouetteNodelet::connectCb()
     if (!change.empty())
       NODELET_DEBUG("silhouette: %s", change.c_str());
   }
-  catch (const std::exception& e)
-  {
-    NODELET_ERROR_THROTTLE(1.0, "silhouette: (un)subscribing %s failed: %s", input_topic_.c_str(), e.what());
-  }
   catch (...)
   {
-    NODELET_ERROR_THROTTLE(1.0, "silhouette: (un)subscribing %s failed: unknown exception", input_topic_.c_str());
+    NODELET_ERROR_THROTTLE(1.0, "silhouette: (un)subscribing %s failed: %s", input_topic_.c_str(),
+                           describeCurrentException().c_str());
   }
 }
 
@@ -180,13 +178,9 @@ void SilhouetteNodelet::configCb(Config& config, uint32_t level)
     ++config_generation_;
     NODELET_DEBUG("silhouette: parameters updated (level 0x%x)", level);
   }
-  catch (const std::exception& e)
-  {
-    NODELET_ERROR("silhouette: reconfigure failed: %s", e.what());
-  }
   catch (...)
   {
-    NODELET_ERROR("silhouette: reconfigure failed: unknown exception");
+    NODELET_ERROR("silhouette: reconfigure failed: %s", describeCurrentException().c_str());
   }
 }
 
@@ -243,21 +237,9 @@ void SilhouetteNodelet::imageCb(const sensor_msgs::ImageConstPtr& msg)
                                             drawSilhouetteDebug(image, raw, silhouette)).toImageMsg());
     return;
   }
-  catch (const cv_bridge::Exception& e)
+  catch (...)  // cv_bridge, OpenCV, CGAL, std: none may reach the manager
   {
-    NODELET_ERROR_THROTTLE(1.0, "silhouette: image from %s: cv_bridge error: %s", topic.c_str(), e.what());
-  }
-  catch (const cv::Exception& e)
-  {
-    NODELET_ERROR_THROTTLE(1.0, "silhouette: image from %s: OpenCV error: %s", topic.c_str(), e.what());
-  }
-  catch (const std::exception& e)
-  {
-    NODELET_ERROR_THROTTLE(1.0, "silhouette: image from %s: %s", topic.c_str(), e.what());
-  }
-  catch (...)
-  {
-    NODELET_ERROR_THROTTLE(1.0, "silhouette: image from %s: unknown exception", topic.c_str());
+    NODELET_ERROR_THROTTLE(1.0, "silhouette: image from %s: %s", topic.c_str(), describeCurrentException().c_str());
   }
   if (!published)
     ++frames_dropped_;

@@ -1,6 +1,7 @@
 // torso_tracker/torso_tracker: silhouette images in, TorsoStamped (primary figure), TorsoArray (every figure)
 // and the debug image out.
 #include <torso_tracker/TorsoTrackerConfig.h>
+#include <torso_tracker/ros/exceptions.hpp>
 #include <torso_tracker/ros/frame_processor.hpp>
 #include <torso_tracker/ros/lazy_input.hpp>
 #include <torso_tracker/ros/parameters.hpp>
@@ -120,13 +121,10 @@ void TorsoTrackerNodelet::connectCb()
     if (!change.empty())
       NODELET_DEBUG("torso_tracker: %s", change.c_str());
   }
-  catch (const std::exception& e)
-  {
-    NODELET_ERROR_THROTTLE(1.0, "torso_tracker: (un)subscribing %s failed: %s", input_topic_.c_str(), e.what());
-  }
   catch (...)
   {
-    NODELET_ERROR_THROTTLE(1.0, "torso_tracker: (un)subscribing %s failed: unknown exception", input_topic_.c_str());
+    NODELET_ERROR_THROTTLE(1.0, "torso_tracker: (un)subscribing %s failed: %s", input_topic_.c_str(),
+                           describeCurrentException().c_str());
   }
 }
 
@@ -147,13 +145,9 @@ void TorsoTrackerNodelet::configCb(Config& config, uint32_t level)
     ++config_generation_;
     NODELET_DEBUG("torso_tracker: parameters updated (level 0x%x)", level);
   }
-  catch (const std::exception& e)
-  {
-    NODELET_ERROR("torso_tracker: reconfigure failed: %s", e.what());
-  }
   catch (...)
   {
-    NODELET_ERROR("torso_tracker: reconfigure failed: unknown exception");
+    NODELET_ERROR("torso_tracker: reconfigure failed: %s", describeCurrentException().c_str());
   }
 }
 
@@ -208,21 +202,9 @@ void TorsoTrackerNodelet::imageCb(const sensor_msgs::ImageConstPtr& msg)
                            static_cast<unsigned long>(frames_dropped_));
     return;
   }
-  catch (const cv_bridge::Exception& e)
+  catch (...)  // cv_bridge, OpenCV, CGAL, std: none may reach the manager
   {
-    NODELET_ERROR_THROTTLE(1.0, "torso_tracker: image from %s: cv_bridge error: %s", topic.c_str(), e.what());
-  }
-  catch (const cv::Exception& e)
-  {
-    NODELET_ERROR_THROTTLE(1.0, "torso_tracker: image from %s: OpenCV error: %s", topic.c_str(), e.what());
-  }
-  catch (const std::exception& e)
-  {
-    NODELET_ERROR_THROTTLE(1.0, "torso_tracker: image from %s: %s", topic.c_str(), e.what());
-  }
-  catch (...)
-  {
-    NODELET_ERROR_THROTTLE(1.0, "torso_tracker: image from %s: unknown exception", topic.c_str());
+    NODELET_ERROR_THROTTLE(1.0, "torso_tracker: image from %s: %s", topic.c_str(), describeCurrentException().c_str());
   }
   if (!published)
     ++frames_dropped_;
