@@ -2,6 +2,8 @@
 // Run: make bench   (numbers printed, not asserted)
 #include <torso_tracker/pipeline.hpp>
 
+#include "stick_figure.hpp"
+
 #include <benchmark/benchmark.h>
 #include <opencv2/imgproc.hpp>
 
@@ -13,29 +15,13 @@ namespace
 {
 const cv::Size kSizes[] = {{160, 120}, {320, 240}, {640, 480}, {1280, 960}};
 
-// A stick figure drawn at the scale of the frame (the 320x240 one has a 56x90 torso), `dx` px to the right.
-cv::Mat figure(cv::Size size, int dx = 0)
-{
-  const double s = size.width / 320.0;
-  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
-  const auto P = [&](double x, double y) { return cv::Point(cvRound((x + dx) * s), cvRound(y * s)); };
-  const auto T = [&](double t) { return std::max(1, cvRound(t * s)); };
-  cv::ellipse(m, P(160, 110), cv::Size(T(28), T(45)), 0, 0, 360, 255, cv::FILLED);
-  cv::circle(m, P(160, 50), T(14), 255, cv::FILLED);
-  cv::line(m, P(160, 60), P(160, 70), 255, T(10));
-  cv::line(m, P(138, 80), P(100, 120), 255, T(11));
-  cv::line(m, P(182, 80), P(220, 120), 255, T(11));
-  cv::line(m, P(148, 145), P(130, 215), 255, T(15));
-  cv::line(m, P(172, 145), P(190, 215), 255, T(15));
-  return m;
-}
 
 // 64 frames of a figure walking 1 px a frame (scaled), so the tracker sees motion.
 std::vector<cv::Mat> sequence(cv::Size size)
 {
   std::vector<cv::Mat> frames;
   for (int i = 0; i < 64; ++i)
-    frames.push_back(figure(size, (i < 32 ? i : 64 - i) - 16));
+    frames.push_back(bench::stickFigure(size, (i < 32 ? i : 64 - i) - 16));
   return frames;
 }
 
@@ -64,7 +50,7 @@ void BM_Preprocess(benchmark::State& state)
 
 void BM_ContourSampling(benchmark::State& state)
 {
-  const PreprocessResult pre = preprocess(figure(kSizes[state.range(0)]), PreprocessParams());
+  const PreprocessResult pre = preprocess(bench::stickFigure(kSizes[state.range(0)]), PreprocessParams());
   SamplingParams s;
   for (auto _ : state)
     benchmark::DoNotOptimize(sampleContour(pre.outer_contour, s));
@@ -72,7 +58,7 @@ void BM_ContourSampling(benchmark::State& state)
 
 void BM_TriangulationAndFlowSegmentation(benchmark::State& state)
 {
-  const PreprocessResult pre = preprocess(figure(kSizes[state.range(0)]), PreprocessParams());
+  const PreprocessResult pre = preprocess(bench::stickFigure(kSizes[state.range(0)]), PreprocessParams());
   const auto loop = sampleContour(pre.outer_contour, SamplingParams());
   state.counters["samples"] = static_cast<double>(loop.size());
   for (auto _ : state)
@@ -141,7 +127,7 @@ void BM_SeveralPeople(benchmark::State& state)
   for (int k = 0; k < 8; ++k)
   {
     cv::Mat tile = frame(cv::Rect((k % 4) * 160, (k / 4) * 240 + 60, 160, 120));
-    cv::bitwise_or(tile, figure(cv::Size(160, 120)), tile);
+    cv::bitwise_or(tile, bench::stickFigure(cv::Size(160, 120)), tile);
   }
   PipelineParams p;
   p.figures.max_figures = static_cast<int>(state.range(0));

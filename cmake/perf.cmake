@@ -8,5 +8,5 @@ endif()
 # Publishes mono8 frames at a rate into the nodelet hosted in the same process and times the TorsoStamped.
 add_executable(latency_probe EXCLUDE_FROM_ALL src/tools/latency_probe.cpp)
 target_link_libraries(latency_probe ${catkin_LIBRARIES} ${OpenCV_LIBS})
-target_include_directories(latency_probe PRIVATE include ${OpenCV_INCLUDE_DIRS})
+target_include_directories(latency_probe PRIVATE include bench ${OpenCV_INCLUDE_DIRS})  # bench/stick_figure.hpp
 add_dependencies(latency_probe ${PROJECT_NAME}_generate_messages_cpp torso_tracker_nodelet)

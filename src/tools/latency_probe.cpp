@@ -10,6 +10,8 @@
 // Needs a running roscore (ROS_MASTER_URI). Numbers are printed, nothing is asserted.
 #include <torso_tracker/ros/msgs.hpp>
 
+#include "stick_figure.hpp"
+
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
@@ -40,22 +42,6 @@ struct Options
   std::string json;
 };
 
-// The benchmark's stick figure (bench/bench_pipeline.cpp), `dx` px to the right at 320x240 scale.
-cv::Mat figure(cv::Size size, int dx)
-{
-  const double s = size.width / 320.0;
-  cv::Mat m = cv::Mat::zeros(size, CV_8UC1);
-  const auto P = [&](double x, double y) { return cv::Point(cvRound((x + dx) * s), cvRound(y * s)); };
-  const auto T = [&](double t) { return std::max(1, cvRound(t * s)); };
-  cv::ellipse(m, P(160, 110), cv::Size(T(28), T(45)), 0, 0, 360, 255, cv::FILLED);
-  cv::circle(m, P(160, 50), T(14), 255, cv::FILLED);
-  cv::line(m, P(160, 60), P(160, 70), 255, T(10));
-  cv::line(m, P(138, 80), P(100, 120), 255, T(11));
-  cv::line(m, P(182, 80), P(220, 120), 255, T(11));
-  cv::line(m, P(148, 145), P(130, 215), 255, T(15));
-  cv::line(m, P(172, 145), P(190, 215), 255, T(15));
-  return m;
-}
 
 long rssKb()
 {
@@ -142,7 +128,7 @@ int main(int argc, char** argv)
   // Pre-built frames (allocation and drawing are not timed): 64 steps of a figure walking back and forth.
   std::vector<cv::Mat> frames;
   for (int i = 0; i < 64; ++i)
-    frames.push_back(figure(cv::Size(o.width, o.height), (i < 32 ? i : 64 - i) - 16));
+    frames.push_back(torso_tracker::bench::stickFigure(cv::Size(o.width, o.height), (i < 32 ? i : 64 - i) - 16));
 
   std::mutex m;
   std::unordered_map<uint64_t, Clock::time_point> sent;  // stamp (ns) -> publish time
