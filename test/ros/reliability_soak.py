@@ -178,6 +178,16 @@ def soak_bag(n, work, results):
         pass
 
 
+def interrupt(proc, timeout):
+    """SIGINT (a ROS process shuts down cleanly on it), then kill if it has not exited within timeout s."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
 def free_port():
     s = socket.socket()
     s.bind(('localhost', 0))
@@ -281,19 +291,10 @@ def soak_nodelet(n, work, results, window=20):
         sampler.stop.set()
         sampler.join()
         # Unload (SIGINT to the loader): the nodelet's destructor logs its counters.
-        loader.send_signal(signal.SIGINT)
-        try:
-            loader.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            loader.kill()
+        interrupt(loader, 20)
         manager_alive = manager.poll() is None
         # The manager's stdout is buffered: read its log after it exits (SIGINT; LeakSanitizer runs at exit).
-        manager.send_signal(signal.SIGINT)
-        try:
-            manager.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            manager.kill()
-            manager.wait()
+        interrupt(manager, 30)
         manager_log.flush()
         with open(log_path) as f:
             text = f.read()
@@ -322,11 +323,7 @@ def soak_nodelet(n, work, results, window=20):
     finally:
         for p in reversed(procs):
             if p.poll() is None:
-                p.send_signal(signal.SIGINT)
-                try:
-                    p.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+                interrupt(p, 10)
         manager_log.close()
 
 
