@@ -7,4 +7,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(reliability_nodelet ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
   add_rostest(test/ros/reliability_storm.test DEPENDENCIES reliability_nodelet)
   add_rostest(test/ros/reliability_overload.test DEPENDENCIES reliability_nodelet)
+  # It measures queueing and latency under a burst it makes itself: a neighbour test sharing the 2 cores
+  # (ctest -j2) once left 54 answers in flight after the burst. Run it alone.
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_ros_reliability_overload.test PROPERTIES RUN_SERIAL TRUE)
 endif()
