@@ -2,7 +2,10 @@
 """Render synthetic human silhouette sequences with torso ground truth, as bags and JSON.
 
 A motion moves one figure; a scene (cross_two, three_people, meet_part) several, whose bags also carry
-every person's ground truth in /torsos_ground_truth.
+every person's ground truth in /torsos_ground_truth. Every bag has per frame the visible body part of
+each pixel in /parts_ground_truth (mono8: 0 background, 1 torso, 2 pelvis, 3 head, 4 arm_l, 5 arm_r,
+6 leg_l, 7 leg_r, 8 noise) and a scene's the front-most person's id in /persons_ground_truth
+(docs/evaluation.md); the JSON files have no images.
 
 Examples:
   generate_sequences.py --motion genie --corrupt standard --frames 90 --out-dir /tmp/seq
@@ -26,7 +29,8 @@ PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
 def write_sequence(spec, out_dir, bag=True, json_out=True, compression='bz2', log=print):
     """Render one sequence; returns (bag path or None, json path or None)."""
     os.makedirs(out_dir, exist_ok=True)
-    rendered = list(sequences.frames(spec))
+    # A bag also carries the part (and person) label images; the JSON file does not.
+    rendered = list(sequences.labelled_frames(spec) if bag else sequences.frames(spec))
     bag_path = json_path = None
     if bag:
         from torso_eval import rosio
@@ -37,10 +41,10 @@ def write_sequence(spec, out_dir, bag=True, json_out=True, compression='bz2', lo
         json_path = os.path.join(out_dir, spec.name + '.json')
         doc = {'name': spec.name, 'motion': spec.motion, 'seed': spec.seed, 'corrupt': spec.corrupt,
                'width': spec.width, 'height': spec.height, 'fps': 30,
-               'frames': [truth for _, _, truth in rendered]}
+               'frames': [item[2] for item in rendered]}
         with open(json_path, 'w') as f:
             json.dump(doc, f, separators=(',', ':'))
-    n_fig = sum(t['figure_present'] for _, _, t in rendered)
+    n_fig = sum(item[2]['figure_present'] for item in rendered)
     people = sequences.persons(spec.motion)
     what = '%d people' % people if people > 1 else '%d with a figure' % n_fig
     log('%-22s %4d frames (%s) -> %s' % (spec.name, spec.frames, what, bag_path or json_path))

@@ -34,6 +34,12 @@ TORSO_LEVELS = ((0.0, 0.095, 0.06), (0.30, 0.08, 0.055), (0.65, 0.105, 0.065),
 # covering it, so a figure standing with arms at its sides is close to fully visible.
 OCCLUDER_START = 0.35
 
+# Values of the part label image (render(..., labels=True)); the neck counts as head.
+BACKGROUND, TORSO, PELVIS, HEAD, ARM_L, ARM_R, LEG_L, LEG_R, NOISE = range(9)
+PART_VALUES = {'torso': TORSO, 'pelvis': PELVIS, 'head': HEAD, 'neck': HEAD, 'arm_l': ARM_L, 'arm_r': ARM_R,
+               'leg_l': LEG_L, 'leg_r': LEG_R}
+PART_NAMES = ('background', 'torso', 'pelvis', 'head', 'arm_l', 'arm_r', 'leg_l', 'leg_r', 'noise')
+
 
 @dataclass
 class Pose:
@@ -87,7 +93,9 @@ class Figure:
     """The posed figure as 2-D outlines in pixels (x right, y down).
 
     parts: list of (name, group, polygon) with group in torso, pelvis, head, neck, arm_r, arm_l, leg_r,
-    leg_l; occluders: polygons that count as covering the torso (see OCCLUDER_START).
+    leg_l; occluders: polygons that count as covering the torso (see OCCLUDER_START); fronts: per part
+    (same order) how near the camera its front-most point is (camera-facing z in units of H after the
+    yaw, larger = nearer), which orders the parts for the label image.
     """
 
     def __init__(self, pose, width, height):
@@ -98,8 +106,9 @@ class Figure:
         # Image y grows downwards, so a counter-clockwise roll on screen is a negative angle there.
         self._rot = np.array([[math.cos(roll), math.sin(roll)], [-math.sin(roll), math.cos(roll)]])
         self.scale = pose.height * height
-        self.parts, self.occluders = [], []
+        self.parts, self.occluders, self.fronts = [], [], []
         self._build()
+        assert len(self.fronts) == len(self.parts)
         origin = np.array([pose.x * width, pose.y * height])
         if pose.ground is not None:
             lowest = max(p[:, 1].max() for _, _, p in self.parts)
@@ -117,6 +126,14 @@ class Figure:
         x = d3[0] * self._cy + d3[2] * self._sy
         return self._rot @ np.array([x, -d3[1]])
 
+    def _z(self, p3):
+        """Camera-facing z of a body point or direction after the yaw (towards the camera positive)."""
+        return -p3[0] * self._sy + p3[2] * self._cy
+
+    def _front_capsule(self, p, q, rp, rq):
+        """Front-most z of a tapered capsule between the 3-D points p and q (radii in units of H)."""
+        return max(self._z(p) + rp, self._z(q) + rq)
+
     def _limb(self, group, root, rot_upper, rot_lower, lengths, radii, foot=False):
         (l1, l2), (ra, rb) = lengths, radii
         mid = root + l1 * (rot_upper @ DOWN)
@@ -124,7 +141,9 @@ class Figure:
         p0, p1, p2 = self._proj(root), self._proj(mid), self._proj(end)
         s = self.scale
         self.parts.append((group + '_upper', group, _capsule(p0, p1, ra[0] * s, ra[1] * s)))
+        self.fronts.append(self._front_capsule(root, mid, ra[0], ra[1]))
         self.parts.append((group + '_lower', group, _capsule(p1, p2, rb[0] * s, rb[1] * s)))
+        self.fronts.append(self._front_capsule(mid, end, rb[0], rb[1]))
         # Occluders: the upper piece from OCCLUDER_START of its length, the lower piece whole.
         q0 = p0 + OCCLUDER_START * (p1 - p0)
         r0 = (ra[0] + OCCLUDER_START * (ra[1] - ra[0])) * s
@@ -136,6 +155,8 @@ class Figure:
             toe, heel = self._proj(sole + FOOT_FWD * fwd), self._proj(sole - FOOT_BACK * fwd)
             poly = _capsule(heel, toe, FOOT_R * s, FOOT_R * 0.8 * s)
             self.parts.append((group + '_foot', group, poly))
+            self.fronts.append(self._front_capsule(sole - FOOT_BACK * fwd, sole + FOOT_FWD * fwd,
+                                                   FOOT_R, FOOT_R * 0.8))
             self.occluders.append(poly)
 
     def _build(self):
@@ -159,13 +180,20 @@ class Figure:
             right.append(c + half * normal)
         torso = np.array(left + right[::-1])
         self.parts.append(('torso', 'torso', torso))   # first: __init__ relies on it
+        # Its front: the nearest point of the elliptic cross-sections (semi-axes along the torso's
+        # lateral and forward directions).
+        lat_z, dep_z = self._z(r_torso @ np.array([1.0, 0, 0])), self._z(r_torso @ FORWARD)
+        self.fronts.append(max(self._z(u * neck_base) + math.hypot(hw * lat_z, hd * dep_z)
+                               for u, hw, hd in TORSO_LEVELS))
         hip_r, hip_l = np.array([HIP_X, 0, 0]), np.array([-HIP_X, 0, 0])
         self.parts.append(('pelvis', 'pelvis',
                            _capsule(self._proj(hip_l), self._proj(hip_r), PELVIS_R * s, PELVIS_R * s)))
+        self.fronts.append(self._front_capsule(hip_l, hip_r, PELVIS_R, PELVIS_R))
         # Neck and head follow the spine, tilted by head_pitch.
         r_head = r_torso @ _rx(pose.head_pitch)
         neck_top = neck_base + NECK_LEN * (r_head @ UP)
         self.parts.append(('neck', 'neck', _capsule(b2, self._proj(neck_top), NECK_R * s, NECK_R * s)))
+        self.fronts.append(self._front_capsule(neck_base, neck_top, NECK_R, NECK_R))
         head_c = neck_top + HEAD_HALF_H * (r_head @ UP)
         head_up2 = self._proj_dir(r_head @ UP)
         hn = np.linalg.norm(head_up2)
@@ -175,6 +203,10 @@ class Figure:
         half_w = math.hypot(HEAD_HALF_W * (h_lat @ across), HEAD_HALF_D * (h_dep @ across)) * s
         head = _ellipse(self._proj(head_c), half_w, HEAD_HALF_H * s, head_up2)
         self.parts.append(('head', 'head', head))
+        # An ellipsoid's nearest point: its support in the camera direction.
+        self.fronts.append(self._z(head_c) + math.sqrt(
+            (HEAD_HALF_W * self._z(r_head @ np.array([1.0, 0, 0]))) ** 2 +
+            (HEAD_HALF_H * self._z(r_head @ UP)) ** 2 + (HEAD_HALF_D * self._z(r_head @ FORWARD)) ** 2))
         self.occluders.append(head)
         for side, sign in (('r', 1.0), ('l', -1.0)):
             flex, abd, elbow = pose.arms[side]
@@ -223,8 +255,20 @@ def polygon_area_px(polygon):
 GROUPS = ('head', 'arm_r', 'arm_l', 'leg_r', 'leg_l')
 
 
-def render(pose, width, height, cover=None):
-    """Silhouette (uint8 0/255) and the frame's ground truth dict (see docs/evaluation.md).
+def label_image(fig):
+    """uint8 image of the figure's visible parts (PART_VALUES): the parts filled far to near (by their
+    front-most point, Figure.fronts), each with the same polygon and rasterisation as the silhouette, so
+    its non-zero pixels are exactly the silhouette's."""
+    img = np.zeros((fig.height, fig.width), np.uint8)
+    for k in sorted(range(len(fig.parts)), key=lambda k: (fig.fronts[k], k)):
+        _, group, poly = fig.parts[k]
+        fill(img, poly, PART_VALUES[group])
+    return img
+
+
+def render(pose, width, height, cover=None, labels=False):
+    """Silhouette (uint8 0/255) and the frame's ground truth dict (see docs/evaluation.md); with labels
+    also the part label image (label_image()) as a third value.
 
     cover: optional mask of what stands in front of the figure (other figures); those pixels count as
     covering its torso, like its own limbs."""
@@ -260,25 +304,37 @@ def render(pose, width, height, cover=None):
         'parts': parts,
         'dropped': False,
     }
+    if labels:
+        return sil, truth, label_image(fig)
     return sil, truth
 
 
-def render_scene(figures, width, height):
+def render_scene(figures, width, height, labels=False):
     """Several figures in one silhouette (their union; binary, so overlapping figures merge).
 
     figures: [(pose, depth), ...] in person order, smaller depth nearer the camera. Returns the
     silhouette and, in the same order, each figure's ground truth dict as render() makes it, plus
     'figure_box' (its own silhouette's box) and 'depth'. A figure's visible_fraction is also reduced
-    by every figure in front of it."""
+    by every figure in front of it. With labels also the part label image of the scene (every figure's
+    label_image(), the front figure's where they overlap) and the person image (0 none, k + 1 the k-th
+    figure, the front one where they overlap)."""
     order = sorted(range(len(figures)), key=lambda k: figures[k][1])
     front = np.zeros((height, width), np.uint8)      # union of the figures rendered so far
     truths = [None] * len(figures)
+    parts, people = np.zeros_like(front), np.zeros_like(front)
     for k in order:
         pose, depth = figures[k]
-        sil, truth = render(pose, width, height, cover=front)
+        out = render(pose, width, height, cover=front, labels=labels)
+        sil, truth = out[:2]
         truth.update(figure_box=list(box_of_mask(sil)), depth=depth)
         truths[k] = truth
+        if labels:
+            new = (out[2] > 0) & (front == 0)         # not covered by a figure in front
+            parts[new] = out[2][new]
+            people[new] = k + 1
         front = cv2.bitwise_or(front, sil)
+    if labels:
+        return front, truths, parts, people
     return front, truths
 
 

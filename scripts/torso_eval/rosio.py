@@ -19,6 +19,8 @@ IMAGE_TOPIC = '/silhouette'
 TRUTH_TOPIC = '/torso_ground_truth'     # person 1 of a scene, so single-person tools read every bag
 TRUTHS_TOPIC = '/torsos_ground_truth'   # scenes only: every person, as a TorsoArray
 INFO_TOPIC = '/sequence_info'            # one std_msgs/String of JSON: name, motion, seed, corrupt
+PARTS_TOPIC = '/parts_ground_truth'      # mono8 part label image per frame (sequences.labelled_frames)
+PERSONS_TOPIC = '/persons_ground_truth'  # scenes only: mono8 person id image per frame
 TRACK_TOPIC = '/torso'
 TRACKS_TOPIC = '/torsos'
 DEBUG_TOPIC = '/debug_image'
@@ -101,11 +103,15 @@ def truth_array_msg(truth, hdr):
 
 
 def write_bag(path, items, info, compression='bz2'):
-    """items: iterable of (index, image, truth). Writes /silhouette, /torso_ground_truth, for a scene
-    (truth has 'persons') /torsos_ground_truth, and at the first stamp /sequence_info (info as JSON)."""
+    """items: iterable of (index, image, truth) or (index, image, truth, labels) as
+    sequences.labelled_frames() yields them. Writes /silhouette, /torso_ground_truth, for a scene
+    (truth has 'persons') /torsos_ground_truth, at the first stamp /sequence_info (info as JSON) and,
+    with labels, /parts_ground_truth and for a scene /persons_ground_truth (mono8, the image's header)."""
     require()
     with rosbag.Bag(path, 'w', compression=compression) as bag:
-        for index, img, truth in items:
+        for item in items:
+            index, img, truth = item[:3]
+            labels = item[3] if len(item) > 3 else None
             hdr = header(index, truth['stamp_ns'])
             if index == 0:
                 bag.write(INFO_TOPIC, String(data=json.dumps(info, sort_keys=True)), hdr.stamp)
@@ -113,6 +119,10 @@ def write_bag(path, items, info, compression='bz2'):
             bag.write(TRUTH_TOPIC, truth_msg(truth, hdr), hdr.stamp)
             if 'persons' in truth:
                 bag.write(TRUTHS_TOPIC, truth_array_msg(truth, hdr), hdr.stamp)
+            if labels is not None:
+                bag.write(PARTS_TOPIC, image_msg(labels['parts'], hdr), hdr.stamp)
+                if labels.get('persons') is not None:
+                    bag.write(PERSONS_TOPIC, image_msg(labels['persons'], hdr), hdr.stamp)
 
 
 def image_array(msg):

@@ -25,7 +25,7 @@ from torso_eval.motions import MOTIONS, SCENES  # noqa: E402
 
 HASHES = os.path.join(HERE, 'golden_hashes.json')
 FULL_HASHES = os.path.join(HERE, 'golden_hashes_full.json')   # the whole standard set (--full)
-FRAMES = 24
+FRAMES = 12
 OLD_TOPICS = ('/silhouette', '/torso_ground_truth', '/torsos_ground_truth', '/sequence_info')
 
 

@@ -103,6 +103,29 @@ class BagEndToEnd(unittest.TestCase):
         self.assertTrue(text.endswith('<!-- accuracy:end -->\n\nafter\n'))
 
 
+@unittest.skipUnless(HAVE_ROS, 'torso_tracker messages not importable: source the workspace setup.bash')
+class PartTopics(unittest.TestCase):
+    """/parts_ground_truth and /persons_ground_truth as generate_sequences.py writes them."""
+    def test_label_images_in_the_bag(self):
+        from generate_sequences import write_sequence
+        with tempfile.TemporaryDirectory() as tmp:
+            for spec, scene in ((sequences.SequenceSpec('p1', 'genie', 12, 3, 'standard', 160, 120), False),
+                                (sequences.SequenceSpec('p2', 'cross_two', 12, 3, 'drop:0.2', 160, 120), True)):
+                bag, _ = write_sequence(spec, tmp, json_out=False, log=lambda _: None)
+                want = list(sequences.labelled_frames(spec))
+                data = rosio.read_topics(bag, [rosio.IMAGE_TOPIC, rosio.PARTS_TOPIC, rosio.PERSONS_TOPIC])
+                self.assertEqual(len(data[rosio.PARTS_TOPIC]), 12)
+                self.assertEqual(len(data[rosio.PERSONS_TOPIC]), 12 if scene else 0)
+                for k, (im, parts) in enumerate(zip(data[rosio.IMAGE_TOPIC], data[rosio.PARTS_TOPIC])):
+                    self.assertEqual(parts.header, im.header)
+                    self.assertEqual((parts.encoding, parts.width, parts.height), ('mono8', 160, 120))
+                    self.assertTrue(np.array_equal(rosio.image_array(parts), want[k][3]['parts']))
+                    if scene:
+                        people = data[rosio.PERSONS_TOPIC][k]
+                        self.assertEqual(people.header, im.header)
+                        self.assertTrue(np.array_equal(rosio.image_array(people), want[k][3]['persons']))
+
+
 def evaluate(*args):
     return subprocess.run([sys.executable, os.path.join(SCRIPTS, 'evaluate')] + list(args),
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
