@@ -4,10 +4,11 @@ import re
 import cv2
 import numpy as np
 
-METHODS = (('tracker', 'torso_tracker'), ('largest_segment', 'largest segment'),
+METHODS = (('tracker', 'torso_tracker'), ('thesis', 'torso_tracker, thesis variant'),
+           ('largest_segment', 'largest segment'),
            ('anthropometric', 'anthropometric box'), ('csrt', 'CSRT'), ('kcf', 'KCF'))
-COLOURS = {'tracker': (40, 40, 230), 'largest_segment': (0, 160, 255), 'anthropometric': (200, 120, 0),
-           'csrt': (60, 170, 60), 'kcf': (170, 60, 170)}
+COLOURS = {'tracker': (40, 40, 230), 'thesis': (140, 140, 140), 'largest_segment': (0, 160, 255),
+           'anthropometric': (200, 120, 0), 'csrt': (60, 170, 60), 'kcf': (170, 60, 170)}
 BEGIN, END = '<!-- accuracy:begin -->', '<!-- accuracy:end -->'
 
 
@@ -232,6 +233,110 @@ def contact_sheet(path, frames, cols=4, count=12, tile_width=320):
     rows = [np.hstack(tiles[i:i + cols]) for i in range(0, len(tiles), cols)]
     _write(path, np.vstack(rows))
     return True
+
+
+PIXEL_PART_HEAD = ('| sequence | variant | frames | purity | label acc. | torso isolated | IoU torso | IoU head | '
+                   'IoU arm | IoU leg | torso seg. precision | torso seg. IoU | coverage | box mean IoU |')
+
+
+def pixel_parts_table(rows):
+    """Body parts in pixels. rows: (sequence or set, variant label, parts.scores() dict or {}, labels
+    on, box mean IoU or None); with labels off the label columns are '–'."""
+    out = [PIXEL_PART_HEAD, '|---|---|' + '---:|' * 12]
+    for name, variant, s, labels_on, box in rows:
+        if not s:
+            out.append('| %s | %s | 0 | | | | | | | | | | | %s |' % (name, variant, _f(box)))
+            continue
+        lab = _f if labels_on else (lambda v: '–')
+        out.append('| %s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
+            name, variant, s['frames'], _f(s['purity']), lab(s['label_accuracy']), _f(s['torso_isolated'], True),
+            lab(s['iou']['torso']), lab(s['iou']['head']), lab(s['iou']['arm']), lab(s['iou']['leg']),
+            _f(s['torso_segment_precision']), _f(s['torso_segment_iou']), _f(s['coverage'], True), _f(box)))
+    return '\n'.join(out)
+
+
+def confusion_table(conf):
+    """parts.scores()['confusion'] as row shares (true part x given label), with the pixels per row."""
+    out = ['| true part \\ label | ' + ' | '.join(conf['columns']) + ' | pixels |',
+           '|---|' + '---:|' * (len(conf['columns']) + 1)]
+    for row, shares, pixels in zip(conf['rows'], conf['row_shares'], conf['pixels']):
+        out.append('| %s | %s | %d |' % (row, ' | '.join('%.0f%%' % (100 * v) for v in shares), sum(pixels)))
+    return '\n'.join(out)
+
+
+# Part label image colours (BGR): background, torso, pelvis, head, arm_l, arm_r, leg_l, leg_r, noise.
+PART_PALETTE = np.array([(0, 0, 0), (40, 40, 230), (130, 130, 255), (0, 200, 255), (200, 120, 0),
+                         (255, 200, 90), (60, 160, 60), (150, 230, 150), (150, 150, 150)], np.uint8)
+SEGMENT_PALETTE = np.array([(75, 25, 230), (75, 180, 60), (25, 225, 255), (200, 130, 0), (48, 130, 245),
+                            (180, 30, 145), (240, 240, 70), (230, 50, 240), (60, 245, 210), (212, 190, 250),
+                            (128, 128, 0), (40, 110, 170)], np.uint8)
+
+
+def parts_strip(path, columns, rows, scale=2, pad=10):
+    """A strip of frames: per column (a frame) the true part colours on top, then one row per variant
+    with the tracker's segments (a colour per segment, its label written on it; the torso segment
+    outlined in white). columns: [(title, part label image, crop box (x, y, w, h))]; rows: [(variant
+    label, [segment image (int, -1 none) per column], [[segment label text] per column], [torso
+    segment index per column])]. Figure pixels only (noise and background black)."""
+    if not columns:
+        return False
+    tiles_per_row = []
+    figure = [(lab >= 1) & (lab <= 7) for _, lab, _ in columns]
+
+    def crop(img, box):
+        x, y, w, h = box
+        c = img[y:y + h, x:x + w]
+        return cv2.resize(c, (w * scale, h * scale), interpolation=cv2.INTER_NEAREST)
+    top = []
+    for (title, lab, box), fig in zip(columns, figure):
+        t = crop(PART_PALETTE[np.where(fig | (lab == 8), lab, 0)], box)
+        _text_colour(t, title, (3, 12), (255, 255, 255))
+        top.append(t)
+    tiles_per_row.append(('ground truth', top))
+    for label, segs, texts, torso in rows:
+        tiles = []
+        for k, ((_, lab, box), fig) in enumerate(zip(columns, figure)):
+            seg = segs[k]
+            img = np.zeros(lab.shape + (3,), np.uint8)
+            on = fig & (seg >= 0)
+            img[on] = SEGMENT_PALETTE[seg[on] % len(SEGMENT_PALETTE)]
+            img[fig & (seg < 0)] = (255, 255, 255)
+            t = crop(img, box)
+            if 0 <= torso[k]:
+                m = crop(((seg == torso[k]) & fig).astype(np.uint8), box)
+                contours, _ = cv2.findContours(m, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+                cv2.drawContours(t, contours, -1, (255, 255, 255), 1)
+            x0, y0 = box[0], box[1]
+            for j, text in enumerate(texts[k]):
+                ys, xs = np.nonzero((seg == j) & fig)
+                if len(xs) and text:
+                    org = (int((xs.mean() - x0) * scale) - 3 * len(text), int((ys.mean() - y0) * scale) + 4)
+                    _text_colour(t, text, org, (0, 0, 0), 0.35, 3)
+                    _text_colour(t, text, org, (255, 255, 255), 0.35, 1)
+            tiles.append(t)
+        tiles_per_row.append((label, tiles))
+    gap = np.full((1, pad), 255, np.uint8)
+    lines = []
+    for label, tiles in tiles_per_row:
+        h = max(t.shape[0] for t in tiles)
+        row = []
+        for t in tiles:
+            t = cv2.copyMakeBorder(t, 0, h - t.shape[0], 0, 0, cv2.BORDER_CONSTANT, value=(0, 0, 0))
+            row += [t, np.full((h, pad, 3), 255, np.uint8)]
+        body = np.hstack(row[:-1])
+        head = np.full((18, body.shape[1], 3), 255, np.uint8)
+        _text(head, label, (2, 13), 0.45)
+        lines += [head, body]
+    del gap
+    width = max(l.shape[1] for l in lines)
+    lines = [cv2.copyMakeBorder(l, 0, 0, 0, width - l.shape[1], cv2.BORDER_CONSTANT, value=(255, 255, 255))
+             for l in lines]
+    _write(path, np.vstack(lines))
+    return True
+
+
+def _text_colour(img, text, org, colour, scale=0.4, thickness=1):
+    cv2.putText(img, text, org, cv2.FONT_HERSHEY_SIMPLEX, scale, colour, thickness, cv2.LINE_AA)
 
 
 def replace_section(text, section):

@@ -7,6 +7,7 @@ import sys
 import tempfile
 import unittest
 
+import cv2
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -28,7 +29,7 @@ class BagEndToEnd(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.spec = sequences.SequenceSpec('t_dance', 'dance', 40, 9, 'drop:0.1', 160, 120)
-        cls.frames = list(sequences.frames(cls.spec))
+        cls.frames = list(sequences.labelled_frames(cls.spec))
         cls.bag = os.path.join(cls.tmp.name, 't_dance.bag')
         rosio.write_bag(cls.bag, cls.frames, {'name': 't_dance', 'corrupt': 'drop:0.1'})
 
@@ -41,7 +42,7 @@ class BagEndToEnd(unittest.TestCase):
         imgs, truths = data[rosio.IMAGE_TOPIC], data[rosio.TRUTH_TOPIC]
         self.assertEqual(len(imgs), 40)
         self.assertEqual(json.loads(data[rosio.INFO_TOPIC][0].data)['corrupt'], 'drop:0.1')
-        for (i, img, t), im, gt in zip(self.frames, imgs, truths):
+        for (i, img, t, _), im, gt in zip(self.frames, imgs, truths):
             self.assertEqual((im.header.seq, im.header.stamp, im.header.frame_id),
                              (gt.header.seq, gt.header.stamp, gt.header.frame_id))
             self.assertEqual((im.header.seq, im.header.frame_id), (i, 'camera'))
@@ -55,19 +56,25 @@ class BagEndToEnd(unittest.TestCase):
                 self.assertLessEqual({s.label for s in gt.segments[1:]}, {'head', 'arm', 'leg'})
             else:
                 self.assertEqual(gt.torso_segment, -1)
-        self.assertTrue(any(t['dropped'] for _, _, t in self.frames))   # the test covers empty frames
+        self.assertTrue(any(t['dropped'] for _, _, t, _ in self.frames))   # the test covers empty frames
 
     def test_evaluate_with_shifted_truth(self):
+        # The stand-in reports each true box moved 4 px right and, with --halves, the two halves of the
+        # image as segments; a second, thesis variant leaves them unlabelled (fake_track_bag.py).
         out = os.path.join(self.tmp.name, 'eval')
-        fake = os.path.join(HERE, 'fake_track_bag.py')
-        proc = subprocess.run([sys.executable, os.path.join(SCRIPTS, 'evaluate'), '--bags', self.bag,
-                               '--out', out, '--track-bag', fake, '--min-iou', '0.1'],
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        fake = os.path.join(HERE, 'fake_track_bag.py') + ' --halves'
+        want = halves_scores([lab['parts'] for _, _, _, lab in self.frames])
+        proc = evaluate('--bags', self.bag, '--out', out, '--track-bag', fake, '--min-iou', '0.1',
+                        '--variants', 'default,thesis', '--min-label-accuracy', '%.4f' % (want['label_accuracy'] - 0.01),
+                        '--min-torso-isolated', '0', '--min-purity', '%.4f' % (want['purity'] - 0.01))
         self.assertEqual(proc.returncode, 0, proc.stdout)
+        for what in ('purity', 'label accuracy', 'torso isolated'):
+            self.assertIn('ok: pooled %s' % what, proc.stdout)
         with open(os.path.join(out, 'summary.json')) as f:
-            s = json.load(f)['sequences'][0]['scores']['tracker']
-        # The stand-in reports each true box moved 4 px right: IoU (w - 4) / (w + 4), centre error 4 / h.
-        vis = [t for _, _, t in self.frames if t['torso_present'] and t['visible_fraction'] >= 0.5]
+            summary = json.load(f)
+        s = summary['sequences'][0]['scores']['tracker']
+        # Box: IoU (w - 4) / (w + 4), centre error 4 / h.
+        vis = [t for _, _, t, _ in self.frames if t['torso_present'] and t['visible_fraction'] >= 0.5]
         ious = [(t['torso_box'][2] - 4) / (t['torso_box'][2] + 4) for t in vis]
         errs = [4 / t['torso_box'][3] for t in vis]
         self.assertEqual(s['visible_frames'], len(vis))
@@ -76,16 +83,45 @@ class BagEndToEnd(unittest.TestCase):
         self.assertAlmostEqual(s['success'], sum(v >= 0.5 for v in ious) / len(ious), places=9)
         # no-figure frames get an empty box from the stand-in: all handled
         self.assertEqual(s['absent_ok'], 1.0)
-        for name in ('t_dance_iou.png', 't_dance_sheet.png'):
+        self.assertEqual(summary['sequences'][0]['scores']['thesis'], s)       # the same boxes
+        for name in ('t_dance_iou.png', 't_dance_sheet.png', 'parts_strip.png'):
             self.assertGreater(os.path.getsize(os.path.join(out, 'plots', name)), 1000)
+        # Pixel parts against the counts of halves_scores().
+        seq = summary['sequences'][0]['pixel_parts']
+        pooled = summary['pixel_parts']['aggregates']['corrupted']      # drop:0.1 is a corruption
+        self.assertNotIn('clean', summary['pixel_parts']['aggregates'])
+        for got in (seq['tracker']['scores'], pooled['tracker']):
+            self.assertEqual(got['frames'], want['frames'])
+            for key in ('purity', 'label_accuracy', 'torso_isolated', 'torso_segment_precision', 'coverage'):
+                self.assertAlmostEqual(got[key], want[key], places=9, msg=key)
+            self.assertAlmostEqual(got['iou']['torso'], want['iou_torso'], places=9)
+            self.assertAlmostEqual(got['iou']['leg'], want['iou_leg'], places=9)
+            self.assertEqual((got['iou']['head'], got['iou']['arm']), (0.0, 0.0))
+        thesis = pooled['thesis']
+        self.assertAlmostEqual(thesis['purity'], want['purity'], places=9)
+        self.assertEqual(thesis['label_accuracy'], 0.0)
+        self.assertAlmostEqual(thesis['torso_segment_precision'], want['right_precision'], places=9)
+        self.assertFalse(summary['pixel_parts']['variants']['thesis']['labels_on'])
+        self.assertAlmostEqual(thesis['box_mean_iou'], s['mean_iou'], places=9)
+        with open(os.path.join(out, 'accuracy.md')) as f:
+            md = f.read()
+        self.assertIn('### Body parts (pixels)', md)
+        self.assertIn('| **corrupted** | thesis | %d | %.3f | – |' % (want['frames'], want['purity']), md)
+        self.assertIn('| **corrupted** | default | %d | %.3f | %.3f |' % (want['frames'], want['purity'],
+                                                                       want['label_accuracy']), md)
+        self.assertIn('| corrupted | torso_tracker, thesis variant |', md)
+        self.assertIn('#### Confusion of the default variant, corrupted', md)
+        self.assertEqual(summary['pixel_parts']['strip']['sequences'], ['t_dance'])
+        self.assertEqual(os.listdir(os.path.join(out, 'tracks', 'thesis')), ['t_dance.bag'])
 
     def test_floor_fails(self):
         out = os.path.join(self.tmp.name, 'eval_floor')
-        proc = subprocess.run([sys.executable, os.path.join(SCRIPTS, 'evaluate'), '--bags', self.bag,
-                               '--out', out, '--track-bag', os.path.join(HERE, 'fake_track_bag.py'),
-                               '--min-iou', '0.99'], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        want = halves_scores([lab['parts'] for _, _, _, lab in self.frames])
+        proc = evaluate('--bags', self.bag, '--out', out, '--track-bag', os.path.join(HERE, 'fake_track_bag.py') +
+                        ' --halves', '--min-iou', '0.99', '--min-purity', '%.4f' % (want['purity'] + 0.01))
         self.assertEqual(proc.returncode, 1, proc.stdout)
-        self.assertIn('below the floor', proc.stdout)
+        self.assertIn('below the floor 0.990', proc.stdout)
+        self.assertIn('FAIL: pooled purity %.3f is below the floor' % want['purity'], proc.stdout)
 
     def test_readme_section(self):
         readme = os.path.join(self.tmp.name, 'README.md')
@@ -129,6 +165,107 @@ class PartTopics(unittest.TestCase):
 def evaluate(*args):
     return subprocess.run([sys.executable, os.path.join(SCRIPTS, 'evaluate')] + list(args),
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def halves_scores(label_images):
+    """The part scores fake_track_bag.py --halves must get, counted directly: segment 0 = the left half
+    of the image (labelled torso), 1 = the right half (leg); figure pixels = part values 1..7."""
+    n = purity = correct = isolated = torso_frames = frames = 0
+    i_torso = u_torso = i_leg = u_leg = right = right_torso = 0
+    for lab in label_images:
+        figure = (lab >= 1) & (lab <= 7)
+        if not figure.any():
+            continue
+        frames += 1
+        left = np.zeros(lab.shape, bool)
+        left[:, :lab.shape[1] // 2] = True
+        torso, leg = figure & np.isin(lab, (1, 2)), figure & np.isin(lab, (6, 7))
+        n += figure.sum()
+        for half in (left, ~left):
+            cells = [(figure & half & np.isin(lab, vals)).sum() for vals in ((1, 2), (3,), (4,), (5,), (6,), (7,))]
+            purity += max(cells)
+        correct += (torso & left).sum() + (leg & ~left).sum()
+        i_torso += (torso & left).sum()
+        u_torso += (torso | (figure & left)).sum()
+        i_leg += (leg & ~left).sum()
+        u_leg += (leg | (figure & ~left)).sum()
+        right += (figure & ~left).sum()
+        right_torso += (torso & ~left).sum()
+        if torso.any():
+            torso_frames += 1
+            best = max((torso & h).sum() / float((torso | (figure & h)).sum()) for h in (left, ~left))
+            isolated += best >= 0.6
+    return {'frames': frames, 'purity': purity / n, 'label_accuracy': correct / n, 'coverage': 1.0,
+            'iou_torso': i_torso / u_torso, 'iou_leg': i_leg / u_leg, 'torso_isolated': isolated / torso_frames,
+            'torso_segment_precision': i_torso / float((figure_left_total(label_images))),
+            'right_precision': right_torso / right}
+
+
+def figure_left_total(label_images):
+    return sum((((lab >= 1) & (lab <= 7))[:, :lab.shape[1] // 2]).sum() for lab in label_images)
+
+
+@unittest.skipUnless(HAVE_ROS, 'torso_tracker messages not importable: source the workspace setup.bash')
+class PartsDev(unittest.TestCase):
+    def test_parts_dev_table(self):
+        fake = os.path.join(HERE, 'fake_track_bag.py') + ' --halves'
+        with tempfile.TemporaryDirectory() as tmp:
+            proc = evaluate('--parts-dev', '--motions', 'dance', '--seeds', '9', '--frames', '6', '--width', '160',
+                            '--height', '120', '--track-bag', fake, '--out', tmp)
+            self.assertEqual(proc.returncode, 0, proc.stdout)
+            with open(os.path.join(tmp, 'parts_dev.json')) as f:
+                got = json.load(f)
+            self.assertEqual(sorted(os.listdir(os.path.join(tmp, 'tracks', 'default'))),
+                             ['dance_s9_clean.bag', 'dance_s9_standard.bag'])
+        labels = {}
+        for motion in ('dance',):
+            for set_name, corruption in (('clean', 'none'), ('corrupted', 'standard')):
+                spec = sequences.SequenceSpec('x', motion, 6, 9, corruption, 160, 120)
+                labels[motion, set_name] = [lab['parts'] for _, _, _, lab in sequences.labelled_frames(spec)]
+        for set_name in ('clean', 'corrupted'):
+            want = halves_scores(labels['dance', set_name])
+            pooled = got['variants']['default']['pooled'][set_name]
+            self.assertEqual(pooled['frames'], want['frames'])
+            for key in ('purity', 'label_accuracy', 'torso_segment_precision'):
+                self.assertAlmostEqual(pooled[key], want[key], places=9, msg=key)
+            self.assertAlmostEqual(pooled['iou']['torso'], want['iou_torso'], places=9)
+            self.assertEqual(got['variants']['default']['motions']['dance/' + set_name]['purity'], pooled['purity'])
+            self.assertIn('| **pooled** | %s | %d | %.3f | %.3f |' % (
+                set_name, want['frames'], want['purity'], want['label_accuracy']), proc.stdout)
+
+    def test_bad_arguments(self):
+        # in this process (no interpreter start per case): evaluate's main() returns 2 or exits with 2
+        import contextlib
+        import importlib.machinery
+        import importlib.util
+        import io
+        loader = importlib.machinery.SourceFileLoader('evaluate_script', os.path.join(SCRIPTS, 'evaluate'))
+        ev = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
+        loader.exec_module(ev)
+        self.assertEqual(ev.parse_seeds('1-3,7,1000-1001'), [1, 2, 3, 7, 1000, 1001])
+        for bad in ('5-2', '', 'x'):
+            with self.assertRaises(ValueError):
+                ev.parse_seeds(bad)
+        # the thesis variant has its labels off, so its label columns are not scored
+        self.assertEqual(ev.variant_params('thesis', None)[1:], (ev.THESIS_PARAMS, False))
+        self.assertEqual(ev.variant_params('default', None)[1:], (None, True))
+        counts = ev.parts.frame_counts(np.full((4, 4), 1, np.uint8), [('torso', [(0, 0), (3, 0), (3, 3), (0, 3)])], 0)
+        self.assertEqual(ev.dev_row('m', 'clean', counts, [], False),
+                         '| m | clean | 1 | 1.000 | – | 100% | – | – | – | – | 1.000 | 1.000 | 100% | – |')
+        self.assertEqual(ev.dev_row('m', 'clean', counts, [], True),
+                         '| m | clean | 1 | 1.000 | 1.000 | 100% | 1.000 | – | – | – | 1.000 | 1.000 | 100% | – |')
+        with tempfile.TemporaryDirectory() as tmp:
+            for args, code in ((['--parts-dev', '--motions', 'moonwalk'], 2), (['--parts-dev', '--seeds', '5-2'], 2),
+                               (['--quick', '--variants', 'thesis'], 2), (['--quick', '--variants', 'default,kcf'], 2),
+                               (['--quick', '--skip-tracker', '--min-purity', '0.5'], 2)):
+                text = io.StringIO()
+                with contextlib.redirect_stdout(text), contextlib.redirect_stderr(text):
+                    try:
+                        got = ev.main(args + ['--out', tmp])
+                    except SystemExit as e:
+                        got = e.code
+                self.assertEqual(got, code, (args, text.getvalue()))
+            self.assertEqual(os.listdir(tmp), [])            # nothing was generated or run
 
 
 @unittest.skipUnless(HAVE_ROS, 'torso_tracker messages not importable: source the workspace setup.bash')
