@@ -315,7 +315,6 @@ def parts_strip(path, columns, rows, scale=2, pad=10):
                     _text_colour(t, text, org, (255, 255, 255), 0.35, 1)
             tiles.append(t)
         tiles_per_row.append((label, tiles))
-    gap = np.full((1, pad), 255, np.uint8)
     lines = []
     for label, tiles in tiles_per_row:
         h = max(t.shape[0] for t in tiles)
@@ -327,7 +326,6 @@ def parts_strip(path, columns, rows, scale=2, pad=10):
         head = np.full((18, body.shape[1], 3), 255, np.uint8)
         _text(head, label, (2, 13), 0.45)
         lines += [head, body]
-    del gap
     width = max(l.shape[1] for l in lines)
     lines = [cv2.copyMakeBorder(l, 0, 0, 0, width - l.shape[1], cv2.BORDER_CONSTANT, value=(255, 255, 255))
              for l in lines]
