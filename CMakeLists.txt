@@ -42,6 +42,7 @@ add_library(torso_tracker_core
   src/core/contour_sampling.cpp
   src/core/curve_reconstruction.cpp
   src/core/flow_segmentation.cpp
+  src/core/narrowing_cuts.cpp
   src/core/torso_model.cpp
   src/core/matching.cpp
   src/core/body_labelling.cpp

@@ -12,10 +12,15 @@ min_figure_area: 60.0
 sample_spacing: 3.0
 contour_smoothing: 1.0
 num_segments: 6
-merge_rule: 0          # 0 BallDistance, 1 Persistence
+merge_rule: 2          # 0 BallDistance (the thesis), 1 Persistence, 2 Narrowing (not the thesis)
 merge_ratio: 1.05
 persistence_ratio: 1.5
 min_area_fraction: 0.01
+neck_ratio: 0.6
+limb_width: 0.85
+limb_elongation: 1.5
+min_part_fraction: 0.02
+hip_height: 0.45
 use_matching: true
 hausdorff_fraction: 0.8
 search_radius: 12

@@ -45,11 +45,15 @@ public:
   void reset();
 
   /// Sets Segment::label of every segment: "torso" for the torso's segment, "head", "arm", "leg", or ""
-  /// when unsure. Locations are taken relative to the torso box and in units of its height, so the
-  /// windows follow the figure.
+  /// when unsure. With segment links (Segmentation::links) the labels come from the branches of the segment
+  /// graph off the torso; without, from each segment's location relative to the torso box (6.1.2-6.1.3).
   void label(Segmentation& segmentation, const TorsoEstimate& torso);
 
 private:
+  static int torsoSegment(const Segmentation& segmentation, const TorsoEstimate& torso);
+  bool labelBranches(Segmentation& segmentation, int torso_index);
+  void labelByLocation(Segmentation& segmentation, const TorsoEstimate& torso, int torso_index);
+
   LabellingParams params_;
   std::array<std::deque<cv::Point2f>, kParts> window_;  ///< relative locations of each part
 };

@@ -14,15 +14,30 @@ enum class MergeRule
 {
   BallDistance = 0,  ///< merge when ||c1 - c2|| < ratio * max(r1, r2)
   Persistence = 1,   ///< merge when min(r1, r2) < ratio * saddle height (|chord| / 2)
+  Narrowing = 2,     ///< not the thesis: cut the triangulation at the body's narrowings and branchings (narrowing_cuts.hpp)
+};
+
+/// The Narrowing rule's cuts (narrowing_cuts.hpp). Lengths are relative to the chord that is cut.
+struct NarrowingParams
+{
+  double neck_ratio = 0.6;        ///< a narrowing: the chord is at most this fraction of the widest chord behind it
+  double limb_width = 0.85;       ///< a limb's chord is at most this fraction of the thickest ball's diameter
+  double elongation = 1.5;        ///< a limb reaches at least this many chord lengths beyond its chord
+  double min_part_fraction = 0.02;///< a limb holds at least this fraction of the figure's area
+  double max_part_fraction = 0.3; ///< ... and at most this (two legs together; not the upper body)
+  double behind = 1.0;            ///< how far behind a chord (in chord lengths) the body's width and a junction are looked for
+  double hip_height = 0.45;       ///< legs not cut otherwise: cut the torso's region this far up the figure (0: off)
+  double hip_reach = 0.3;         ///< ... when that region reaches lower than this fraction of the figure's height
 };
 
 struct SegmentationParams
 {
   int num_segments = 6;              ///< k: reduce to at most this many segments
-  MergeRule merge_rule = MergeRule::BallDistance;
+  MergeRule merge_rule = MergeRule::Narrowing;  ///< the thesis: BallDistance (config/thesis.yaml)
   double merge_ratio = 1.05;         ///< ball-centre distance ratio
   double persistence_ratio = 1.5;    ///< r_max / r_saddle threshold for the persistence rule
   double min_area_fraction = 0.01;   ///< segments below this fraction of the figure are folded
+  NarrowingParams narrowing;         ///< used by MergeRule::Narrowing
 };
 
 /// One inside triangle of the Delaunay triangulation with its flow.
@@ -51,7 +66,11 @@ struct FlowDiscretization
 /// edges, so holes work) and computes the discrete flow with exact predicates.
 FlowDiscretization discretizeFlow(const std::vector<std::vector<cv::Point2f>>& closed_curves);
 
-/// Stable manifolds -> merged -> folded -> at most k segments, sorted by area (largest first).
+/// Region of each inside triangle after cutting at the body's narrowings and branchings (narrowing_cuts.cpp).
+std::vector<int> narrowingRegions(const FlowDiscretization& flow, const NarrowingParams& params);
+
+/// Stable manifolds -> merged (thesis rules) or cut at narrowings -> folded -> at most k segments, sorted by
+/// area (largest first), with the links between adjacent segments.
 Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParams& params);
 
 /// Both steps.

@@ -24,10 +24,19 @@ struct Segment
   std::string label;                    ///< "torso", "" when not known
 };
 
+/// Two adjacent segments and the longest chord they share (indices into Segmentation::segments, a < b).
+struct SegmentLink
+{
+  int a = -1, b = -1;
+  cv::Point2f p, q;     ///< the chord's end points (on the figure's boundary)
+  float length = 0.f;   ///< [px]
+};
+
 /// Result of segmenting one figure. Segments are sorted by area, largest first.
 struct Segmentation
 {
   std::vector<Segment> segments;
+  std::vector<SegmentLink> links;  ///< adjacency of the segments (a tree for a simple contour)
   std::vector<std::vector<cv::Point2f>> contours;  ///< the sampled closed contours (outer first)
   double figure_area = 0.0;     ///< area of the figure's polygon(s) [px^2]
   cv::Rect figure_box;          ///< bounding box of the figure (empty when no figure)

@@ -91,30 +91,154 @@ void BodyLabeller::reset()
     w.clear();
 }
 
+namespace
+{
+// A branch of the segment graph: the segments reached from one neighbour of the torso without crossing it.
+struct Branch
+{
+  std::vector<int> segments;
+  cv::Point2f attach;  // midpoint of the chord it shares with the torso
+  cv::Rect2f box;
+  cv::Point2f centroid;
+  double area = 0.0;
+  float radius = 0.f;  // largest ball of its segments
+};
+
+std::vector<Branch> torsoBranches(const Segmentation& seg, int torso)
+{
+  const int n = static_cast<int>(seg.segments.size());
+  std::vector<std::vector<std::pair<int, const SegmentLink*>>> adj(n);
+  for (const auto& l : seg.links)
+    if (l.a >= 0 && l.b >= 0 && l.a < n && l.b < n)
+    {
+      adj[l.a].emplace_back(l.b, &l);
+      adj[l.b].emplace_back(l.a, &l);
+    }
+  std::vector<char> seen(n, 0);
+  seen[torso] = 1;
+  std::vector<Branch> out;
+  for (const auto& [first, link] : adj[torso])
+  {
+    if (seen[first])
+      continue;
+    Branch b;
+    b.attach = (link->p + link->q) * 0.5f;
+    std::vector<int> stack{first};
+    seen[first] = 1;
+    cv::Point2d moment(0, 0);
+    while (!stack.empty())
+    {
+      const int s = stack.back();
+      stack.pop_back();
+      const Segment& sg = seg.segments[s];
+      b.segments.push_back(s);
+      b.box = b.area > 0.0 ? (b.box | sg.box) : sg.box;
+      b.area += sg.area;
+      moment += cv::Point2d(sg.centroid.x, sg.centroid.y) * sg.area;
+      b.radius = std::max(b.radius, sg.ball_radius);
+      for (const auto& [j, l] : adj[s])
+        if (!seen[j])
+        {
+          seen[j] = 1;
+          stack.push_back(j);
+        }
+    }
+    b.centroid = b.area > 0.0 ? cv::Point2f(static_cast<float>(moment.x / b.area), static_cast<float>(moment.y / b.area))
+                              : b.attach;
+    out.push_back(std::move(b));
+  }
+  return out;
+}
+}  // namespace
+
+// Labels from the figure (not from area ranks): each branch of the segment graph off the torso is a leg when
+// it leaves the torso's lower half and reaches down to the feet, the head when it leaves the top near the
+// torso's centre line going up and is compact, an arm otherwise. Image left/right picks the side.
+bool BodyLabeller::labelBranches(Segmentation& seg, int torso_index)
+{
+  const std::vector<Branch> branches = torsoBranches(seg, torso_index);
+  if (branches.empty())
+    return false;
+  const Segment& t = seg.segments[static_cast<size_t>(torso_index)];
+  cv::Rect2f figure = t.box;
+  for (const auto& s : seg.segments)
+    figure |= s.box;
+  const float tw = std::max(t.box.width, 1.f), th = std::max(t.box.height, 1.f);
+  const float feet = figure.y + figure.height - 0.2f * figure.height;
+  std::vector<Part> part(branches.size(), kParts);
+  int head = -1;
+  double head_score = 0.0;
+  for (size_t k = 0; k < branches.size(); ++k)
+  {
+    const Branch& b = branches[k];
+    const cv::Point2f rel((b.attach.x - t.centroid.x) / tw, (b.attach.y - t.centroid.y) / th);
+    const cv::Point2f dir = b.centroid - b.attach;
+    if (rel.y > 0.f && dir.y > 0.f && b.box.y + b.box.height >= feet)
+      part[k] = rel.x < 0.f ? LeftLeg : RightLeg;
+    else
+    {
+      part[k] = rel.x < 0.f ? LeftArm : RightArm;
+      const double ball = CV_PI * b.radius * b.radius;
+      const double compactness = ball > 0.0 ? b.area / ball : 1e9;
+      const double score = 1.0 - std::abs(rel.x) - 0.1 * compactness;
+      if (rel.y < 0.f && dir.y < 0.f && std::abs(rel.x) < 0.35f && compactness < 4.0 && (head < 0 || score > head_score))
+      {
+        head = static_cast<int>(k);
+        head_score = score;
+      }
+    }
+  }
+  if (head >= 0)
+    part[static_cast<size_t>(head)] = Head;
+  const cv::Point2f tc(t.box.x + t.box.width / 2.f, t.box.y + t.box.height / 2.f);
+  for (size_t k = 0; k < branches.size(); ++k)
+  {
+    for (int s : branches[k].segments)
+      seg.segments[static_cast<size_t>(s)].label = name(part[k]);
+    // The part's back window (eq. 6.1) follows its location relative to the torso.
+    auto& w = window_[part[k]];
+    w.push_back(cv::Point2f((branches[k].centroid.x - tc.x) / tw, (branches[k].centroid.y - tc.y) / th));
+    while (static_cast<int>(w.size()) > std::max(params_.window_size, 1))
+      w.pop_front();
+  }
+  return true;
+}
+
+int BodyLabeller::torsoSegment(const Segmentation& seg, const TorsoEstimate& torso)
+{
+  int torso_index = torso.segment_index;
+  if (torso_index >= 0 && torso_index < static_cast<int>(seg.segments.size()))
+    return torso_index;
+  torso_index = -1;
+  float best = 0.f;
+  for (size_t i = 0; i < seg.segments.size(); ++i)
+  {
+    const float overlap = (seg.segments[i].box & torso.box).area();
+    if (overlap > best)
+    {
+      best = overlap;
+      torso_index = static_cast<int>(i);
+    }
+  }
+  return torso_index;
+}
+
 void BodyLabeller::label(Segmentation& seg, const TorsoEstimate& torso)
 {
   for (auto& s : seg.segments)
     s.label.clear();
   if (!torso.valid || torso.box.width <= 0.f || torso.box.height <= 0.f || seg.segments.empty())
     return;
-  // The torso's segment: the tracker's, or the one that overlaps the torso box most.
-  int torso_index = torso.segment_index;
-  if (torso_index < 0 || torso_index >= static_cast<int>(seg.segments.size()))
-  {
-    float best = 0.f;
-    for (size_t i = 0; i < seg.segments.size(); ++i)
-    {
-      const float overlap = (seg.segments[i].box & torso.box).area();
-      if (overlap > best)
-      {
-        best = overlap;
-        torso_index = static_cast<int>(i);
-      }
-    }
-  }
+  const int torso_index = torsoSegment(seg, torso);
   if (torso_index >= 0)
     seg.segments[torso_index].label = "torso";
+  if (torso_index >= 0 && labelBranches(seg, torso_index))
+    return;
+  labelByLocation(seg, torso, torso_index);
+}
 
+void BodyLabeller::labelByLocation(Segmentation& seg, const TorsoEstimate& torso, int torso_index)
+{
   const cv::Point2f tc = centre(torso.box);
   struct Candidate
   {

@@ -223,25 +223,6 @@ void discretizeConstrained(const std::vector<std::pair<cgal::Point, int>>& input
   extractFlow(cdt, [&cdt](CDT::Face_handle f, int i) { return cdt.is_constrained(CDT::Edge(f, i)); }, flow);
 }
 
-struct UnionFind
-{
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x)
-  {
-    while (parent[x] != x)
-      x = parent[x] = parent[parent[x]];
-    return x;
-  }
-};
-
-// A separating chord between two raw segments (an inside edge whose two triangles have different roots).
-struct Chord
-{
-  int a, b;       // raw segment ids
-  double length;  // [px]
-  double height;  // saddle height |e|/2 [px]
-};
 }  // namespace
 
 FlowDiscretization discretizeFlow(const std::vector<std::vector<cv::Point2f>>& closed_curves)
@@ -307,144 +288,193 @@ FlowDiscretization discretizeFlow(const std::vector<std::vector<cv::Point2f>>& c
   return flow;
 }
 
-Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParams& params)
+namespace
 {
-  Segmentation seg;
-  seg.missing_delaunay_edges = flow.missing_edges;
-  const int n = static_cast<int>(flow.triangles.size());
-  if (n == 0)
-    return seg;
+struct UnionFind
+{
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x)
+  {
+    while (parent[x] != x)
+      x = parent[x] = parent[parent[x]];
+    return x;
+  }
+};
 
-  // Raw segments: one per maximum (root triangle).
-  std::unordered_map<int, int> raw_of_root;
-  std::vector<int> raw(n);
-  std::vector<int> root_triangle;
-  std::vector<double> raw_area;
-  for (int i = 0; i < n; ++i)
+// A separating chord between two groups of triangles (an inside edge whose two triangles are in different groups).
+struct Chord
+{
+  int a, b;       // group ids
+  double length;  // [px]
+  double height;  // saddle height |e|/2 [px]
+};
+
+// Groups of triangles that segmentation starts from (raw stable manifolds or narrowing regions), each with the
+// triangle of its largest maximal ball.
+struct Groups
+{
+  std::vector<int> of_triangle;
+  std::vector<double> area;
+  std::vector<int> ball;  // triangle index
+};
+
+// One group per maximum (root triangle): the raw stable manifolds.
+Groups rawManifolds(const FlowDiscretization& flow)
+{
+  Groups g;
+  std::unordered_map<int, int> of_root;
+  g.of_triangle.resize(flow.triangles.size());
+  for (size_t i = 0; i < flow.triangles.size(); ++i)
   {
     const int r = flow.triangles[i].root;
-    auto it = raw_of_root.find(r);
-    if (it == raw_of_root.end())
+    auto it = of_root.find(r);
+    if (it == of_root.end())
     {
-      it = raw_of_root.emplace(r, static_cast<int>(root_triangle.size())).first;
-      root_triangle.push_back(r);
-      raw_area.push_back(0.0);
+      it = of_root.emplace(r, static_cast<int>(g.ball.size())).first;
+      g.ball.push_back(r);
+      g.area.push_back(0.0);
     }
-    raw[i] = it->second;
-    raw_area[it->second] += flow.triangles[i].area;
+    g.of_triangle[i] = it->second;
+    g.area[it->second] += flow.triangles[i].area;
   }
-  const int m = static_cast<int>(root_triangle.size());
-  seg.raw_segments = m;
-  double total_area = std::accumulate(raw_area.begin(), raw_area.end(), 0.0);
+  return g;
+}
 
-  // Separating chords, the longest per pair of raw segments.
+// Groups given per triangle (ids 0..n-1): areas, and as ball the largest maximum (any triangle if none).
+Groups groupsOf(const FlowDiscretization& flow, std::vector<int> of_triangle)
+{
+  Groups g;
+  const int n = of_triangle.empty() ? 0 : *std::max_element(of_triangle.begin(), of_triangle.end()) + 1;
+  g.area.assign(n, 0.0);
+  g.ball.assign(n, -1);
+  for (size_t i = 0; i < of_triangle.size(); ++i)
+  {
+    const int k = of_triangle[i];
+    const FlowTriangle& t = flow.triangles[i];
+    g.area[k] += t.area;
+    const int b = g.ball[k];
+    const bool is_max = t.successor < 0, b_max = b >= 0 && flow.triangles[b].successor < 0;
+    if (b < 0 || (is_max && !b_max) || (is_max == b_max && t.radius > flow.triangles[b].radius))
+      g.ball[k] = static_cast<int>(i);
+  }
+  g.of_triangle = std::move(of_triangle);
+  return g;
+}
+
+// The longest separating chord of each adjacent pair of groups.
+std::map<std::pair<int, int>, Chord> separatingChords(const FlowDiscretization& flow, const std::vector<int>& group)
+{
   std::map<std::pair<int, int>, Chord> chords;
-  for (int i = 0; i < n; ++i)
+  for (size_t i = 0; i < flow.triangles.size(); ++i)
     for (int e = 0; e < 3; ++e)
     {
-      const int j = flow.triangles[i].neighbor[e];
-      if (j <= i || raw[i] == raw[j])
+      const FlowTriangle& t = flow.triangles[i];
+      const int j = t.neighbor[e];
+      if (j <= static_cast<int>(i) || group[i] == group[j])
         continue;
-      const auto& t = flow.triangles[i];
       const double len = cv::norm(t.p[(e + 1) % 3] - t.p[(e + 2) % 3]);
-      const auto key = std::minmax(raw[i], raw[j]);
+      const auto key = std::minmax(group[i], group[j]);
       auto it = chords.find(key);
       if (it == chords.end() || it->second.length < len)
         chords[key] = Chord{key.first, key.second, len, len / 2.0};
     }
+  return chords;
+}
 
-  // Merge adjacent manifolds whose maxima are close (pluggable rule).
-  UnionFind uf(m);
-  std::vector<double> area = raw_area;
-  std::vector<int> ball(m);  // representative maximum: the larger ball
-  std::iota(ball.begin(), ball.end(), 0);
-  auto unite = [&](int a, int b) {
-    a = uf.find(a);
-    b = uf.find(b);
+// Union-find over groups that keeps each union's area and its largest ball.
+class GroupMerger
+{
+public:
+  GroupMerger(const FlowDiscretization& flow, Groups groups)
+    : flow_(flow), groups_(std::move(groups)), uf_(static_cast<int>(groups_.area.size()))
+  {
+  }
+  int find(int x) { return uf_.find(x); }
+  double area(int x) { return groups_.area[uf_.find(x)]; }
+  const FlowTriangle& ball(int x) { return flow_.triangles[groups_.ball[uf_.find(x)]]; }
+  int count()
+  {
+    int c = 0;
+    for (int i = 0; i < static_cast<int>(groups_.area.size()); ++i)
+      c += uf_.find(i) == i;
+    return c;
+  }
+  void unite(int a, int b)
+  {
+    a = uf_.find(a);
+    b = uf_.find(b);
     if (a == b)
       return;
-    if (area[a] < area[b])
+    if (groups_.area[a] < groups_.area[b])
       std::swap(a, b);
-    uf.parent[b] = a;
-    area[a] += area[b];
-    if (flow.triangles[root_triangle[ball[b]]].radius > flow.triangles[root_triangle[ball[a]]].radius)
-      ball[a] = ball[b];
-  };
+    uf_.parent[b] = a;
+    groups_.area[a] += groups_.area[b];
+    if (flow_.triangles[groups_.ball[b]].radius > flow_.triangles[groups_.ball[a]].radius)
+      groups_.ball[a] = groups_.ball[b];
+  }
+  const Groups& groups() const { return groups_; }
+
+private:
+  const FlowDiscretization& flow_;
+  Groups groups_;
+  UnionFind uf_;
+};
+
+// The thesis's merge (algorithms.md 1.4): adjacent manifolds whose own maxima are close.
+void mergeManifolds(const FlowDiscretization& flow, const Groups& raw,
+                    const std::map<std::pair<int, int>, Chord>& chords, const SegmentationParams& params,
+                    GroupMerger& merger)
+{
   for (const auto& [key, c] : chords)
   {
-    const FlowTriangle& ta = flow.triangles[root_triangle[c.a]];
-    const FlowTriangle& tb = flow.triangles[root_triangle[c.b]];
-    bool merge = false;
-    if (params.merge_rule == MergeRule::BallDistance)
-      merge = cv::norm(ta.center - tb.center) < params.merge_ratio * std::max(ta.radius, tb.radius);
-    else
-      merge = std::min(ta.radius, tb.radius) < params.persistence_ratio * c.height;
+    const FlowTriangle& ta = flow.triangles[raw.ball[c.a]];
+    const FlowTriangle& tb = flow.triangles[raw.ball[c.b]];
+    const bool merge = params.merge_rule == MergeRule::BallDistance ?
+                           cv::norm(ta.center - tb.center) < params.merge_ratio * std::max(ta.radius, tb.radius) :
+                           std::min(ta.radius, tb.radius) < params.persistence_ratio * c.height;
     if (merge)
-      unite(c.a, c.b);
+      merger.unite(c.a, c.b);
   }
+}
 
-  // Fold: first everything under the minimum area, then the smallest until k remain. A segment always
-  // goes to the neighbour across its longest shared chord.
-  auto foldOnce = [&](bool only_small) {
-    std::map<int, std::pair<double, int>> best_chord;  // group -> (length, neighbour group)
-    for (const auto& [key, c] : chords)
+// Folds the smallest group into the neighbour across its longest chord; with only_small, only below the
+// minimum area. Returns false when nothing was folded.
+bool foldOnce(const std::map<std::pair<int, int>, Chord>& chords, double min_area, bool only_small,
+              GroupMerger& merger)
+{
+  std::map<int, std::pair<double, int>> best_chord;  // group -> (length, neighbour group)
+  for (const auto& [key, c] : chords)
+  {
+    const int a = merger.find(c.a), b = merger.find(c.b);
+    if (a == b)
+      continue;
+    for (auto [x, y] : {std::make_pair(a, b), std::make_pair(b, a)})
     {
-      const int a = uf.find(c.a), b = uf.find(c.b);
-      if (a == b)
-        continue;
-      for (auto [x, y] : {std::make_pair(a, b), std::make_pair(b, a)})
-      {
-        auto it = best_chord.find(x);
-        if (it == best_chord.end() || it->second.first < c.length)
-          best_chord[x] = {c.length, y};
-      }
+      auto it = best_chord.find(x);
+      if (it == best_chord.end() || it->second.first < c.length)
+        best_chord[x] = {c.length, y};
     }
-    int victim = -1;
-    for (const auto& [g, ch] : best_chord)
-      if (victim < 0 || area[g] < area[victim] || (area[g] == area[victim] && g < victim))
-        victim = g;
-    if (victim < 0)
-      return false;
-    if (only_small && area[victim] >= params.min_area_fraction * total_area)
-      return false;
-    unite(victim, best_chord[victim].second);
-    return true;
-  };
-  while (foldOnce(true))
-  {
   }
-  auto groupCount = [&]() {
-    int c = 0;
-    for (int i = 0; i < m; ++i)
-      c += uf.find(i) == i;
-    return c;
-  };
-  const int k = std::max(params.num_segments, 1);
-  while (groupCount() > k && foldOnce(false))
-  {
-  }
+  int victim = -1;
+  for (const auto& [g, ch] : best_chord)
+    if (victim < 0 || merger.area(g) < merger.area(victim))
+      victim = g;
+  if (victim < 0 || (only_small && merger.area(victim) >= min_area))
+    return false;
+  merger.unite(victim, best_chord[victim].second);
+  return true;
+}
 
-  // Build the output segments.
-  std::map<int, int> out_index;
-  for (int i = 0; i < m; ++i)
-    if (uf.find(i) == i)
-    {
-      out_index[i] = static_cast<int>(seg.segments.size());
-      Segment s;
-      const FlowTriangle& max_t = flow.triangles[root_triangle[ball[i]]];
-      s.ball_center = max_t.center;
-      s.ball_radius = static_cast<float>(max_t.radius);
-      seg.segments.push_back(s);
-    }
-  std::vector<int> tri_segment(n);
-  std::vector<cv::Point2f> box_min(seg.segments.size(), cv::Point2f(1e30f, 1e30f));
-  std::vector<cv::Point2f> box_max(seg.segments.size(), cv::Point2f(-1e30f, -1e30f));
-  std::vector<cv::Point2d> moment(seg.segments.size(), cv::Point2d(0, 0));
-  std::vector<cv::Point2d> moment2(seg.segments.size(), cv::Point2d(0, 0));  // integral of x^2, y^2
-  for (int i = 0; i < n; ++i)
+// Moments, boxes and the ball of each segment from its triangles.
+void measureSegments(const FlowDiscretization& flow, const std::vector<int>& tri_segment, Segmentation& seg)
+{
+  const size_t k = seg.segments.size();
+  std::vector<cv::Point2f> box_min(k, cv::Point2f(1e30f, 1e30f)), box_max(k, cv::Point2f(-1e30f, -1e30f));
+  std::vector<cv::Point2d> moment(k, cv::Point2d(0, 0)), moment2(k, cv::Point2d(0, 0));  // moment2: x^2, y^2
+  for (size_t i = 0; i < flow.triangles.size(); ++i)
   {
-    const int s = out_index[uf.find(raw[i])];
-    tri_segment[i] = s;
+    const int s = tri_segment[i];
     const FlowTriangle& t = flow.triangles[i];
     seg.segments[s].area += t.area;
     const cv::Point2f c = (t.p[0] + t.p[1] + t.p[2]) / 3.f;
@@ -458,11 +488,32 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
       box_max[s] = cv::Point2f(std::max(box_max[s].x, p.x), std::max(box_max[s].y, p.y));
     }
   }
-  // Outline: the directed boundary edges of each segment's triangles, chained into loops; the loop of
-  // largest area is the outline. Boundary samples: corners of its edges that lie on the figure boundary.
-  std::vector<std::multimap<int, int>> next(seg.segments.size());
-  std::vector<std::vector<char>> has_sample(seg.segments.size());
-  for (int i = 0; i < n; ++i)
+  for (size_t s = 0; s < k; ++s)
+  {
+    Segment& out = seg.segments[s];
+    out.centroid = out.area > 0 ? cv::Point2f(static_cast<float>(moment[s].x / out.area),
+                                              static_cast<float>(moment[s].y / out.area))
+                                : out.ball_center;
+    out.box = cv::Rect2f(box_min[s], box_max[s]);
+    if (out.area <= 0)
+      continue;
+    // A uniform w x h rectangle has sigma = w / sqrt(12): centroid +- sqrt(3) sigma gives it back exactly.
+    const double sx = std::sqrt(std::max(0.0, moment2[s].x / out.area - double(out.centroid.x) * out.centroid.x));
+    const double sy = std::sqrt(std::max(0.0, moment2[s].y / out.area - double(out.centroid.y) * out.centroid.y));
+    const float hx = static_cast<float>(std::sqrt(3.0) * sx), hy = static_cast<float>(std::sqrt(3.0) * sy);
+    out.core_box = cv::Rect2f(out.centroid.x - hx, out.centroid.y - hy, 2 * hx, 2 * hy) & out.box;
+  }
+}
+
+// Outline (the largest loop of each segment's boundary edges), its boundary samples and the links between
+// segments (the longest chord of each adjacent pair).
+void traceSegments(const FlowDiscretization& flow, const std::vector<int>& tri_segment, Segmentation& seg)
+{
+  const size_t k = seg.segments.size();
+  std::vector<std::multimap<int, int>> next(k);
+  std::vector<std::vector<char>> has_sample(k);
+  std::map<std::pair<int, int>, SegmentLink> links;
+  for (size_t i = 0; i < flow.triangles.size(); ++i)
   {
     const FlowTriangle& t = flow.triangles[i];
     const int s = tri_segment[i];
@@ -476,30 +527,26 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
       if (!ccw)
         std::swap(a, b);
       next[s].emplace(a, b);
-      if (j < 0)
+      if (j >= 0)
       {
-        auto& hs = has_sample[s];
-        if (hs.empty())
-          hs.assign(flow.samples.size(), 0);
-        hs[a] = hs[b] = 1;
+        const cv::Point2f p = t.p[(e + 1) % 3], q = t.p[(e + 2) % 3];
+        const float len = static_cast<float>(cv::norm(p - q));
+        SegmentLink& l = links[std::minmax(s, tri_segment[j])];
+        if (len > l.length)
+          l = SegmentLink{std::min(s, tri_segment[j]), std::max(s, tri_segment[j]), p, q, len};
+        continue;
       }
+      auto& hs = has_sample[s];
+      if (hs.empty())
+        hs.assign(flow.samples.size(), 0);
+      hs[a] = hs[b] = 1;
     }
   }
-  for (size_t s = 0; s < seg.segments.size(); ++s)
+  for (const auto& [key, l] : links)
+    seg.links.push_back(l);
+  for (size_t s = 0; s < k; ++s)
   {
     Segment& out = seg.segments[s];
-    out.centroid = out.area > 0 ? cv::Point2f(static_cast<float>(moment[s].x / out.area),
-                                              static_cast<float>(moment[s].y / out.area))
-                                : out.ball_center;
-    out.box = cv::Rect2f(box_min[s], box_max[s]);
-    if (out.area > 0)
-    {
-      // A uniform w x h rectangle has sigma = w / sqrt(12): centroid +- sqrt(3) sigma gives it back exactly.
-      const double sx = std::sqrt(std::max(0.0, moment2[s].x / out.area - double(out.centroid.x) * out.centroid.x));
-      const double sy = std::sqrt(std::max(0.0, moment2[s].y / out.area - double(out.centroid.y) * out.centroid.y));
-      const float hx = static_cast<float>(std::sqrt(3.0) * sx), hy = static_cast<float>(std::sqrt(3.0) * sy);
-      out.core_box = cv::Rect2f(out.centroid.x - hx, out.centroid.y - hy, 2 * hx, 2 * hy) & out.box;
-    }
     auto edges = next[s];
     double best_area = -1.0;
     while (!edges.empty())
@@ -530,8 +577,80 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
         if (has_sample[s][v])
           out.samples.push_back(flow.samples[v]);
   }
-  std::stable_sort(seg.segments.begin(), seg.segments.end(),
-                   [](const Segment& a, const Segment& b) { return a.area > b.area; });
+}
+
+// The merged groups as output segments, sorted by area (largest first); links renumbered to that order.
+Segmentation buildSegments(const FlowDiscretization& flow, GroupMerger& merger)
+{
+  Segmentation seg;
+  const Groups& g = merger.groups();
+  std::map<int, int> out_index;
+  for (int i = 0; i < static_cast<int>(g.area.size()); ++i)
+    if (merger.find(i) == i)
+    {
+      out_index[i] = static_cast<int>(seg.segments.size());
+      Segment s;
+      const FlowTriangle& max_t = merger.ball(i);
+      s.ball_center = max_t.center;
+      s.ball_radius = static_cast<float>(max_t.radius);
+      seg.segments.push_back(s);
+    }
+  std::vector<int> tri_segment(flow.triangles.size());
+  for (size_t i = 0; i < flow.triangles.size(); ++i)
+    tri_segment[i] = out_index[merger.find(g.of_triangle[i])];
+  measureSegments(flow, tri_segment, seg);
+  traceSegments(flow, tri_segment, seg);
+  std::vector<int> order(seg.segments.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&seg](int a, int b) { return seg.segments[a].area > seg.segments[b].area; });
+  std::vector<int> rank(order.size());
+  std::vector<Segment> sorted;
+  sorted.reserve(order.size());
+  for (size_t r = 0; r < order.size(); ++r)
+  {
+    rank[order[r]] = static_cast<int>(r);
+    sorted.push_back(std::move(seg.segments[order[r]]));
+  }
+  seg.segments = std::move(sorted);
+  for (auto& l : seg.links)
+  {
+    l.a = rank[l.a];
+    l.b = rank[l.b];
+    if (l.a > l.b)
+      std::swap(l.a, l.b);
+  }
+  return seg;
+}
+}  // namespace
+
+Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParams& params)
+{
+  if (flow.triangles.empty())
+  {
+    Segmentation seg;
+    seg.missing_delaunay_edges = flow.missing_edges;
+    return seg;
+  }
+  const Groups raw = rawManifolds(flow);
+  const bool narrowing = params.merge_rule == MergeRule::Narrowing;
+  Groups start = narrowing ? groupsOf(flow, narrowingRegions(flow, params.narrowing)) : raw;
+  const std::map<std::pair<int, int>, Chord> chords = separatingChords(flow, start.of_triangle);
+  const double total_area = std::accumulate(start.area.begin(), start.area.end(), 0.0);
+  GroupMerger merger(flow, std::move(start));
+  if (!narrowing)
+    mergeManifolds(flow, raw, chords, params, merger);
+  // Fold: first everything under the minimum area, then the smallest until k remain.
+  while (foldOnce(chords, params.min_area_fraction * total_area, true, merger))
+  {
+  }
+  const int k = std::max(params.num_segments, 1);
+  while (merger.count() > k && foldOnce(chords, 0.0, false, merger))
+  {
+  }
+  Segmentation seg = buildSegments(flow, merger);
+  seg.missing_delaunay_edges = flow.missing_edges;
+  seg.raw_segments = static_cast<int>(raw.area.size());
   seg.figure_area = total_area;
   return seg;
 }

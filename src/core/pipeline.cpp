@@ -24,6 +24,11 @@ bool segmentationChanged(const PipelineParams& a, const PipelineParams& b)
          a.sampling.spacing != b.sampling.spacing || a.sampling.smoothing_sigma != b.sampling.smoothing_sigma ||
          sa.num_segments != sb.num_segments || sa.merge_rule != sb.merge_rule || sa.merge_ratio != sb.merge_ratio ||
          sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction ||
+         sa.narrowing.neck_ratio != sb.narrowing.neck_ratio || sa.narrowing.limb_width != sb.narrowing.limb_width ||
+         sa.narrowing.elongation != sb.narrowing.elongation ||
+         sa.narrowing.min_part_fraction != sb.narrowing.min_part_fraction ||
+         sa.narrowing.max_part_fraction != sb.narrowing.max_part_fraction ||
+         sa.narrowing.hip_height != sb.narrowing.hip_height ||
          a.figures.max_figures != b.figures.max_figures ||
          a.figures.min_figure_fraction != b.figures.min_figure_fraction || a.figures.max_bridge != b.figures.max_bridge;
 }
@@ -102,6 +107,12 @@ std::string validateParams(const PipelineParams& p)
     err << "merge ratios must be in [0, 100]; ";
   if (bad(p.segmentation.min_area_fraction, 0.0, 1.0))
     err << "min_area_fraction must be in [0, 1]; ";
+  const NarrowingParams& nw = p.segmentation.narrowing;
+  if (bad(nw.neck_ratio, 0.05, 1.0) || bad(nw.limb_width, 0.1, 2.0) || bad(nw.elongation, 0.0, 10.0) ||
+      bad(nw.max_part_fraction, 0.0, 0.5) || bad(nw.min_part_fraction, 0.0, nw.max_part_fraction) ||
+      bad(nw.hip_height, 0.0, 0.9) || bad(nw.hip_reach, 0.0, 1.0) || bad(nw.behind, 0.1, 10.0))
+    err << "neck_ratio must be in [0.05, 1], limb_width in [0.1, 2], limb_elongation in [0, 10], "
+           "min_part_fraction in [0, max_part_fraction (0.3)], hip_height in [0, 0.9]; ";
   if (p.tracker.window_size < 1 || p.tracker.window_size > 10000)
     err << "window_size must be in [1, 10000]; ";
   if (bad(p.tracker.tolerance, 0.0, 1000.0))

@@ -6,6 +6,7 @@
 
 #include <boost/any.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -30,10 +31,15 @@ PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
 
   SegmentationParams& seg = params.segmentation;
   seg.num_segments = config.num_segments;
-  seg.merge_rule = config.merge_rule == 1 ? MergeRule::Persistence : MergeRule::BallDistance;
+  seg.merge_rule = static_cast<MergeRule>(std::clamp(config.merge_rule, 0, 2));
   seg.merge_ratio = config.merge_ratio;
   seg.persistence_ratio = config.persistence_ratio;
   seg.min_area_fraction = config.min_area_fraction;
+  seg.narrowing.neck_ratio = config.neck_ratio;
+  seg.narrowing.limb_width = config.limb_width;
+  seg.narrowing.elongation = config.limb_elongation;
+  seg.narrowing.min_part_fraction = config.min_part_fraction;
+  seg.narrowing.hip_height = config.hip_height;
 
   TrackerParams& tr = params.tracker;
   tr.window_size = config.window_size;
@@ -85,10 +91,15 @@ void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
 
   const SegmentationParams& seg = params.segmentation;
   config->num_segments = seg.num_segments;
-  config->merge_rule = seg.merge_rule == MergeRule::Persistence ? 1 : 0;
+  config->merge_rule = static_cast<int>(seg.merge_rule);
   config->merge_ratio = seg.merge_ratio;
   config->persistence_ratio = seg.persistence_ratio;
   config->min_area_fraction = seg.min_area_fraction;
+  config->neck_ratio = seg.narrowing.neck_ratio;
+  config->limb_width = seg.narrowing.limb_width;
+  config->limb_elongation = seg.narrowing.elongation;
+  config->min_part_fraction = seg.narrowing.min_part_fraction;
+  config->hip_height = seg.narrowing.hip_height;
 
   const TrackerParams& tr = params.tracker;
   config->window_size = tr.window_size;

@@ -69,7 +69,7 @@ TEST(BodyLabelling, LabelsFollowTheFigureOverASequenceNotTheAreaRank)
   {
     cv::Mat m = test::stickFigure(120 + 4 * i, 110);
     if (i % 2)
-      cv::circle(m, {120 + 4 * i, 50}, 22, 255, cv::FILLED);  // a big head on odd frames: a different rank
+      cv::circle(m, {120 + 4 * i, 44}, 18, 255, cv::FILLED);  // a big head on odd frames: a different rank
     const FrameResult r = pipeline.process(m, i / 30.0);
     ASSERT_TRUE(r.ok);
     int heads = 0;

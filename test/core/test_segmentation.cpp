@@ -126,7 +126,9 @@ TEST(FlowDiscretization, RawSegmentAdjacencyOfASimplePolygonIsATreeWithOneChordP
 
 TEST(FlowSegmentation, DumbbellSplitsIntoTwoDiscsAndTheBar)
 {
-  Pipeline pipeline;
+  PipelineParams thesis;
+  thesis.segmentation.merge_rule = MergeRule::BallDistance;  // the Narrowing rule keeps parts above 30 % whole
+  Pipeline pipeline(thesis);
   const Segmentation seg = pipeline.segment(test::dumbbell());
   ASSERT_EQ(seg.segments.size(), 3u);
   // Two discs of equal area first, then the bar between them.

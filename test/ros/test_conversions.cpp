@@ -496,6 +496,11 @@ TEST(Parameters, EveryCfgFieldReachesTheCoreAndBack)
   config.merge_ratio = 1.2;
   config.persistence_ratio = 2.0;
   config.min_area_fraction = 0.05;
+  config.neck_ratio = 0.55;
+  config.limb_width = 0.9;
+  config.limb_elongation = 2.5;
+  config.min_part_fraction = 0.03;
+  config.hip_height = 0.5;
   config.use_matching = false;
   config.hausdorff_fraction = 0.6;
   config.search_radius = 20;
@@ -526,6 +531,11 @@ TEST(Parameters, EveryCfgFieldReachesTheCoreAndBack)
   EXPECT_DOUBLE_EQ(p.segmentation.merge_ratio, 1.2);
   EXPECT_DOUBLE_EQ(p.segmentation.persistence_ratio, 2.0);
   EXPECT_DOUBLE_EQ(p.segmentation.min_area_fraction, 0.05);
+  EXPECT_DOUBLE_EQ(p.segmentation.narrowing.neck_ratio, 0.55);
+  EXPECT_DOUBLE_EQ(p.segmentation.narrowing.limb_width, 0.9);
+  EXPECT_DOUBLE_EQ(p.segmentation.narrowing.elongation, 2.5);
+  EXPECT_DOUBLE_EQ(p.segmentation.narrowing.min_part_fraction, 0.03);
+  EXPECT_DOUBLE_EQ(p.segmentation.narrowing.hip_height, 0.5);
   EXPECT_EQ(p.tracker.window_size, 9);
   EXPECT_DOUBLE_EQ(p.tracker.tolerance, 2.0);
   EXPECT_FALSE(p.tracker.use_matching);

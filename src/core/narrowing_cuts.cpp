@@ -1,0 +1,417 @@
+// Segments that follow a body's parts (not the thesis: see flow_segmentation.hpp, MergeRule::Narrowing).
+// The inside triangles of a simple contour form a tree (each inside edge, a chord, splits the figure in two).
+// A chord is cut when the smaller side is a limb (a sizeable part, narrower than the torso's thickest ball
+// and longer than the chord) and the chord is a narrowing (the body behind it is much wider: armpit, neck,
+// hip) or a branching (it leaves a junction triangle beside another limb: the crotch of two legs in profile,
+// where the legs are as wide as the pelvis). The flow's stable manifolds do not give these cuts: along a
+// limb that widens towards the torso the flow runs into the torso's maximum.
+#include <torso_tracker/flow_segmentation.hpp>
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <array>
+#include <numeric>
+
+namespace torso_tracker
+{
+namespace
+{
+struct Tree
+{
+  std::vector<int> parent;  ///< -1 for the root (and for triangles it does not reach)
+  std::vector<int> order;   ///< breadth-first from the root
+  std::vector<double> sub;  ///< area of each triangle's subtree
+  std::vector<double> down; ///< longest path from a triangle's centroid into its subtree [px]
+  std::vector<double> up;   ///< longest path from a triangle's centroid leaving through its parent [px]
+  std::vector<cv::Point2d> moment;  ///< area moment (sum of area * centroid) of each triangle's subtree
+};
+
+cv::Point2f centroid(const FlowTriangle& t)
+{
+  return (t.p[0] + t.p[1] + t.p[2]) / 3.f;
+}
+
+double hop(const FlowDiscretization& f, int a, int b)
+{
+  return cv::norm(centroid(f.triangles[a]) - centroid(f.triangles[b]));
+}
+
+// The root is the thickest maximum (the torso's ball in every pose the evaluation has).
+int thickestMaximum(const FlowDiscretization& f)
+{
+  int best = 0;
+  for (int i = 0; i < static_cast<int>(f.triangles.size()); ++i)
+  {
+    const FlowTriangle& t = f.triangles[i];
+    const FlowTriangle& b = f.triangles[best];
+    const bool t_max = t.successor < 0, b_max = b.successor < 0;
+    if ((t_max && !b_max) || (t_max == b_max && t.radius > b.radius))
+      best = i;
+  }
+  return best;
+}
+
+// Breadth-first spanning tree, subtree areas and the longest paths down and up (rerooting).
+Tree spanningTree(const FlowDiscretization& f, int root)
+{
+  const int n = static_cast<int>(f.triangles.size());
+  Tree t{std::vector<int>(n, -1), {}, std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
+         std::vector<double>(n, 0.0), std::vector<cv::Point2d>(n, cv::Point2d(0, 0))};
+  std::vector<char> seen(n, 0);
+  t.order.push_back(root);
+  seen[root] = 1;
+  for (size_t k = 0; k < t.order.size(); ++k)
+    for (int j : f.triangles[t.order[k]].neighbor)
+      if (j >= 0 && !seen[j])
+      {
+        seen[j] = 1;
+        t.parent[j] = t.order[k];
+        t.order.push_back(j);
+      }
+  std::vector<double> best1(n, 0.0), best2(n, 0.0);  // two longest child paths of each triangle
+  std::vector<int> best_child(n, -1);
+  for (auto it = t.order.rbegin(); it != t.order.rend(); ++it)
+  {
+    const int c = *it;
+    t.sub[c] += f.triangles[c].area;
+    const cv::Point2f g = centroid(f.triangles[c]);
+    t.moment[c] += cv::Point2d(g.x, g.y) * f.triangles[c].area;
+    t.down[c] = best1[c];
+    const int u = t.parent[c];
+    if (u < 0)
+      continue;
+    t.sub[u] += t.sub[c];
+    t.moment[u] += t.moment[c];
+    const double len = hop(f, u, c) + t.down[c];
+    if (len > best1[u])
+    {
+      best2[u] = best1[u];
+      best1[u] = len;
+      best_child[u] = c;
+    }
+    else
+      best2[u] = std::max(best2[u], len);
+  }
+  for (int c : t.order)
+  {
+    const int u = t.parent[c];
+    if (u >= 0)
+      t.up[c] = hop(f, u, c) + std::max(t.up[u], best_child[u] == c ? best2[u] : best1[u]);
+  }
+  return t;
+}
+
+class Cutter
+{
+public:
+  Cutter(const FlowDiscretization& f, const NarrowingParams& p)
+    : f_(f), p_(p), tree_(spanningTree(f, thickestMaximum(f))), total_(tree_.sub[tree_.order.front()]),
+      max_width_(2.0 * p.limb_width * f.triangles[tree_.order.front()].radius)
+  {
+  }
+
+  std::vector<int> regions()
+  {
+    std::vector<Candidate> cands;
+    for (int c : tree_.order)
+      if (tree_.parent[c] >= 0)
+        consider(tree_.parent[c], c, cands);
+    std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+    const int n = static_cast<int>(f_.triangles.size());
+    cut_.assign(n, 0);
+    suppressed_.assign(n, 0);
+    for (const Candidate& c : cands)
+      if (!suppressed_[c.child])
+        accept(c);
+    if (p_.hip_height > 0.0)
+      hipCut();
+    return label();
+  }
+
+private:
+  struct Candidate
+  {
+    int parent, child;  // the chord is the edge between them, keyed by the child
+    double score;
+    int limb_side;      // parent or child: the side that is the limb
+  };
+  const FlowDiscretization& f_;
+  const NarrowingParams& p_;
+  Tree tree_;
+  double total_, max_width_;
+  std::vector<char> cut_, suppressed_;  // per child triangle: its parent edge is cut / may not be cut
+
+  int edgeIndex(int a, int b) const
+  {
+    for (int e = 0; e < 3; ++e)
+      if (f_.triangles[a].neighbor[e] == b)
+        return e;
+    return -1;
+  }
+  cv::Point2f midpoint(int a, int b) const
+  {
+    const FlowTriangle& t = f_.triangles[a];
+    const int e = edgeIndex(a, b);
+    return (t.p[(e + 1) % 3] + t.p[(e + 2) % 3]) * 0.5f;
+  }
+  double length(int a, int b) const
+  {
+    const FlowTriangle& t = f_.triangles[a];
+    const int e = edgeIndex(a, b);
+    return cv::norm(t.p[(e + 1) % 3] - t.p[(e + 2) % 3]);
+  }
+  int degree(int t) const
+  {
+    return static_cast<int>(std::count_if(f_.triangles[t].neighbor.begin(), f_.triangles[t].neighbor.end(),
+                                          [](int j) { return j >= 0; }));
+  }
+
+  // The farthest triangle centroid of the side of edge (u, c) that holds `side`, from the chord's midpoint.
+  double reach(int u, int c, int side) const
+  {
+    const cv::Point2f m = midpoint(u, c);
+    double far = 0.0;
+    std::vector<std::pair<int, int>> stack{{side, side == c ? u : c}};
+    while (!stack.empty())
+    {
+      const auto [t, prev] = stack.back();
+      stack.pop_back();
+      far = std::max(far, static_cast<double>(cv::norm(centroid(f_.triangles[t]) - m)));
+      for (int j : f_.triangles[t].neighbor)
+        if (j >= 0 && j != prev && (tree_.parent[j] == t || tree_.parent[t] == j))
+          stack.emplace_back(j, t);
+    }
+    return far;
+  }
+
+  // Is the side of tree edge (u, c) that holds `side` (u or c) a limb? Without the width test: a sizeable,
+  // elongated part (a branch at a junction, whose chord there runs diagonally).
+  bool limb(int u, int c, int side, bool width_test = true) const
+  {
+    const double area = side == c ? tree_.sub[c] : total_ - tree_.sub[c];
+    const double len = length(u, c);
+    if (area < p_.min_part_fraction * total_ || area > p_.max_part_fraction * total_ ||
+        (width_test && len > max_width_))
+      return false;
+    // Cheap bound first: the longest centroid path is at least the straight distance.
+    const double m = cv::norm(midpoint(u, c) - centroid(f_.triangles[side]));
+    const double path = m + (side == c ? tree_.down[c] : tree_.up[c] - hop(f_, u, c));
+    return path >= p_.elongation * len && reach(u, c, side) >= p_.elongation * len;
+  }
+
+  // The body's width behind a chord: the largest median edge of the triangles whose centroids lie within
+  // `behind` chord lengths of its midpoint m on the side of `start` (not crossing back to `from`). A sleeve
+  // triangle's median edge spans its tube; a diagonal is never a median.
+  double widestBehind(int start, int from, const cv::Point2f& m, double len) const
+  {
+    double widest = 0.0;
+    const double radius = std::max(1.0, p_.behind * len);
+    std::vector<std::pair<int, int>> stack{{start, from}};
+    while (!stack.empty())
+    {
+      const auto [t, prev] = stack.back();
+      stack.pop_back();
+      const FlowTriangle& tr = f_.triangles[t];
+      std::array<double, 3> e{cv::norm(tr.p[1] - tr.p[2]), cv::norm(tr.p[2] - tr.p[0]), cv::norm(tr.p[0] - tr.p[1])};
+      std::sort(e.begin(), e.end());
+      widest = std::max(widest, e[1]);
+      for (int j : tr.neighbor)
+        if (j >= 0 && j != prev && j != from && (tree_.parent[j] == t || tree_.parent[t] == j) &&
+            cv::norm(centroid(f_.triangles[j]) - m) <= radius)
+          stack.emplace_back(j, t);
+    }
+    return widest;
+  }
+
+  // Another limb leaves the first junction triangle (three inside neighbours) found behind the chord (sleeve
+  // triangles within twice `behind` chord lengths of its midpoint m), from `start`, not going back to `from`.
+  bool siblingLimb(int start, int from, const cv::Point2f& m, double len) const
+  {
+    int prev = from, cur = start;
+    while (degree(cur) == 2 && cv::norm(centroid(f_.triangles[cur]) - m) <= 2.0 * p_.behind * len)
+    {
+      int nxt = -1;
+      for (int j : f_.triangles[cur].neighbor)
+        if (j >= 0 && j != prev)
+          nxt = j;
+      prev = cur;
+      cur = nxt;
+    }
+    if (degree(cur) != 3)
+      return false;
+    for (int j : f_.triangles[cur].neighbor)
+    {
+      if (j == prev)
+        continue;
+      const bool j_is_child = tree_.parent[j] == cur;
+      if (!j_is_child && tree_.parent[cur] != j)
+        continue;  // not a tree edge
+      if (limb(j_is_child ? cur : j, j_is_child ? j : cur, j, false))
+        return true;
+    }
+    return false;
+  }
+
+  void consider(int u, int c, std::vector<Candidate>& out) const
+  {
+    for (const int side : {c, u})
+    {
+      if (!limb(u, c, side))
+        continue;
+      const int behind = side == c ? u : c;
+      const double len = length(u, c);
+      const double widest = widestBehind(behind, side, midpoint(u, c), len);
+      const double score = widest / std::max(len, 1e-6);
+      const bool narrowing = len <= p_.neck_ratio * widest;
+      const bool branching = !narrowing && siblingLimb(behind, side, midpoint(u, c), len);
+      if (narrowing || branching)
+        out.push_back(Candidate{u, c, narrowing ? score : 1.0 / p_.neck_ratio, side});
+    }
+  }
+
+  // The limb's direction: from the chord's midpoint to the centroid of the limb side.
+  cv::Point2f limbAxis(const Candidate& c) const
+  {
+    const double area = c.limb_side == c.child ? tree_.sub[c.child] : total_ - tree_.sub[c.child];
+    const cv::Point2d m =
+        c.limb_side == c.child ? tree_.moment[c.child] : tree_.moment[tree_.order.front()] - tree_.moment[c.child];
+    const cv::Point2f d = cv::Point2f(static_cast<float>(m.x / area), static_cast<float>(m.y / area)) -
+                          midpoint(c.parent, c.child);
+    const float n = static_cast<float>(cv::norm(d));
+    return n > 0.f ? d / n : cv::Point2f(0.f, 1.f);
+  }
+
+  // A chord at a junction or an armpit runs diagonally; the part's border is the limb's cross-section. Among
+  // the chords of the sleeve triangles within one chord length into the limb, take the one most perpendicular
+  // to the limb's direction.
+  Candidate straightened(const Candidate& c) const
+  {
+    const cv::Point2f axis = limbAxis(c);
+    auto across = [&](int a, int b) {
+      const FlowTriangle& t = f_.triangles[a];
+      const int e = edgeIndex(a, b);
+      const cv::Point2f d = t.p[(e + 1) % 3] - t.p[(e + 2) % 3];
+      const float n = static_cast<float>(cv::norm(d));
+      return n > 0.f ? std::abs(d.cross(axis)) / n : 0.f;
+    };
+    Candidate best = c;
+    float best_across = across(c.parent, c.child);
+    const cv::Point2f m = midpoint(c.parent, c.child);
+    const double reach = length(c.parent, c.child);
+    int prev = c.limb_side == c.child ? c.parent : c.child, cur = c.limb_side;
+    while (degree(cur) == 2)
+    {
+      int nxt = -1;
+      for (int j : f_.triangles[cur].neighbor)
+        if (j >= 0 && j != prev)
+          nxt = j;
+      if (cv::norm(midpoint(cur, nxt) - m) > reach)
+        break;
+      const float a = across(cur, nxt);
+      if (a > best_across + 0.02f)
+      {
+        best_across = a;
+        const bool nxt_is_child = tree_.parent[nxt] == cur;
+        best = Candidate{nxt_is_child ? cur : nxt, nxt_is_child ? nxt : cur, c.score, nxt};
+      }
+      prev = cur;
+      cur = nxt;
+    }
+    return best;
+  }
+
+  // Cuts the chord and suppresses the parallel chords of the same tube (sleeve triangles within 1.5 chords).
+  void accept(const Candidate& original)
+  {
+    const Candidate c = straightened(original);
+    suppressed_[original.child] = 1;
+    cut_[c.child] = 1;
+    const cv::Point2f m = midpoint(c.parent, c.child);
+    const double reach = 1.5 * length(c.parent, c.child);
+    for (const int start : {c.parent, c.child})
+    {
+      int prev = start == c.parent ? c.child : c.parent, cur = start;
+      while (degree(cur) == 2 && cv::norm(centroid(f_.triangles[cur]) - m) <= reach)
+      {
+        int nxt = -1;
+        for (int j : f_.triangles[cur].neighbor)
+          if (j >= 0 && j != prev)
+            nxt = j;
+        const int child = tree_.parent[nxt] == cur ? nxt : cur;
+        suppressed_[child] = 1;
+        prev = cur;
+        cur = nxt;
+      }
+    }
+  }
+
+  // Legs side by side in profile, or crossing in a stride, are one column as wide as the pelvis: no
+  // narrowing, no branching. When the torso's region reaches the shins, it is cut at the chord of its path
+  // down that is nearest the crotch's height (hip_height of the figure's height above its lowest point).
+  void hipCut()
+  {
+    const std::vector<int> region = label();
+    const int root = tree_.order.front();
+    float top = 1e30f, bottom = -1e30f;
+    int lowest = root;
+    for (int i = 0; i < static_cast<int>(f_.triangles.size()); ++i)
+    {
+      for (const auto& p : f_.triangles[i].p)
+      {
+        top = std::min(top, p.y);
+        bottom = std::max(bottom, p.y);
+      }
+      if (region[i] == region[root] && centroid(f_.triangles[i]).y > centroid(f_.triangles[lowest]).y)
+        lowest = i;
+    }
+    const float h = bottom - top;
+    if (!(h > 0.f) || centroid(f_.triangles[lowest]).y < bottom - p_.hip_reach * h)
+      return;
+    const float y_cut = bottom - static_cast<float>(p_.hip_height) * h;
+    int best = -1;
+    float best_dy = 1e30f;
+    for (int c = lowest; tree_.parent[c] >= 0; c = tree_.parent[c])
+    {
+      const int u = tree_.parent[c];
+      const FlowTriangle& t = f_.triangles[u];
+      const int e = edgeIndex(u, c);
+      const cv::Point2f d = t.p[(e + 1) % 3] - t.p[(e + 2) % 3];
+      const float dy = std::abs(midpoint(u, c).y - y_cut);
+      if (std::abs(d.x) >= std::abs(d.y) && dy < best_dy && tree_.sub[c] >= p_.min_part_fraction * total_ &&
+          reach(u, c, c) >= p_.elongation * cv::norm(d))
+      {
+        best = c;
+        best_dy = dy;
+      }
+    }
+    if (best >= 0 && best_dy < 0.1f * h)
+      cut_[best] = 1;
+  }
+
+  std::vector<int> label() const
+  {
+    const int n = static_cast<int>(f_.triangles.size());
+    std::vector<int> region(n, -1);
+    int next = 0;
+    for (int s : tree_.order)
+    {
+      const int u = tree_.parent[s];
+      region[s] = (u < 0 || cut_[s]) ? next++ : region[u];
+    }
+    for (int i = 0; i < n; ++i)
+      if (region[i] < 0)
+        region[i] = next++;  // not reached from the root (another component of the figure)
+    return region;
+  }
+};
+}  // namespace
+
+std::vector<int> narrowingRegions(const FlowDiscretization& flow, const NarrowingParams& params)
+{
+  if (flow.triangles.empty())
+    return {};
+  return Cutter(flow, params).regions();
+}
+
+}  // namespace torso_tracker
