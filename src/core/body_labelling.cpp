@@ -1,7 +1,11 @@
 #include <torso_tracker/body_labelling.hpp>
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 #include <vector>
 
 namespace torso_tracker
@@ -154,34 +158,74 @@ std::vector<Branch> torsoBranches(const Segmentation& seg, int torso)
 // Labels from the figure (not from area ranks): each branch of the segment graph off the torso is a leg when
 // it leaves the torso's lower half and reaches down to the feet, the head when it leaves the top near the
 // torso's centre line going up and is compact, an arm otherwise. Image left/right picks the side.
+// The torso's up direction: its outline's major axis, pointing up the image; the image's up when the axis is
+// more than 60 degrees off vertical (arms merged into a torso make it wider than tall) or undefined.
+cv::Point2f torsoUp(const Segment& torso)
+{
+  if (torso.outline.size() < 3)
+    return {0.f, -1.f};
+  const cv::Moments m = cv::moments(torso.outline);
+  if (!(m.m00 != 0.0))
+    return {0.f, -1.f};
+  const double theta = 0.5 * std::atan2(2.0 * m.mu11, m.mu20 - m.mu02);  // major axis angle from x
+  cv::Point2f a(static_cast<float>(std::cos(theta)), static_cast<float>(std::sin(theta)));
+  if (a.y > 0.f)
+    a = -a;
+  return -a.y >= 0.5f ? a : cv::Point2f(0.f, -1.f);
+}
+
+// Lowest extent of segments along `up` relative to `origin` (the most negative projection of their outlines).
+float lowest(const Segmentation& seg, const std::vector<int>& segments, const cv::Point2f& origin, const cv::Point2f& up)
+{
+  float low = std::numeric_limits<float>::max();
+  for (int s : segments)
+    for (const auto& p : seg.segments[static_cast<size_t>(s)].outline)
+      low = std::min(low, (p - origin).dot(up));
+  return low;
+}
+
+// Labels from the figure (not from area ranks), in the torso's frame (u up its axis, v across): each branch of
+// the segment graph off the torso is a leg when it leaves the torso's lower half going down and reaches the
+// feet, the head when it leaves the top near the centre line going up and is compact, an arm otherwise.
 bool BodyLabeller::labelBranches(Segmentation& seg, int torso_index)
 {
   const std::vector<Branch> branches = torsoBranches(seg, torso_index);
   if (branches.empty())
     return false;
   const Segment& t = seg.segments[static_cast<size_t>(torso_index)];
-  cv::Rect2f figure = t.box;
-  for (const auto& s : seg.segments)
-    figure |= s.box;
-  const float tw = std::max(t.box.width, 1.f), th = std::max(t.box.height, 1.f);
-  const float feet = figure.y + figure.height - 0.2f * figure.height;
+  const cv::Point2f up = torsoUp(t), across(-up.y, up.x);
+  std::vector<int> all(seg.segments.size());
+  std::iota(all.begin(), all.end(), 0);
+  float t_low = 0.f, t_high = 0.f, t_left = 0.f, t_right = 0.f;
+  for (const auto& p : t.outline)
+  {
+    t_low = std::min(t_low, (p - t.centroid).dot(up));
+    t_high = std::max(t_high, (p - t.centroid).dot(up));
+    t_left = std::min(t_left, (p - t.centroid).dot(across));
+    t_right = std::max(t_right, (p - t.centroid).dot(across));
+  }
+  const float th = std::max(t_high - t_low, 1.f), tw = std::max(t_right - t_left, 1.f);
+  const float figure_low = lowest(seg, all, t.centroid, up);
+  const float feet = figure_low + 0.2f * (t_high - figure_low);
   std::vector<Part> part(branches.size(), kParts);
   int head = -1;
   double head_score = 0.0;
   for (size_t k = 0; k < branches.size(); ++k)
   {
     const Branch& b = branches[k];
-    const cv::Point2f rel((b.attach.x - t.centroid.x) / tw, (b.attach.y - t.centroid.y) / th);
-    const cv::Point2f dir = b.centroid - b.attach;
-    if (rel.y > 0.f && dir.y > 0.f && b.box.y + b.box.height >= feet)
-      part[k] = rel.x < 0.f ? LeftLeg : RightLeg;
+    const cv::Point2f rel((b.attach - t.centroid).dot(across) / tw, (b.attach - t.centroid).dot(up) / th);
+    const float dir = (b.centroid - b.attach).dot(up);
+    // Image left/right (not the figure's): across points to the image's left of the torso when up is up.
+    const bool image_left = (b.attach - t.centroid).x < 0.f;
+    if (rel.y < 0.f && dir < 0.f && lowest(seg, b.segments, t.centroid, up) <= feet)
+      part[k] = image_left ? LeftLeg : RightLeg;
     else
     {
-      part[k] = rel.x < 0.f ? LeftArm : RightArm;
+      part[k] = image_left ? LeftArm : RightArm;
       const double ball = CV_PI * b.radius * b.radius;
       const double compactness = ball > 0.0 ? b.area / ball : 1e9;
       const double score = 1.0 - std::abs(rel.x) - 0.1 * compactness;
-      if (rel.y < 0.f && dir.y < 0.f && std::abs(rel.x) < 0.35f && compactness < 4.0 && (head < 0 || score > head_score))
+      if (rel.y > 0.f && dir > 0.f && std::abs(rel.x) < 0.35f && compactness < 4.0 && (head < 0 || score > head_score))
       {
         head = static_cast<int>(k);
         head_score = score;
