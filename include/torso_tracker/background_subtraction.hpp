@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace torso_tracker
 {
@@ -28,6 +29,12 @@ struct BackgroundSubtractionParams
   double learning_rate = -1.0;      ///< -1: automatic (1 / min(frames seen, history)); 0: frozen; else 0..1
   int open_size = 3;                ///< elliptic opening (removes speckle) [px]; 0 or 1 = none
   int close_size = 7;               ///< elliptic closing after the opening (fills cracks) [px]; 0 or 1 = none
+  /// Robust start: the first background is the per-pixel median of this many frames (every init_stride-th
+  /// frame from the start), so people in view from the first frame who move are not learnt into it. While
+  /// the samples are being taken, the silhouette is the difference to the median of the samples so far.
+  /// 0 = off: the model learns from the first frame on (a person already there leaves a ghost).
+  int init_frames = 0;
+  int init_stride = 1;              ///< frames between two samples of the initial median (1..1000)
 };
 
 /// Empty when the parameters are usable; otherwise what is wrong with them.
@@ -57,8 +64,17 @@ public:
   /// previous one restarts the model. Throws std::invalid_argument for an empty image or another type.
   void apply(const cv::Mat& image, cv::Mat& silhouette, cv::Mat* raw = nullptr);
 
+  /// Starts the model from the per-pixel median of `frames` (same size and type, CV_8UC3 or CV_8UC1; e.g.
+  /// frames sampled from a whole recording, offline): the next apply() classifies against it at once.
+  /// Throws std::invalid_argument for an empty list, empty frames or frames of different size or type.
+  void prime(const std::vector<cv::Mat>& frames);
+
   /// Forgets the background: the next frame starts a new model.
   void reset();
+
+  /// True once the model has a background (primed, or init_frames samples taken, or init_frames 0 and one
+  /// frame seen).
+  bool initialised() const { return initialised_; }
 
   /// Frames fed to the current model since it was (re)built.
   uint64_t framesSeen() const { return frames_seen_; }
@@ -66,6 +82,8 @@ public:
 private:
   void build();
   void applyThresholds();
+  void seed(const cv::Mat& background);
+  void bootstrap(const cv::Mat& image);
 
   BackgroundSubtractionParams params_;
   cv::Ptr<cv::BackgroundSubtractor> model_;
@@ -73,7 +91,21 @@ private:
   int type_ = -1;
   uint64_t frames_seen_ = 0;
   cv::Mat raw_;
+  bool initialised_ = false;
+  std::vector<cv::Mat> samples_;  ///< the initial median's frames so far (while !initialised_)
+  cv::Mat median_;                ///< their per-pixel median
 };
+
+/// Per-pixel median of equally sized frames of one type (CV_8UC1 or CV_8UC3); the lower middle value for
+/// an even count. Throws std::invalid_argument for an empty list or mixed sizes or types.
+cv::Mat medianImage(const std::vector<cv::Mat>& frames);
+
+/// The background model's classification of `image` against one background image, as MOG2 does it against
+/// a single Gaussian of variance `variance`: 255 where the squared colour distance exceeds
+/// var_threshold * variance, 127 (shadow) where the pixel is darker than the background by a ratio in
+/// [shadow_threshold, 1] and near its colour scaled by that ratio (when `shadows`), else 0.
+cv::Mat differenceMask(const cv::Mat& image, const cv::Mat& background, double var_threshold, double variance,
+                       bool shadows, double shadow_threshold);
 
 /// A BGR picture of what the front end did: the frame, foreground tinted green with its outline,
 /// shadow pixels tinted blue. `raw` is the mask from BackgroundSubtraction::apply(..., &raw).

@@ -1,7 +1,9 @@
 #include <torso_tracker/background_subtraction.hpp>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -29,6 +31,10 @@ std::string validateBackgroundParams(const BackgroundSubtractionParams& p)
     e << "open_size " << p.open_size << " outside 0..51";
   else if (p.close_size < 0 || p.close_size > 51)
     e << "close_size " << p.close_size << " outside 0..51";
+  else if (p.init_frames < 0 || p.init_frames > 200)
+    e << "init_frames " << p.init_frames << " outside 0..200";
+  else if (p.init_stride < 1 || p.init_stride > 1000)
+    e << "init_stride " << p.init_stride << " outside 1..1000";
   return e.str();
 }
 
@@ -46,7 +52,9 @@ std::string BackgroundSubtraction::setParams(const BackgroundSubtractionParams& 
   if (!error.empty())
     return error;
   const bool rebuild = params.method != params_.method || params.history != params_.history ||
-                       params.remove_shadows != params_.remove_shadows;
+                       params.remove_shadows != params_.remove_shadows ||
+                       (!initialised_ && (params.init_frames != params_.init_frames ||
+                                          params.init_stride != params_.init_stride));
   params_ = params;
   if (rebuild)
     build();
@@ -65,6 +73,9 @@ void BackgroundSubtraction::build()
   size_ = cv::Size();
   type_ = -1;
   frames_seen_ = 0;
+  initialised_ = false;
+  samples_.clear();
+  median_.release();
 }
 
 void BackgroundSubtraction::applyThresholds()
@@ -97,6 +108,116 @@ void morph(cv::Mat& mask, int op, int size)
 }
 }  // namespace
 
+// MOG2's initial variance of a new Gaussian (OpenCV's default varInit): the bootstrap's difference test uses it,
+// so the silhouettes before and after the model is seeded agree.
+constexpr double kInitialVariance = 15.0;
+
+cv::Mat medianImage(const std::vector<cv::Mat>& frames)
+{
+  if (frames.empty() || frames.front().empty())
+    throw std::invalid_argument("medianImage: no frames");
+  const cv::Mat& first = frames.front();
+  for (const cv::Mat& f : frames)
+    if (f.size() != first.size() || f.type() != first.type() || (f.type() != CV_8UC1 && f.type() != CV_8UC3))
+      throw std::invalid_argument("medianImage: frames must all be CV_8UC1 or all CV_8UC3 of one size");
+  cv::Mat out(first.size(), first.type());
+  const int values = first.cols * first.channels();
+  const size_t n = frames.size(), middle = (n - 1) / 2;
+  cv::parallel_for_(cv::Range(0, first.rows), [&](const cv::Range& rows) {
+    std::vector<uchar> v(n);
+    std::vector<const uchar*> src(n);
+    for (int y = rows.start; y < rows.end; ++y)
+    {
+      for (size_t k = 0; k < n; ++k)
+        src[k] = frames[k].ptr<uchar>(y);
+      uchar* dst = out.ptr<uchar>(y);
+      for (int x = 0; x < values; ++x)
+      {
+        for (size_t k = 0; k < n; ++k)
+          v[k] = src[k][x];
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(middle), v.end());
+        dst[x] = v[middle];
+      }
+    }
+  });
+  return out;
+}
+
+cv::Mat differenceMask(const cv::Mat& image, const cv::Mat& background, double var_threshold, double variance,
+                       bool shadows, double shadow_threshold)
+{
+  CV_Assert(image.size() == background.size() && image.type() == background.type());
+  cv::Mat mask(image.size(), CV_8UC1);
+  const int c = image.channels();
+  const double limit = var_threshold * variance * c / 3.0;  // MOG2 sums the squares over the channels
+  for (int y = 0; y < image.rows; ++y)
+  {
+    const uchar* in = image.ptr<uchar>(y);
+    const uchar* bg = background.ptr<uchar>(y);
+    uchar* out = mask.ptr<uchar>(y);
+    for (int x = 0; x < image.cols; ++x, in += c, bg += c)
+    {
+      double d2 = 0.0, dot = 0.0, norm = 0.0;
+      for (int k = 0; k < c; ++k)
+      {
+        const double d = static_cast<double>(in[k]) - bg[k];
+        d2 += d * d;
+        dot += static_cast<double>(in[k]) * bg[k];
+        norm += static_cast<double>(bg[k]) * bg[k];
+      }
+      out[x] = 0;
+      if (d2 <= limit)
+        continue;
+      out[x] = 255;
+      const double a = norm > 0.0 ? dot / norm : 0.0;  // brightness ratio along the background colour
+      if (!shadows || a < shadow_threshold || a > 1.0)
+        continue;
+      double off = 0.0;  // distance to the darkened background colour
+      for (int k = 0; k < c; ++k)
+      {
+        const double d = static_cast<double>(in[k]) - a * bg[k];
+        off += d * d;
+      }
+      if (off < limit * a * a)
+        out[x] = kShadowValue;
+    }
+  }
+  return mask;
+}
+
+void BackgroundSubtraction::seed(const cv::Mat& background)
+{
+  // A learning rate of 1 restarts the model from this one image.
+  cv::Mat ignored;
+  model_->apply(background, ignored, 1.0);
+  initialised_ = true;
+  samples_.clear();
+  median_.release();
+}
+
+void BackgroundSubtraction::prime(const std::vector<cv::Mat>& frames)
+{
+  const cv::Mat background = medianImage(frames);
+  build();
+  size_ = background.size();
+  type_ = background.type();
+  seed(background);
+}
+
+// Before the initial median is complete: sample, and classify against the median of the samples so far.
+void BackgroundSubtraction::bootstrap(const cv::Mat& image)
+{
+  if (frames_seen_ % static_cast<uint64_t>(params_.init_stride) == 0)
+  {
+    samples_.push_back(image.clone());
+    median_ = samples_.size() == 1 ? samples_.front() : medianImage(samples_);
+  }
+  raw_ = differenceMask(image, median_, params_.var_threshold, kInitialVariance, params_.remove_shadows,
+                        params_.shadow_threshold);
+  if (static_cast<int>(samples_.size()) >= params_.init_frames)
+    seed(median_);
+}
+
 void BackgroundSubtraction::apply(const cv::Mat& image, cv::Mat& silhouette, cv::Mat* raw)
 {
   if (image.empty())
@@ -105,12 +226,18 @@ void BackgroundSubtraction::apply(const cv::Mat& image, cv::Mat& silhouette, cv:
     throw std::invalid_argument("BackgroundSubtraction: image type must be CV_8UC3 or CV_8UC1");
   if (image.size() != size_ || image.type() != type_)
   {
-    if (frames_seen_ > 0)
+    if (frames_seen_ > 0 || initialised_)
       build();
     size_ = image.size();
     type_ = image.type();
   }
-  model_->apply(image, raw_, params_.learning_rate);
+  if (!initialised_ && params_.init_frames > 0)
+    bootstrap(image);
+  else
+  {
+    model_->apply(image, raw_, params_.learning_rate);
+    initialised_ = true;
+  }
   ++frames_seen_;
   // Shadows (127) and background (0) both become 0.
   cv::threshold(raw_, silhouette, kShadowValue, 255, cv::THRESH_BINARY);
