@@ -22,6 +22,7 @@
   <depend>std_msgs</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>rosbag</depend>
+  <depend>roslib</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <build_depend>libopencv-dev</build_depend>

@@ -16,3 +16,10 @@ if(CATKIN_ENABLE_TESTING)
   # camera_pipeline.launch on a generated camera bag: one TorsoStamped per frame, torso IoU floor.
   add_rostest(test/ros/camera_pipeline.test)
 endif()
+
+# Offline front end: track_bag --camera runs the same stage before the tracker (src/ros/camera_front_end.cpp)
+# and finds config/silhouette.yaml through roslib.
+find_package(roslib REQUIRED)
+target_sources(torso_tracker_ros PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src/ros/camera_front_end.cpp)
+target_include_directories(track_bag PRIVATE ${roslib_INCLUDE_DIRS})
+target_link_libraries(track_bag ${roslib_LIBRARIES})

@@ -8,5 +8,7 @@ shadow_threshold: 0.5
 learning_rate: 0.002  # time constant 500 frames; -1 = automatic (1/n: absorbs a figure that stands still)
 open_size: 3
 close_size: 7
+init_frames: 20        # first background: per-pixel median of 20 frames ...
+init_stride: 5         # ... one every 5 frames (track_bag --camera samples the whole input instead)
 queue_size: 1         # read once: input queue
 lazy: true            # read once: subscribe the camera only while an output has a subscriber

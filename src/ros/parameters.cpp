@@ -134,17 +134,17 @@ namespace
 // Keys of config/default.yaml that only the nodelet reads.
 const std::set<std::string> kRosLayerKeys = {"queue_size", "lazy"};
 
-template <typename T>
-T describedValue(const TorsoTrackerConfig::AbstractParamDescriptionConstPtr& desc, const TorsoTrackerConfig& config)
+template <typename T, typename Desc, typename Config>
+T describedValue(const Desc& desc, const Config& config)
 {
   boost::any value;
   desc->getValue(config, value);
   return boost::any_cast<T>(value);
 }
 
-}  // namespace
-
-std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
+// Reads a YAML map into a dynamic_reconfigure config of either nodelet (TorsoTrackerConfig, SilhouetteConfig).
+template <typename Config>
+std::string loadYaml(const std::string& path, Config* config, const std::set<std::string>& skip)
 {
   std::ifstream in(path);
   if (!in)
@@ -165,16 +165,16 @@ std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
     const cv::FileNode root = fs.root();
     if (!root.isMap())
       return "'" + path + "' is not a YAML map of parameter: value";
-    const TorsoTrackerConfig min = TorsoTrackerConfig::__getMin__();
-    const TorsoTrackerConfig max = TorsoTrackerConfig::__getMax__();
-    const auto& descriptions = TorsoTrackerConfig::__getParamDescriptions__();
+    const Config min = Config::__getMin__();
+    const Config max = Config::__getMax__();
+    const auto& descriptions = Config::__getParamDescriptions__();
     for (const std::string& key : root.keys())
     {
-      if (kRosLayerKeys.count(key) != 0)
+      if (skip.count(key) != 0)
         continue;
       const cv::FileNode node = root[key];
       auto it = std::find_if(descriptions.begin(), descriptions.end(),
-                             [&key](const TorsoTrackerConfig::AbstractParamDescriptionConstPtr& d) {
+                             [&key](const typename Config::AbstractParamDescriptionConstPtr& d) {
                                return d->name == key;
                              });
       if (it == descriptions.end())
@@ -239,6 +239,35 @@ std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
   }
   config->__fromMessage__(update);
   return std::string();
+}
+}  // namespace
+
+std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
+{
+  return loadYaml(path, config, kRosLayerKeys);
+}
+
+BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& c)
+{
+  BackgroundSubtractionParams p;
+  p.method = c.method == 1 ? BackgroundMethod::KNN : BackgroundMethod::MOG2;
+  p.history = c.history;
+  p.var_threshold = c.var_threshold;
+  p.dist2_threshold = c.dist2_threshold;
+  p.remove_shadows = c.remove_shadows;
+  p.shadow_threshold = c.shadow_threshold;
+  // The slider is continuous; anything below 0 means "automatic".
+  p.learning_rate = c.learning_rate < 0.0 ? -1.0 : c.learning_rate;
+  p.open_size = c.open_size;
+  p.close_size = c.close_size;
+  p.init_frames = c.init_frames;
+  p.init_stride = c.init_stride;
+  return p;
+}
+
+std::string loadSilhouetteConfigFile(const std::string& path, SilhouetteConfig* config)
+{
+  return loadYaml(path, config, kRosLayerKeys);
 }
 
 }  // namespace torso_tracker

@@ -1,6 +1,7 @@
 // torso_tracker/silhouette: camera images in, mono8 0/255 silhouettes (+ debug image) out.
 #include <torso_tracker/ros/exceptions.hpp>
 #include <torso_tracker/ros/lazy_input.hpp>
+#include <torso_tracker/ros/parameters.hpp>
 #include <torso_tracker/SilhouetteConfig.h>
 #include <torso_tracker/background_subtraction.hpp>
 
@@ -26,22 +27,6 @@ namespace torso_tracker
 {
 namespace
 {
-BackgroundSubtractionParams toParams(const SilhouetteConfig& c)
-{
-  BackgroundSubtractionParams p;
-  p.method = c.method == 1 ? BackgroundMethod::KNN : BackgroundMethod::MOG2;
-  p.history = c.history;
-  p.var_threshold = c.var_threshold;
-  p.dist2_threshold = c.dist2_threshold;
-  p.remove_shadows = c.remove_shadows;
-  p.shadow_threshold = c.shadow_threshold;
-  // The slider is continuous; anything below 0 means "automatic".
-  p.learning_rate = c.learning_rate < 0.0 ? -1.0 : c.learning_rate;
-  p.open_size = c.open_size;
-  p.close_size = c.close_size;
-  return p;
-}
-
 // Empty if `msg` is a well-formed bgr8/rgb8/mono8 image within the limits; otherwise why not.
 std::string checkImage(const sensor_msgs::Image& msg)
 {
@@ -166,7 +151,7 @@ void SilhouetteNodelet::configCb(Config& config, uint32_t level)
   // Called with config_mutex_ held by the server.
   try
   {
-    const std::string error = validateBackgroundParams(toParams(config));
+    const std::string error = validateBackgroundParams(toBackgroundParams(config));
     if (!error.empty())
     {
       NODELET_ERROR("silhouette: rejected parameters (%s); keeping the previous ones", error.c_str());
@@ -209,7 +194,7 @@ void SilhouetteNodelet::imageCb(const sensor_msgs::ImageConstPtr& msg)
     }
     if (generation != applied_generation_)
     {
-      const std::string error = model_->setParams(toParams(config));
+      const std::string error = model_->setParams(toBackgroundParams(config));
       if (!error.empty())
         NODELET_ERROR_THROTTLE(1.0, "silhouette: parameters not applied: %s", error.c_str());
       applied_generation_ = generation;

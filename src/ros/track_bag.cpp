@@ -1,9 +1,11 @@
 // track_bag: runs the tracker over every image of a bag, a folder of PNGs or a video file, offline (no roscore),
 // as fast as possible, and writes the results to a bag.
+#include <torso_tracker/ros/camera_front_end.hpp>
 #include <torso_tracker/ros/frame_processor.hpp>
 #include <torso_tracker/ros/parameters.hpp>
 
 #include <cv_bridge/cv_bridge.h>
+#include <ros/package.h>
 #include <ros/time.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -37,7 +39,8 @@ namespace
 const char* const kUsage =
     "usage: rosrun torso_tracker track_bag --input IN --output OUT.bag [--topic /silhouette]\n"
     "                                      [--params F.yaml] [--debug] [--quiet]\n"
-    "                                      [--fps 30] [--start 0] [--frame-id camera]\n"
+    "                                      [--fps 30] [--start 0] [--frame-id camera] [--max-frames N]\n"
+    "                                      [--camera [--silhouette-params F.yaml] [--prime N]]\n"
     "\n"
     "Runs the torso tracker (the same code as the nodelet) over every image of IN and writes /torso\n"
     "(torso_tracker/TorsoStamped, the primary figure) and /torsos (torso_tracker/TorsoArray, every tracked\n"
@@ -52,11 +55,25 @@ const char* const kUsage =
     "Frame i of a folder or video gets header.seq i, stamp START + i / FPS, frame_id --frame-id, and that\n"
     "stamp as receive time.\n"
     "\n"
+    "Camera images (--camera): use it for an ordinary camera recording (a video, colour PNGs or a bag of\n"
+    "sensor_msgs/Image from a camera, default topic /camera/image_raw) instead of silhouettes. Every frame\n"
+    "goes through the camera front end first, the same background subtraction as the silhouette nodelet\n"
+    "(launch/camera_pipeline.launch) with its parameters (--silhouette-params, default config/silhouette.yaml\n"
+    "of the package), and its silhouette through the tracker. Video frames keep their colour. Offline, the\n"
+    "first background is the per-pixel median of --prime N frames spread over the whole input (default: the\n"
+    "file's init_frames), so people in view from the first frame are found at once; --prime 0 starts the\n"
+    "model as the nodelet does (from the first frames, online). Without --camera a video is read as grey and\n"
+    "thresholded, which only suits silhouette videos.\n"
+    "\n"
     "  --input IN        bag, folder of PNGs or video file to read\n"
     "  --output OUT.bag  bag to write (overwritten; only the outputs are written)\n"
-    "  --topic T         image topic in IN.bag (default /silhouette)\n"
+    "  --topic T         image topic in IN.bag (default /silhouette; with --camera /camera/image_raw)\n"
     "  --params F.yaml   parameter file with the keys of config/default.yaml (default: the cfg defaults)\n"
-    "  --debug           also write /debug_image (bgr8)\n"
+    "  --debug           also write /debug_image (bgr8); with --camera also /silhouette (mono8)\n"
+    "  --camera          camera images: background subtraction before the tracker (see above)\n"
+    "  --silhouette-params F.yaml  front end parameters (keys of config/silhouette.yaml)\n"
+    "  --prime N         frames of the offline initial background (0..200; default init_frames of the file)\n"
+    "  --max-frames N    stop after N frames (and prime from those only)\n"
     "  --fps F           frame rate of a folder or video (default 30; > 0); ignored for a bag\n"
     "  --start S         stamp of the first frame of a folder or video [s] (default 0)\n"
     "  --frame-id ID     header.frame_id of a folder's or video's frames (default camera)\n"
@@ -69,15 +86,31 @@ const char* const kUsage =
     "Examples:\n"
     "  track_bag --input rosbag/demo.bag --output /tmp/out.bag --debug\n"
     "  track_bag --input frames/ --output /tmp/out.bag --fps 25\n"
-    "  track_bag --input walk.mp4 --output /tmp/out.bag\n";
+    "  track_bag --input walk.mp4 --output /tmp/out.bag\n"
+    "  track_bag --camera --input /usr/share/doc/opencv-doc/examples/data/vtest.avi --output /tmp/vtest.bag\n";
 
 struct Options
 {
-  std::string input, output, topic = "/silhouette", params, frame_id = "camera";
+  std::string input, output, topic = "/silhouette", params, frame_id = "camera", silhouette_params;
   double fps = 30.0, start = 0.0;
-  bool fps_given = false, start_given = false;
-  bool debug = false, quiet = false, help = false;
+  bool fps_given = false, start_given = false, topic_given = false;
+  bool debug = false, quiet = false, help = false, camera = false;
+  int prime = -1;         ///< -1: init_frames of the front end's parameters
+  int64_t max_frames = -1;
 };
+
+// Parses a whole number in [lo, hi]; false for anything else.
+bool parseCount(const std::string& text, int64_t lo, int64_t hi, int64_t* out)
+{
+  double v = 0.0;
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 12)
+    return false;
+  v = std::strtod(text.c_str(), nullptr);
+  if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    return false;
+  *out = static_cast<int64_t>(v);
+  return true;
+}
 
 // Parses a finite number; false for anything else ("", "abc", "1x", "nan", "inf").
 bool parseNumber(const std::string& text, double* out)
@@ -110,14 +143,33 @@ std::string parseArgs(int argc, char** argv, Options* opt)
       opt->debug = true;
     else if (arg == "--quiet")
       opt->quiet = true;
-    else if (arg == "--input" || arg == "--output" || arg == "--topic" || arg == "--params" || arg == "--frame-id")
+    else if (arg == "--camera")
+      opt->camera = true;
+    else if (arg == "--input" || arg == "--output" || arg == "--topic" || arg == "--params" || arg == "--frame-id" ||
+             arg == "--silhouette-params")
     {
       std::string* target = arg == "--input" ? &opt->input :
                             arg == "--output" ? &opt->output :
                             arg == "--topic" ? &opt->topic :
-                            arg == "--params" ? &opt->params : &opt->frame_id;
+                            arg == "--params" ? &opt->params :
+                            arg == "--frame-id" ? &opt->frame_id : &opt->silhouette_params;
       if (!value(target))
         return arg + " needs a value";
+      opt->topic_given = opt->topic_given || arg == "--topic";
+    }
+    else if (arg == "--prime" || arg == "--max-frames")
+    {
+      std::string text;
+      int64_t v = 0;
+      if (!value(&text))
+        return arg + " needs a value";
+      if (!parseCount(text, arg == "--prime" ? 0 : 1, arg == "--prime" ? 200 : 1000000000000LL, &v))
+        return arg + (arg == "--prime" ? " needs a whole number in 0..200" : " needs a whole number >= 1") +
+               ", not '" + text + "'";
+      if (arg == "--prime")
+        opt->prime = static_cast<int>(v);
+      else
+        opt->max_frames = v;
     }
     else if (arg == "--fps" || arg == "--start")
     {
@@ -154,6 +206,10 @@ std::string parseArgs(int argc, char** argv, Options* opt)
     return "--output is required";
   if (opt->topic.empty())
     return "--topic must not be empty";
+  if (!opt->camera && (!opt->silhouette_params.empty() || opt->prime >= 0))
+    return "--silhouette-params and --prime need --camera";
+  if (opt->camera && !opt->topic_given)
+    opt->topic = "/camera/image_raw";
   return std::string();
 }
 
@@ -199,6 +255,8 @@ public:
   virtual int64_t total() const = 0;
   /// For the summary, e.g. "topic /silhouette".
   virtual std::string describe() const = 0;
+  /// Back to the first frame (for a second pass after priming the background); false if that failed.
+  virtual bool rewind() = 0;
 };
 
 class BagSource : public Source
@@ -260,6 +318,12 @@ public:
   }
 
   int64_t total() const override { return view_ ? static_cast<int64_t>(view_->size()) : 0; }
+  bool rewind() override
+  {
+    view_ = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(topic_));
+    it_ = view_->begin();
+    return true;
+  }
   std::string describe() const override { return "topic " + topic_; }
   std::string emptyError() const { return "topic '" + topic_ + "' has no messages"; }
 
@@ -361,6 +425,11 @@ public:
   }
 
   int64_t total() const override { return static_cast<int64_t>(files_.size()); }
+  bool rewind() override
+  {
+    index_ = 0;
+    return true;
+  }
   std::string describe() const override
   {
     char fps[32];
@@ -420,6 +489,14 @@ public:
     else if (!readFrame(&bgr))
       return false;
     const std_msgs::Header header = syntheticHeader(opt_, index_++, &frame->receive_time);
+    frame->skipped.clear();
+    if (opt_.camera && bgr.depth() == CV_8U && (bgr.channels() == 3 || bgr.channels() == 1))
+    {
+      const char* encoding = bgr.channels() == 3 ? sensor_msgs::image_encodings::BGR8.c_str() :
+                                                   sensor_msgs::image_encodings::MONO8.c_str();
+      frame->image = cv_bridge::CvImage(header, encoding, bgr).toImageMsg();
+      return true;
+    }
     cv::Mat grey;
     if (bgr.channels() == 1)
       grey = bgr;
@@ -436,8 +513,23 @@ public:
   std::string describe() const override
   {
     char text[64];
-    std::snprintf(text, sizeof text, "video, %g fps stamps", opt_.fps);
+    std::snprintf(text, sizeof text, "video, %g fps stamps%s", opt_.fps, opt_.camera ? ", colour" : "");
     return text;
+  }
+  bool rewind() override
+  {
+    cap_.release();
+    first_.release();
+    have_first_ = false;
+    index_ = 0;
+    try
+    {
+      return cap_.open(path_) && cap_.isOpened();
+    }
+    catch (const cv::Exception&)
+    {
+      return false;
+    }
   }
 
 private:
@@ -488,9 +580,199 @@ InputKind inputKind(const std::string& path)
              InputKind::Video;
 }
 
+// Opens IN as a bag, folder or video; returns the error or an empty string.
+std::string openSource(const Options& opt, InputKind kind, std::unique_ptr<Source>* source)
+{
+  if (kind == InputKind::Bag)
+  {
+    if (opt.fps_given || opt.start_given)
+      std::cerr << "track_bag: warning: --fps and --start apply to folders and videos; a bag keeps its stamps"
+                << std::endl;
+    auto bag = std::make_unique<BagSource>();
+    const std::string error = bag->open(opt.input, opt.topic);
+    *source = std::move(bag);
+    return error;
+  }
+  if (kind == InputKind::Folder)
+  {
+    auto folder = std::make_unique<FolderSource>(opt);
+    const std::string error = folder->open(opt.input);
+    *source = std::move(folder);
+    return error;
+  }
+  auto video = std::make_unique<VideoSource>(opt);
+  const std::string error = video->open(opt.input);
+  *source = std::move(video);
+  return error;
+}
+
+// The camera front end's parameters: --silhouette-params, else the package's config/silhouette.yaml.
+std::string configureFrontEnd(const Options& opt, torso_tracker::CameraFrontEnd* front_end)
+{
+  std::string path = opt.silhouette_params;
+  if (path.empty())
+  {
+    const std::string pkg = ros::package::getPath("torso_tracker");
+    if (!pkg.empty() && fileReadable(pkg + "/config/silhouette.yaml"))
+      path = pkg + "/config/silhouette.yaml";
+    else
+      std::cerr << "track_bag: warning: config/silhouette.yaml of torso_tracker not found (is the workspace "
+                   "sourced?); using the cfg/Silhouette.cfg defaults" << std::endl;
+  }
+  return front_end->configure(path);
+}
+
+// Offline robust start: the per-pixel median of n frames spread evenly over the input (the first
+// --max-frames of it), then back to the first frame. Returns an error or an empty string.
+std::string primeFrontEnd(const Options& opt, Source* source, torso_tracker::CameraFrontEnd* front_end, int n)
+{
+  int64_t length = source->total();
+  if (opt.max_frames > 0)
+    length = length > 0 ? std::min(length, opt.max_frames) : opt.max_frames;
+  if (length <= 0)
+    length = static_cast<int64_t>(n) * std::max(1, front_end->params().init_stride);
+  const int64_t step = std::max<int64_t>(1, length / n);
+  std::vector<cv::Mat> samples;
+  Frame frame;
+  for (int64_t i = 0; i < length && static_cast<int>(samples.size()) < n && source->next(&frame); ++i)
+  {
+    cv::Mat image;
+    if (i % step != 0 || !frame.image || !torso_tracker::CameraFrontEnd::toImage(*frame.image, &image).empty())
+      continue;
+    if (!samples.empty() && (image.size() != samples.front().size() || image.type() != samples.front().type()))
+      continue;  // a size change restarts the model anyway; prime on the first size
+    samples.push_back(image.clone());
+  }
+  if (!source->rewind())
+    return "cannot go back to the first frame of '" + opt.input + "' after priming the background";
+  if (!samples.empty())
+    front_end->prime(samples);
+  return std::string();
+}
+
+struct RunState
+{
+  uint64_t time_resets = 0, unreadable = 0, entries = 0, front_end_dropped = 0;
+  std::string first_error, first_unreadable;
+  bool progress_shown = false;
+  std::chrono::steady_clock::time_point t0, last_progress;
+};
+
+void showProgress(const Options& opt, int64_t total, RunState* st)
+{
+  const auto now = std::chrono::steady_clock::now();
+  if (opt.quiet || now - st->last_progress <= std::chrono::milliseconds(500))
+    return;
+  st->last_progress = now;
+  const double elapsed = std::chrono::duration<double>(now - st->t0).count();
+  const double rate = elapsed > 0 ? static_cast<double>(st->entries) / elapsed : 0.0;
+  if (total > 0)
+  {
+    const double left =
+        rate > 0 ? static_cast<double>(std::max<int64_t>(total - static_cast<int64_t>(st->entries), 0)) / rate : 0.0;
+    std::fprintf(stderr, "\rtrack_bag: %lu/%ld frames (%.0f%%), %.0f fps, %.0f s left   ",
+                 static_cast<unsigned long>(st->entries), static_cast<long>(total),
+                 100.0 * static_cast<double>(st->entries) / static_cast<double>(total), rate, left);
+  }
+  else
+    std::fprintf(stderr, "\rtrack_bag: %lu frames, %.0f fps   ", static_cast<unsigned long>(st->entries), rate);
+  st->progress_shown = true;
+}
+
+// One frame: (camera: the front end, then) the tracker, and the outputs.
+void processFrame(const Options& opt, const Frame& frame, torso_tracker::CameraFrontEnd* front_end,
+                  torso_tracker::FrameProcessor* processor, rosbag::Bag* out, RunState* st)
+{
+  const sensor_msgs::Image* image = frame.image.get();
+  sensor_msgs::Image silhouette;
+  if (front_end)
+  {
+    const std::string error = front_end->apply(*frame.image, &silhouette);
+    if (!error.empty())
+    {
+      ++st->front_end_dropped;
+      std::cerr << (st->progress_shown ? "\n" : "") << "track_bag: error: frame " << frame.image->header.seq
+                << " dropped: " << error << std::endl;
+      if (st->first_error.empty())
+        st->first_error = error;
+      return;
+    }
+    image = &silhouette;
+  }
+  torso_tracker::ProcessedFrame result = processor->process(*image, opt.debug);
+  if (result.time_reset)
+  {
+    ++st->time_resets;
+    std::cerr << "\ntrack_bag: warning: time went backwards at frame " << processor->counters().in
+              << ": tracker reset" << std::endl;
+  }
+  if (!result.ok)
+  {
+    if (st->first_error.empty())
+      st->first_error = result.error;
+    return;
+  }
+  out->write("/torso", frame.receive_time, result.torso);
+  out->write("/torsos", frame.receive_time, result.torsos);
+  if (opt.debug && front_end)
+    out->write("/silhouette", frame.receive_time, silhouette);
+  if (opt.debug && !result.debug.empty())
+    out->write("/debug_image", frame.receive_time,
+               *cv_bridge::CvImage(image->header, "bgr8", result.debug).toImageMsg());
+}
+
+int summarise(const Options& opt, InputKind kind, Source* source, const torso_tracker::FrameProcessor& processor,
+              const RunState& st)
+{
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - st.t0).count();
+  const torso_tracker::FrameCounters& c = processor.counters();
+  const uint64_t in = c.in + st.front_end_dropped, dropped = c.dropped + st.front_end_dropped;
+  std::printf("track_bag: %s -> %s (%s%s)\n", opt.input.c_str(), opt.output.c_str(), source->describe().c_str(),
+              opt.camera ? ", camera front end" : "");
+  std::printf("  frames in:       %lu\n", static_cast<unsigned long>(in));
+  std::printf("  frames out:      %lu (%lu with a torso)\n", static_cast<unsigned long>(c.out),
+              static_cast<unsigned long>(c.with_torso));
+  std::printf("  tracks:          %lu (figures given an id on /torsos)\n", static_cast<unsigned long>(c.tracks));
+  std::printf("  frames dropped:  %lu%s%s\n", static_cast<unsigned long>(dropped),
+              st.first_error.empty() ? "" : ", first: ", st.first_error.c_str());
+  if (kind == InputKind::Folder)
+    std::printf("  unreadable:      %lu%s%s\n", static_cast<unsigned long>(st.unreadable),
+                st.first_unreadable.empty() ? "" : ", first: ", st.first_unreadable.c_str());
+  std::printf("  mean confidence: %.3f\n", c.meanConfidence());
+  std::printf("  time resets:     %lu\n", static_cast<unsigned long>(st.time_resets));
+  std::printf("  fps:             %.1f (%.2f s)\n", seconds > 0 ? static_cast<double>(in) / seconds : 0.0, seconds);
+  if (in == 0)
+  {
+    if (kind == InputKind::Bag)
+      return fail(static_cast<BagSource*>(source)->emptyError());
+    return fail("no frame of '" + opt.input + "' could be read");
+  }
+  return 0;
+}
+
+void loop(const Options& opt, Source* source, torso_tracker::CameraFrontEnd* front_end,
+          torso_tracker::FrameProcessor* processor, rosbag::Bag* out, RunState* st)
+{
+  const int64_t total = opt.max_frames > 0 && source->total() > 0 ? std::min(source->total(), opt.max_frames) :
+                                                                     source->total();
+  Frame frame;
+  while ((opt.max_frames < 0 || static_cast<int64_t>(st->entries) < opt.max_frames) && source->next(&frame))
+  {
+    ++st->entries;
+    if (!frame.skipped.empty())
+    {
+      if (st->unreadable++ == 0)
+        st->first_unreadable = frame.skipped;
+      std::cerr << (st->progress_shown ? "\n" : "") << "track_bag: warning: skipped: " << frame.skipped << std::endl;
+      continue;
+    }
+    processFrame(opt, frame, front_end, processor, out, st);
+    showProgress(opt, total, st);
+  }
+}
+
 int run(const Options& opt)
 {
-  using torso_tracker::FrameProcessor;
   const InputKind kind = inputKind(opt.input);
   if (kind == InputKind::Missing)
     return fail("cannot read input '" + opt.input + "': no such file or folder");
@@ -501,35 +783,22 @@ int run(const Options& opt)
     if (!error.empty())
       return fail(error);
   }
-  FrameProcessor processor;
+  torso_tracker::FrameProcessor processor;
   const std::string param_error = processor.setParams(torso_tracker::toPipelineParams(config));
   if (!param_error.empty())
     return fail("invalid parameters: " + param_error);
+  std::unique_ptr<torso_tracker::CameraFrontEnd> front_end;
+  if (opt.camera)
+  {
+    front_end = std::make_unique<torso_tracker::CameraFrontEnd>();
+    const std::string error = configureFrontEnd(opt, front_end.get());
+    if (!error.empty())
+      return fail(error);
+  }
 
   // Open and check the input before creating the output, so a mistake leaves nothing behind.
   std::unique_ptr<Source> source;
-  std::string open_error;
-  if (kind == InputKind::Bag)
-  {
-    if (opt.fps_given || opt.start_given)
-      std::cerr << "track_bag: warning: --fps and --start apply to folders and videos; a bag keeps its stamps"
-                << std::endl;
-    auto bag = std::make_unique<BagSource>();
-    open_error = bag->open(opt.input, opt.topic);
-    source = std::move(bag);
-  }
-  else if (kind == InputKind::Folder)
-  {
-    auto folder = std::make_unique<FolderSource>(opt);
-    open_error = folder->open(opt.input);
-    source = std::move(folder);
-  }
-  else
-  {
-    auto video = std::make_unique<VideoSource>(opt);
-    open_error = video->open(opt.input);
-    source = std::move(video);
-  }
+  const std::string open_error = openSource(opt, kind, &source);
   if (!open_error.empty())
     return fail(open_error);
   std::error_code ec;
@@ -547,88 +816,20 @@ int run(const Options& opt)
   {
     return fail("cannot create output bag '" + opt.output + "': " + e.what());
   }
-
-  const int64_t total = source->total();
-  const auto t0 = std::chrono::steady_clock::now();
-  auto last_progress = t0;
-  uint64_t time_resets = 0, unreadable = 0, entries = 0;
-  std::string first_error, first_unreadable;
-  bool progress_shown = false;
-  Frame frame;
-  while (source->next(&frame))
+  RunState st;
+  st.t0 = st.last_progress = std::chrono::steady_clock::now();
+  const int prime = opt.prime >= 0 ? opt.prime : (front_end ? front_end->params().init_frames : 0);
+  if (front_end && prime > 0)
   {
-    ++entries;
-    if (!frame.skipped.empty())
-    {
-      if (unreadable++ == 0)
-        first_unreadable = frame.skipped;
-      std::cerr << (progress_shown ? "\n" : "") << "track_bag: warning: skipped: " << frame.skipped << std::endl;
-      continue;
-    }
-    const sensor_msgs::Image& image = *frame.image;
-    torso_tracker::ProcessedFrame result = processor.process(image, opt.debug);
-    if (result.time_reset)
-    {
-      ++time_resets;
-      std::cerr << "\ntrack_bag: warning: time went backwards at frame " << processor.counters().in
-                << ": tracker reset" << std::endl;
-    }
-    if (!result.ok)
-    {
-      if (first_error.empty())
-        first_error = result.error;
-      continue;
-    }
-    out.write("/torso", frame.receive_time, result.torso);
-    out.write("/torsos", frame.receive_time, result.torsos);
-    if (opt.debug && !result.debug.empty())
-      out.write("/debug_image", frame.receive_time,
-                *cv_bridge::CvImage(image.header, "bgr8", result.debug).toImageMsg());
-
-    const auto now = std::chrono::steady_clock::now();
-    if (!opt.quiet && now - last_progress > std::chrono::milliseconds(500))
-    {
-      last_progress = now;
-      const double elapsed = std::chrono::duration<double>(now - t0).count();
-      const double rate = elapsed > 0 ? static_cast<double>(entries) / elapsed : 0.0;
-      if (total > 0)
-      {
-        const double left = rate > 0 ? static_cast<double>(std::max<int64_t>(total - static_cast<int64_t>(entries), 0)) / rate : 0.0;
-        std::fprintf(stderr, "\rtrack_bag: %lu/%ld frames (%.0f%%), %.0f fps, %.0f s left   ",
-                     static_cast<unsigned long>(entries), static_cast<long>(total),
-                     100.0 * static_cast<double>(entries) / static_cast<double>(total), rate, left);
-      }
-      else
-        std::fprintf(stderr, "\rtrack_bag: %lu frames, %.0f fps   ", static_cast<unsigned long>(entries), rate);
-      progress_shown = true;
-    }
+    const std::string error = primeFrontEnd(opt, source.get(), front_end.get(), prime);
+    if (!error.empty())
+      return fail(error);
   }
+  loop(opt, source.get(), front_end.get(), &processor, &out, &st);
   out.close();
-  if (progress_shown)
+  if (st.progress_shown)
     std::fprintf(stderr, "\n");
-
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const torso_tracker::FrameCounters& c = processor.counters();
-  std::printf("track_bag: %s -> %s (%s)\n", opt.input.c_str(), opt.output.c_str(), source->describe().c_str());
-  std::printf("  frames in:       %lu\n", static_cast<unsigned long>(c.in));
-  std::printf("  frames out:      %lu (%lu with a torso)\n", static_cast<unsigned long>(c.out),
-              static_cast<unsigned long>(c.with_torso));
-  std::printf("  tracks:          %lu (figures given an id on /torsos)\n", static_cast<unsigned long>(c.tracks));
-  std::printf("  frames dropped:  %lu%s%s\n", static_cast<unsigned long>(c.dropped), first_error.empty() ? "" : ", first: ",
-              first_error.c_str());
-  if (kind == InputKind::Folder)
-    std::printf("  unreadable:      %lu%s%s\n", static_cast<unsigned long>(unreadable),
-                first_unreadable.empty() ? "" : ", first: ", first_unreadable.c_str());
-  std::printf("  mean confidence: %.3f\n", c.meanConfidence());
-  std::printf("  time resets:     %lu\n", static_cast<unsigned long>(time_resets));
-  std::printf("  fps:             %.1f (%.2f s)\n", seconds > 0 ? static_cast<double>(c.in) / seconds : 0.0, seconds);
-  if (c.in == 0)
-  {
-    if (kind == InputKind::Bag)
-      return fail(static_cast<BagSource*>(source.get())->emptyError());
-    return fail("no frame of '" + opt.input + "' could be read");
-  }
-  return 0;
+  return summarise(opt, kind, source.get(), processor, st);
 }
 
 }  // namespace
