@@ -15,6 +15,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/silhouette_nodelet.test)
   # camera_pipeline.launch on a generated camera bag: one TorsoStamped per frame, torso IoU floor.
   add_rostest(test/ros/camera_pipeline.test)
+  # track_bag --camera on generated camera videos, PNG folders and bags.
+  add_rostest(test/ros/track_bag_camera.test)
 endif()
 
 # Offline front end: track_bag --camera runs the same stage before the tracker (src/ros/camera_front_end.cpp)
