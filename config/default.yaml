@@ -37,8 +37,9 @@ label_parts: true
 part_window: 7
 part_tolerance: 2.0
 # thesis 6.3.1: several people, one track per connected component
-max_figures: 4
-min_figure_fraction: 0.25
+max_figures: 12          # a crowd (was 4)
+min_figure_fraction: 0.0 # was 0.25 of the largest blob: dropped far people beside near ones
+min_image_fraction: 0.002 # of the image's pixels: 885 px at 768x576
 max_bridge: 0.2
 gate_distance: 0.5
 gate_area_ratio: 3.0

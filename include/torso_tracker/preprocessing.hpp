@@ -44,9 +44,11 @@ PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p
 /// `people`: where figures are expected (the tracks' predicted centroids). A component whose box holds two of
 /// them is cut between them at its thinnest column when that column has at most max_bridge * the component's
 /// height figure pixels (hands touching, an arm on a shoulder): two people, not one blob.
-/// preprocess() is the first figure without any cut.
+/// preprocess() is the first figure without any cut. `min_image_fraction`: a component must also cover this
+/// fraction of the image's pixels (a size that does not depend on who else is in view).
 std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const PreprocessParams& params,
                                                int max_figures, double min_fraction,
-                                               const std::vector<cv::Point2f>& people, double max_bridge);
+                                               const std::vector<cv::Point2f>& people, double max_bridge,
+                                               double min_image_fraction = 0.0);
 
 }  // namespace torso_tracker

@@ -6,6 +6,11 @@
 
 namespace torso_tracker
 {
+namespace
+{
+// A held track's confidence (<= 1) times this is below 0.1 (see FigureTracker::unseen).
+constexpr float kHeldConfidenceFactor = 0.099f;
+}  // namespace
 
 const char* toString(TrackState state)
 {
@@ -254,6 +259,10 @@ FigureResult FigureTracker::unseen(Track& track, const FigureObservation* merge,
     r.torso.box = cv::Rect2f(centroid + track.torso_offset, track.last_torso.box.size());
     r.torso.confidence = track.last_torso.confidence *
                          static_cast<float>(std::pow(params_.held_confidence_decay, track.missed));
+    // Its blob is gone: the box is a guess where nobody may be. Below 0.1, so a consumer that keeps entries of
+    // confidence >= 0.1 shows no ghost; the track still continues if its figure comes back.
+    if (!merge)
+      r.torso.confidence *= kHeldConfidenceFactor;
     r.torso.source = "predicted";
   }
   return r;

@@ -25,7 +25,8 @@ bool segmentationChanged(const PipelineParams& a, const PipelineParams& b)
          sa.num_segments != sb.num_segments || sa.merge_rule != sb.merge_rule || sa.merge_ratio != sb.merge_ratio ||
          sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction ||
          a.figures.max_figures != b.figures.max_figures ||
-         a.figures.min_figure_fraction != b.figures.min_figure_fraction || a.figures.max_bridge != b.figures.max_bridge;
+         a.figures.min_figure_fraction != b.figures.min_figure_fraction || a.figures.max_bridge != b.figures.max_bridge ||
+         a.figures.min_image_fraction != b.figures.min_image_fraction;
 }
 
 // Raw edge pixels sit on a grid: ties between 1 px and sqrt(2) px neighbours make NN-crust branch at
@@ -119,6 +120,8 @@ std::string validateParams(const PipelineParams& p)
     err << "max_figures must be in [1, 64]; ";
   if (bad(f.min_figure_fraction, 0.0, 1.0))
     err << "min_figure_fraction must be in [0, 1]; ";
+  if (bad(f.min_image_fraction, 0.0, 1.0))
+    err << "min_image_fraction must be in [0, 1]; ";
   if (bad(f.max_bridge, 0.0, 1.0))
     err << "max_bridge must be in [0, 1]; ";
   if (bad(f.gate_distance, 0.0, 100.0) || bad(f.gate_area_ratio, 1.0, 1000.0) || bad(f.merge_area_ratio, 1.0, 1000.0))
@@ -223,7 +226,7 @@ FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
     std::vector<PreprocessResult> pre =
         preprocessFigures(silhouette, params_.preprocess, fp.max_figures, fp.min_figure_fraction,
                           fp.max_figures > 1 ? figure_tracker_.predictedCentroids(stamp) : std::vector<cv::Point2f>(),
-                          fp.max_bridge);
+                          fp.max_bridge, fp.min_image_fraction);
     std::vector<Segmentation> segmentations;
     segmentations.reserve(pre.size());
     for (const PreprocessResult& figure : pre)

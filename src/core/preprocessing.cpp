@@ -153,7 +153,7 @@ void cutBridges(std::vector<std::vector<cv::Point>>& contours, const std::vector
 
 std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const PreprocessParams& p, int max_figures,
                                                double min_fraction, const std::vector<cv::Point2f>& people,
-                                               double max_bridge)
+                                               double max_bridge, double min_image_fraction)
 {
   std::vector<PreprocessResult> figures;
   if (silhouette.empty() || silhouette.type() != CV_8UC1 || max_figures < 1)
@@ -180,8 +180,10 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
   if (by_area.empty())
     return figures;
   // Thesis 6.3.1: each connected component big enough is a figure of its own, segmented alone, so no segment
-  // can bridge two people. A fraction of the largest keeps limbs cut off by noise from becoming people.
-  const double floor = std::max({p.min_figure_area, 1.0, min_fraction * by_area.front().first});
+  // can bridge two people. A fraction of the largest keeps limbs cut off by noise from becoming people; a
+  // fraction of the image keeps a far person who is small beside a near one.
+  const double floor = std::max({p.min_figure_area, 1.0, min_fraction * by_area.front().first,
+                                 min_image_fraction * static_cast<double>(silhouette.total())});
   for (const auto& [area, i] : by_area)
   {
     if (area < floor || static_cast<int>(figures.size()) >= max_figures)

@@ -61,6 +61,7 @@ PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
   FigureTrackingParams& fig = params.figures;
   fig.max_figures = config.max_figures;
   fig.min_figure_fraction = config.min_figure_fraction;
+  fig.min_image_fraction = config.min_image_fraction;
   fig.max_bridge = config.max_bridge;
   fig.gate_distance = config.gate_distance;
   fig.gate_area_ratio = config.gate_area_ratio;
@@ -116,6 +117,7 @@ void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
   const FigureTrackingParams& fig = params.figures;
   config->max_figures = fig.max_figures;
   config->min_figure_fraction = fig.min_figure_fraction;
+  config->min_image_fraction = fig.min_image_fraction;
   config->max_bridge = fig.max_bridge;
   config->gate_distance = fig.gate_distance;
   config->gate_area_ratio = fig.gate_area_ratio;

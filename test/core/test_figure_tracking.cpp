@@ -302,7 +302,9 @@ TEST(FigureTracking, AFrameOfManyEqualBlobsIsCappedAtMaxFigures)
     r = pipeline.process(m, i * kDt);
     ASSERT_TRUE(r.ok) << r.error;
   }
-  EXPECT_EQ(r.figures.size(), 4u);  // max_figures: the rest is not segmented at all
+  // max_figures (12 by default, for a crowd): the rest is not segmented at all
+  EXPECT_EQ(r.figures.size(), static_cast<size_t>(PipelineParams().figures.max_figures));
+  EXPECT_LT(PipelineParams().figures.max_figures, 20);
   for (const FigureResult& f : r.figures)
     EXPECT_EQ(f.state, TrackState::Tracked);
 }
@@ -348,3 +350,50 @@ TEST(FigureTracking, PeopleHoldingHandsStayTrackedNotMerged)
       EXPECT_EQ(f.state, bridge > 0.0 ? TrackState::Tracked : TrackState::Occluded) << "bridge " << bridge;
   }
 }
+
+namespace torso_tracker
+{
+namespace
+{
+// A far person (60 px tall) beside a near one (240 px): 1/16 of its area, a figure all the same.
+cv::Mat nearAndFarPerson()
+{
+  cv::Mat m = cv::Mat::zeros(576, 768, CV_8UC1);
+  cv::ellipse(m, cv::Point(200, 300), cv::Size(40, 120), 0, 0, 360, 255, cv::FILLED);
+  cv::ellipse(m, cv::Point(600, 100), cv::Size(10, 30), 0, 0, 360, 255, cv::FILLED);
+  cv::circle(m, cv::Point(700, 500), 5, 255, cv::FILLED);  // 80 px^2 of noise
+  return m;
+}
+}  // namespace
+
+TEST(FigureSelection, FarPersonBesideANearOneIsAFigureWhenTheMinimumIsRelativeToTheImage)
+{
+  const cv::Mat m = nearAndFarPerson();
+  const PreprocessParams p;
+  const auto by_image = preprocessFigures(m, p, 12, 0.0, {}, 0.0, 0.002);
+  ASSERT_EQ(by_image.size(), 2u) << "the near and the far person; not the noise";
+  EXPECT_LT(by_image[1].figure_box.height, 70);
+  // Relative to the largest blob (the old rule, 0.25) the far person is dropped: the check can fail.
+  EXPECT_EQ(preprocessFigures(m, p, 12, 0.25, {}, 0.0, 0.0).size(), 1u);
+}
+
+TEST(FigureSelection, HeldTrackWhoseBlobIsGoneIsPublishedBelowConfidenceOneTenth)
+{
+  Pipeline pipeline;
+  cv::Mat m = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::ellipse(m, cv::Point(160, 120), cv::Size(20, 70), 0, 0, 360, 255, cv::FILLED);
+  FrameResult r;
+  for (int i = 0; i < 6; ++i)
+    r = pipeline.process(m, i * 0.1);
+  ASSERT_EQ(r.figures.size(), 1u);
+  ASSERT_GE(r.figures[0].torso.confidence, 0.1f) << "a tracked figure is reported with confidence";
+  for (int i = 6; i < 12; ++i)
+  {
+    r = pipeline.process(cv::Mat::zeros(240, 320, CV_8UC1), i * 0.1);
+    ASSERT_EQ(r.figures.size(), 1u) << "the track is held, frame " << i;
+    EXPECT_EQ(r.figures[0].state, TrackState::Held);
+    EXPECT_LT(r.figures[0].torso.confidence, 0.1f) << "frame " << i;
+  }
+}
+
+}  // namespace torso_tracker
