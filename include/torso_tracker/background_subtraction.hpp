@@ -35,6 +35,10 @@ struct BackgroundSubtractionParams
   /// 0 = off: the model learns from the first frame on (a person already there leaves a ghost).
   int init_frames = 0;
   int init_stride = 1;              ///< frames between two samples of the initial median (1..1000)
+  /// The model works on the image scaled down to this width when it is wider (768x576 at 384: a quarter of the
+  /// pixels, 4x faster); its mask is scaled back (smoothly) to the input size before the opening and closing,
+  /// which stay in input pixels. 0 = always the input size.
+  int model_width = 0;
 };
 
 /// Empty when the parameters are usable; otherwise what is wrong with them.
@@ -84,6 +88,8 @@ private:
   void applyThresholds();
   void seed(const cv::Mat& background);
   void bootstrap(const cv::Mat& image);
+  cv::Mat scaled(const cv::Mat& image) const;
+  void toInputSize(const cv::Size& size, cv::Mat& silhouette, cv::Mat* raw) const;
 
   BackgroundSubtractionParams params_;
   cv::Ptr<cv::BackgroundSubtractor> model_;

@@ -35,6 +35,8 @@ std::string validateBackgroundParams(const BackgroundSubtractionParams& p)
     e << "init_frames " << p.init_frames << " outside 0..200";
   else if (p.init_stride < 1 || p.init_stride > 1000)
     e << "init_stride " << p.init_stride << " outside 1..1000";
+  else if (p.model_width != 0 && (p.model_width < 16 || p.model_width > 8192))
+    e << "model_width " << p.model_width << " must be 0 or in 16..8192";
   return e.str();
 }
 
@@ -52,7 +54,7 @@ std::string BackgroundSubtraction::setParams(const BackgroundSubtractionParams& 
   if (!error.empty())
     return error;
   const bool rebuild = params.method != params_.method || params.history != params_.history ||
-                       params.remove_shadows != params_.remove_shadows ||
+                       params.remove_shadows != params_.remove_shadows || params.model_width != params_.model_width ||
                        (!initialised_ && (params.init_frames != params_.init_frames ||
                                           params.init_stride != params_.init_stride));
   params_ = params;
@@ -195,11 +197,41 @@ void BackgroundSubtraction::seed(const cv::Mat& background)
   median_.release();
 }
 
+cv::Mat BackgroundSubtraction::scaled(const cv::Mat& image) const
+{
+  if (params_.model_width <= 0 || image.cols <= params_.model_width)
+    return image;
+  const double k = static_cast<double>(params_.model_width) / image.cols;
+  cv::Mat out;
+  cv::resize(image, out, cv::Size(params_.model_width, std::max(1, cvRound(image.rows * k))), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+// The model's mask (raw_, at the working scale) -> the 0/255 silhouette and the raw mask at the input size.
+void BackgroundSubtraction::toInputSize(const cv::Size& size, cv::Mat& silhouette, cv::Mat* raw) const
+{
+  // Shadows (127) and background (0) both become 0.
+  cv::threshold(raw_, silhouette, kShadowValue, 255, cv::THRESH_BINARY);
+  if (raw_.size() != size)
+  {
+    cv::resize(silhouette, silhouette, size, 0, 0, cv::INTER_LINEAR);  // smooth edges, then binary again
+    cv::threshold(silhouette, silhouette, 127, 255, cv::THRESH_BINARY);
+  }
+  if (raw && raw_.size() != size)
+    cv::resize(raw_, *raw, size, 0, 0, cv::INTER_NEAREST);
+  else if (raw)
+    raw_.copyTo(*raw);
+}
+
 void BackgroundSubtraction::prime(const std::vector<cv::Mat>& frames)
 {
-  const cv::Mat background = medianImage(frames);
+  std::vector<cv::Mat> work;
+  work.reserve(frames.size());
+  for (const cv::Mat& f : frames)
+    work.push_back(f.empty() ? f : scaled(f));
+  const cv::Mat background = medianImage(work);
   build();
-  size_ = background.size();
+  size_ = frames.front().size();
   type_ = background.type();
   seed(background);
 }
@@ -231,20 +263,18 @@ void BackgroundSubtraction::apply(const cv::Mat& image, cv::Mat& silhouette, cv:
     size_ = image.size();
     type_ = image.type();
   }
+  const cv::Mat work = scaled(image);
   if (!initialised_ && params_.init_frames > 0)
-    bootstrap(image);
+    bootstrap(work);
   else
   {
-    model_->apply(image, raw_, params_.learning_rate);
+    model_->apply(work, raw_, params_.learning_rate);
     initialised_ = true;
   }
   ++frames_seen_;
-  // Shadows (127) and background (0) both become 0.
-  cv::threshold(raw_, silhouette, kShadowValue, 255, cv::THRESH_BINARY);
+  toInputSize(image.size(), silhouette, raw);
   morph(silhouette, cv::MORPH_OPEN, params_.open_size);
   morph(silhouette, cv::MORPH_CLOSE, params_.close_size);
-  if (raw)
-    raw_.copyTo(*raw);
 }
 
 cv::Mat drawSilhouetteDebug(const cv::Mat& image, const cv::Mat& raw, const cv::Mat& silhouette)

@@ -264,6 +264,7 @@ BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& c)
   p.close_size = c.close_size;
   p.init_frames = c.init_frames;
   p.init_stride = c.init_stride;
+  p.model_width = c.model_width;
   return p;
 }
 

@@ -257,6 +257,12 @@ public:
   virtual std::string describe() const = 0;
   /// Back to the first frame (for a second pass after priming the background); false if that failed.
   virtual bool rewind() = 0;
+  /// Passes over one frame; false at the end. A video only decodes it (no colour conversion).
+  virtual bool skip()
+  {
+    Frame frame;
+    return next(&frame);
+  }
 };
 
 class BagSource : public Source
@@ -516,6 +522,28 @@ public:
     std::snprintf(text, sizeof text, "video, %g fps stamps%s", opt_.fps, opt_.camera ? ", colour" : "");
     return text;
   }
+  bool skip() override
+  {
+    if (have_first_)
+    {
+      first_.release();
+      have_first_ = false;
+      ++index_;
+      return true;
+    }
+    try
+    {
+      if (!cap_.grab())
+        return false;
+    }
+    catch (const cv::Exception&)
+    {
+      return false;
+    }
+    ++index_;
+    return true;
+  }
+
   bool rewind() override
   {
     cap_.release();
@@ -634,10 +662,18 @@ std::string primeFrontEnd(const Options& opt, Source* source, torso_tracker::Cam
   const int64_t step = std::max<int64_t>(1, length / n);
   std::vector<cv::Mat> samples;
   Frame frame;
-  for (int64_t i = 0; i < length && static_cast<int>(samples.size()) < n && source->next(&frame); ++i)
+  for (int64_t i = 0; i < length && static_cast<int>(samples.size()) < n; ++i)
   {
+    if (i % step != 0)
+    {
+      if (!source->skip())
+        break;
+      continue;
+    }
     cv::Mat image;
-    if (i % step != 0 || !frame.image || !torso_tracker::CameraFrontEnd::toImage(*frame.image, &image).empty())
+    if (!source->next(&frame))
+      break;
+    if (!frame.image || !torso_tracker::CameraFrontEnd::toImage(*frame.image, &image).empty())
       continue;
     if (!samples.empty() && (image.size() != samples.front().size() || image.type() != samples.front().type()))
       continue;  // a size change restarts the model anyway; prime on the first size

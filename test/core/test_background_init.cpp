@@ -175,3 +175,24 @@ TEST(BackgroundInit, MedianImageIsThePerPixelLowerMiddleValue)
 
 }  // namespace
 }  // namespace torso_tracker
+
+namespace torso_tracker
+{
+TEST(BackgroundInit, ModelAtHalfWidthGivesAFullSizeSilhouetteOfTheFigure)
+{
+  const cv::Mat bg = texture(cv::Size(768, 576));
+  BackgroundSubtractionParams p;
+  p.learning_rate = 0.002;
+  p.model_width = 384;
+  BackgroundSubtraction bs(p);
+  bs.prime({scene(bg, 0, cv::Rect()), scene(bg, 1, cv::Rect()), scene(bg, 2, cv::Rect())});
+  const cv::Rect small(400, 100, 18, 70);
+  cv::Mat sil, raw;
+  bs.apply(scene(bg, 9, small), sil, &raw);
+  ASSERT_EQ(sil.size(), cv::Size(768, 576));
+  ASSERT_EQ(raw.size(), cv::Size(768, 576));
+  EXPECT_GE(iou(sil, small), 0.75);
+  p.model_width = 10;
+  EXPECT_NE(bs.setParams(p), "") << "a width below 16 is refused";
+}
+}  // namespace torso_tracker
