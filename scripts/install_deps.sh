@@ -18,6 +18,7 @@ PACKAGES=(
   libcgal-dev libeigen3-dev libgtest-dev
   python3-rostopic python3-rosnode python3-rosmsg
   python3-opencv python3-numpy libbenchmark-dev
+  opencv-doc python3-pil libroslib-dev  # vtest.avi for make evaluate, its GIF; track_bag finds config/ via roslib
   cmake make g++
   "$@"
 )

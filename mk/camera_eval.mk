@@ -1,0 +1,37 @@
+# Camera pipeline on real video (issue 15). Part of make evaluate:
+#   make evaluate-camera   scores vtest.avi frames 0-299 (opencv-doc) against test/data/vtest_labels.json through
+#                          the camera path (track_bag --camera) and the silhouette path, and the generated camera
+#                          scenes (walk_across, seeds 1-5); publishes docs/evaluation/camera.md and remakes the
+#                          README's camera pictures (docs/images/camera_strip.png, camera.gif).
+# Frames 300 and later of vtest.avi are held out: nothing here decodes them.
+CAMERA_EVAL := $(BUILD)/eval_camera
+.PHONY: evaluate-camera
+evaluate: evaluate-camera
+
+evaluate-camera: build
+	@source $(DEVEL)/setup.bash && rm -rf $(CAMERA_EVAL) && mkdir -p $(CAMERA_EVAL) && \
+	  $(REPO)/scripts/evaluate_camera video --out $(CAMERA_EVAL) && \
+	  $(REPO)/scripts/evaluate_camera scenes --out $(CAMERA_EVAL) --seeds 1 2 3 4 5 && \
+	  { printf '# Camera pipeline: measured by `make evaluate` (scripts/evaluate_camera), %s\n\n' "$$(date -u +%F)"; \
+	    printf '## Real video\n\n'; cat $(CAMERA_EVAL)/video.md; \
+	    printf '\n## Generated camera scenes (generate_camera_bag.py, 30 lead-in + 60 frames, 320x240)\n\n'; \
+	    cat $(CAMERA_EVAL)/scenes.md; } > $(REPO)/docs/evaluation/camera.md && \
+	  cp $(CAMERA_EVAL)/video.json $(REPO)/docs/evaluation/camera_video.json && \
+	  /usr/bin/python3 $(REPO)/scripts/make_camera_images.py --out $(REPO)/docs/images && \
+	  echo "evaluate-camera: docs/evaluation/camera.md"
+
+# make perf: the camera pipeline at 768x576 on one core. track_bag --camera over the whole of vtest.avi pinned to
+# CPU 0 (taskset); only the time is kept (the output bag is deleted unread: frames 300+ are held out).
+.PHONY: perf-camera
+perf: perf-camera
+VTEST_AVI ?= /usr/share/doc/opencv-doc/examples/data/vtest.avi
+perf-camera: perf-build
+	@mkdir -p $(PERF_OUT) && source $(DEVEL)/setup.bash && \
+	  /usr/bin/time -f '%e %U %S' -o $(PERF_OUT)/camera.time taskset -c 0 $(PERF_LIB)/track_bag --camera \
+	    --input $(VTEST_AVI) --output $(PERF_OUT)/camera_timing.bag --fps 10 --quiet > $(PERF_OUT)/camera.log && \
+	  rm -f $(PERF_OUT)/camera_timing.bag && \
+	  frames=$$(sed -n 's/^  frames in: *//p' $(PERF_OUT)/camera.log) && read wall user sys < $(PERF_OUT)/camera.time && \
+	  awk -v n=$$frames -v w=$$wall -v u=$$user -v s=$$sys 'BEGIN { \
+	    printf "{\"frames\": %d, \"wall_s\": %.2f, \"cpu_s\": %.2f, \"ms_per_frame_cpu\": %.2f, \"fps_one_core\": %.1f}\n", \
+	      n, w, u + s, 1000 * (u + s) / n, n / w }' | tee $(PERF_OUT)/camera.json && \
+	  echo "perf-camera: 768x576 camera pipeline on one core (track_bag --camera, decode and bag writing included)"
