@@ -144,6 +144,66 @@ T describedValue(const Desc& desc, const Config& config)
   return boost::any_cast<T>(value);
 }
 
+// One key of a parameter file: checked against the cfg's type and range, then added to `update`.
+template <typename Config, typename Desc>
+std::string parseEntry(const std::string& path, const std::string& key, const cv::FileNode& node, const Desc& desc,
+                       const Config& min, const Config& max, dynamic_reconfigure::Config* update_out)
+{
+  dynamic_reconfigure::Config& update = *update_out;
+  std::ostringstream range;
+  if (desc->type == "double")
+  {
+    if (!node.isReal() && !node.isInt())
+      return "'" + path + "': " + key + " must be a number";
+    const double v = static_cast<double>(node);
+    const double lo = describedValue<double>(desc, min), hi = describedValue<double>(desc, max);
+    if (!std::isfinite(v) || v < lo || v > hi)
+    {
+      range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
+      return range.str();
+    }
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = key;
+    p.value = v;
+    update.doubles.push_back(p);
+  }
+  else if (desc->type == "int")
+  {
+    if (!node.isInt())
+      return "'" + path + "': " + key + " must be an integer";
+    const int v = static_cast<int>(node);
+    const int lo = describedValue<int>(desc, min), hi = describedValue<int>(desc, max);
+    if (v < lo || v > hi)
+    {
+      range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
+      return range.str();
+    }
+    dynamic_reconfigure::IntParameter p;
+    p.name = key;
+    p.value = v;
+    update.ints.push_back(p);
+  }
+  else if (desc->type == "bool")
+  {
+    // OpenCV reads YAML booleans as strings.
+    const std::string s = node.isString() ? static_cast<std::string>(node) : std::string();
+    dynamic_reconfigure::BoolParameter p;
+    p.name = key;
+    if (s == "true" || s == "True" || s == "TRUE")
+      p.value = true;
+    else if (s == "false" || s == "False" || s == "FALSE")
+      p.value = false;
+    else
+      return "'" + path + "': " + key + " must be true or false";
+    update.bools.push_back(p);
+  }
+  else
+  {
+    return "'" + path + "': parameter '" + key + "' has unsupported type " + desc->type;
+  }
+  return std::string();
+}
+
 // Reads a YAML map into a dynamic_reconfigure config of either nodelet (TorsoTrackerConfig, SilhouetteConfig).
 template <typename Config>
 std::string loadYaml(const std::string& path, Config* config, const std::set<std::string>& skip)
@@ -181,58 +241,9 @@ std::string loadYaml(const std::string& path, Config* config, const std::set<std
                              });
       if (it == descriptions.end())
         return "'" + path + "': unknown parameter '" + key + "'";
-      const auto& desc = *it;
-      std::ostringstream range;
-      if (desc->type == "double")
-      {
-        if (!node.isReal() && !node.isInt())
-          return "'" + path + "': " + key + " must be a number";
-        const double v = static_cast<double>(node);
-        const double lo = describedValue<double>(desc, min), hi = describedValue<double>(desc, max);
-        if (!std::isfinite(v) || v < lo || v > hi)
-        {
-          range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
-          return range.str();
-        }
-        dynamic_reconfigure::DoubleParameter p;
-        p.name = key;
-        p.value = v;
-        update.doubles.push_back(p);
-      }
-      else if (desc->type == "int")
-      {
-        if (!node.isInt())
-          return "'" + path + "': " + key + " must be an integer";
-        const int v = static_cast<int>(node);
-        const int lo = describedValue<int>(desc, min), hi = describedValue<int>(desc, max);
-        if (v < lo || v > hi)
-        {
-          range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
-          return range.str();
-        }
-        dynamic_reconfigure::IntParameter p;
-        p.name = key;
-        p.value = v;
-        update.ints.push_back(p);
-      }
-      else if (desc->type == "bool")
-      {
-        // OpenCV reads YAML booleans as strings.
-        const std::string s = node.isString() ? static_cast<std::string>(node) : std::string();
-        dynamic_reconfigure::BoolParameter p;
-        p.name = key;
-        if (s == "true" || s == "True" || s == "TRUE")
-          p.value = true;
-        else if (s == "false" || s == "False" || s == "FALSE")
-          p.value = false;
-        else
-          return "'" + path + "': " + key + " must be true or false";
-        update.bools.push_back(p);
-      }
-      else
-      {
-        return "'" + path + "': parameter '" + key + "' has unsupported type " + desc->type;
-      }
+      const std::string error = parseEntry(path, key, node, *it, min, max, &update);
+      if (!error.empty())
+        return error;
     }
   }
   catch (const cv::Exception& e)

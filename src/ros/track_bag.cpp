@@ -125,6 +125,39 @@ bool parseNumber(const std::string& text, double* out)
   return true;
 }
 
+// --fps, --start, --prime, --max-frames: an empty string or what is wrong with `text`.
+std::string parseNumericOption(const std::string& arg, const std::string& text, Options* opt)
+{
+  if (arg == "--prime" || arg == "--max-frames")
+  {
+    int64_t v = 0;
+    if (!parseCount(text, arg == "--prime" ? 0 : 1, arg == "--prime" ? 200 : 1000000000000LL, &v))
+      return arg + (arg == "--prime" ? " needs a whole number in 0..200" : " needs a whole number >= 1") + ", not '" +
+             text + "'";
+    if (arg == "--prime")
+      opt->prime = static_cast<int>(v);
+    else
+      opt->max_frames = v;
+    return std::string();
+  }
+  double v = 0.0;
+  if (!parseNumber(text, &v))
+    return arg + " needs a number, not '" + text + "'";
+  if (arg == "--fps")
+  {
+    if (v <= 0.0 || v > 1e6)
+      return "--fps must be > 0 (and at most 1e6), not '" + text + "'";
+    opt->fps = v;
+    opt->fps_given = true;
+    return std::string();
+  }
+  if (v < 0.0 || v > 4e9)
+    return "--start must be between 0 and 4e9 seconds, not '" + text + "'";
+  opt->start = v;
+  opt->start_given = true;
+  return std::string();
+}
+
 // Returns an empty string or what is wrong with the arguments.
 std::string parseArgs(int argc, char** argv, Options* opt)
 {
@@ -157,43 +190,14 @@ std::string parseArgs(int argc, char** argv, Options* opt)
         return arg + " needs a value";
       opt->topic_given = opt->topic_given || arg == "--topic";
     }
-    else if (arg == "--prime" || arg == "--max-frames")
-    {
-      std::string text;
-      int64_t v = 0;
-      if (!value(&text))
-        return arg + " needs a value";
-      if (!parseCount(text, arg == "--prime" ? 0 : 1, arg == "--prime" ? 200 : 1000000000000LL, &v))
-        return arg + (arg == "--prime" ? " needs a whole number in 0..200" : " needs a whole number >= 1") +
-               ", not '" + text + "'";
-      if (arg == "--prime")
-        opt->prime = static_cast<int>(v);
-      else
-        opt->max_frames = v;
-    }
-    else if (arg == "--fps" || arg == "--start")
+    else if (arg == "--prime" || arg == "--max-frames" || arg == "--fps" || arg == "--start")
     {
       // Negative numbers are values here, so read the next argument whatever it starts with.
       if (i + 1 >= argc)
         return arg + " needs a value";
-      const std::string text = argv[++i];
-      double v = 0.0;
-      if (!parseNumber(text, &v))
-        return arg + " needs a number, not '" + text + "'";
-      if (arg == "--fps")
-      {
-        if (v <= 0.0 || v > 1e6)
-          return "--fps must be > 0 (and at most 1e6), not '" + text + "'";
-        opt->fps = v;
-        opt->fps_given = true;
-      }
-      else
-      {
-        if (v < 0.0 || v > 4e9)
-          return "--start must be between 0 and 4e9 seconds, not '" + text + "'";
-        opt->start = v;
-        opt->start_given = true;
-      }
+      const std::string error = parseNumericOption(arg, argv[++i], opt);
+      if (!error.empty())
+        return error;
     }
     else
       return "unknown argument '" + arg + "'";
