@@ -39,6 +39,11 @@ struct BackgroundSubtractionParams
   /// pixels, 4x faster); its mask is scaled back (smoothly) to the input size before the opening and closing,
   /// which stay in input pixels. 0 = always the input size.
   int model_width = 0;
+  /// People who stop: the model is not updated where the previous frame's foreground was (grown by a few
+  /// pixels) for up to this many frames in a row per pixel; there the frame is classified against the last
+  /// background seen. A lasting change (a parked car) is learnt after that. 0 = off: the model learns
+  /// everything at learning_rate (a person standing still is absorbed after about 0.1 / learning_rate frames).
+  int hold_still_frames = 0;
 };
 
 /// Empty when the parameters are usable; otherwise what is wrong with them.
@@ -89,6 +94,8 @@ private:
   void seed(const cv::Mat& background);
   void bootstrap(const cv::Mat& image);
   cv::Mat scaled(const cv::Mat& image) const;
+  void applyModel(const cv::Mat& work);
+  void updateStill(const cv::Mat& work);
   void toInputSize(const cv::Size& size, cv::Mat& silhouette, cv::Mat* raw) const;
 
   BackgroundSubtractionParams params_;
@@ -100,6 +107,8 @@ private:
   bool initialised_ = false;
   std::vector<cv::Mat> samples_;  ///< the initial median's frames so far (while !initialised_)
   cv::Mat median_;                ///< their per-pixel median
+  cv::Mat background_;            ///< hold_still_frames: the background last seen, per pixel (working scale)
+  cv::Mat still_;                 ///< hold_still_frames: consecutive foreground frames per pixel (CV_16U)
 };
 
 /// Per-pixel median of equally sized frames of one type (CV_8UC1 or CV_8UC3); the lower middle value for

@@ -35,6 +35,8 @@ std::string validateBackgroundParams(const BackgroundSubtractionParams& p)
     e << "init_frames " << p.init_frames << " outside 0..200";
   else if (p.init_stride < 1 || p.init_stride > 1000)
     e << "init_stride " << p.init_stride << " outside 1..1000";
+  else if (p.hold_still_frames < 0 || p.hold_still_frames > 100000)
+    e << "hold_still_frames " << p.hold_still_frames << " outside 0..100000";
   else if (p.model_width != 0 && (p.model_width < 16 || p.model_width > 8192))
     e << "model_width " << p.model_width << " must be 0 or in 16..8192";
   return e.str();
@@ -55,6 +57,7 @@ std::string BackgroundSubtraction::setParams(const BackgroundSubtractionParams& 
     return error;
   const bool rebuild = params.method != params_.method || params.history != params_.history ||
                        params.remove_shadows != params_.remove_shadows || params.model_width != params_.model_width ||
+                       params.hold_still_frames != params_.hold_still_frames ||
                        (!initialised_ && (params.init_frames != params_.init_frames ||
                                           params.init_stride != params_.init_stride));
   params_ = params;
@@ -78,6 +81,8 @@ void BackgroundSubtraction::build()
   initialised_ = false;
   samples_.clear();
   median_.release();
+  background_.release();
+  still_.release();
 }
 
 void BackgroundSubtraction::applyThresholds()
@@ -192,6 +197,7 @@ void BackgroundSubtraction::seed(const cv::Mat& background)
   // A learning rate of 1 restarts the model from this one image.
   cv::Mat ignored;
   model_->apply(background, ignored, 1.0);
+  background.copyTo(background_);
   initialised_ = true;
   samples_.clear();
   median_.release();
@@ -250,6 +256,57 @@ void BackgroundSubtraction::bootstrap(const cv::Mat& image)
     seed(median_);
 }
 
+// The model on one frame. With hold_still_frames, the pixels of the last foreground (grown) that have not been
+// foreground for that long yet are shown to the model as the background last seen, so it does not learn a person
+// who stops, and they are classified against that background instead.
+void BackgroundSubtraction::applyModel(const cv::Mat& work)
+{
+  initialised_ = true;
+  if (params_.hold_still_frames <= 0 || still_.size() != work.size() || background_.size() != work.size() ||
+      background_.type() != work.type())
+  {
+    model_->apply(work, raw_, params_.learning_rate);
+    if (params_.hold_still_frames > 0)
+      updateStill(work);
+    return;
+  }
+  cv::Mat protect = still_ > 0;
+  cv::dilate(protect, protect, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+  protect &= still_ < params_.hold_still_frames;
+  if (cv::countNonZero(protect) == 0)
+  {
+    model_->apply(work, raw_, params_.learning_rate);
+    updateStill(work);
+    return;
+  }
+  cv::Mat shown = work.clone();
+  background_.copyTo(shown, protect);
+  model_->apply(shown, raw_, params_.learning_rate);
+  const cv::Rect box = cv::boundingRect(protect);  // the difference test only where it is needed
+  const cv::Mat own = differenceMask(work(box), background_(box), params_.var_threshold, kInitialVariance,
+                                     params_.remove_shadows, params_.shadow_threshold);
+  cv::Mat target = raw_(box);
+  own.copyTo(target, protect(box));
+  updateStill(work);
+}
+
+// Counts the consecutive foreground frames per pixel and keeps the background last seen elsewhere.
+void BackgroundSubtraction::updateStill(const cv::Mat& work)
+{
+  if (still_.size() != work.size())
+    still_ = cv::Mat::zeros(work.size(), CV_16UC1);
+  if (background_.size() != work.size() || background_.type() != work.type())
+    work.copyTo(background_);
+  const cv::Mat foreground = raw_ == 255;
+  cv::add(still_, cv::Scalar(1), still_, foreground);
+  still_.setTo(0, ~foreground);
+  cv::Mat blended;  // smoothed a little over frames: one frame's noise would double the difference test's
+  cv::addWeighted(background_, 0.75, work, 0.25, 0.0, blended);
+  blended.copyTo(background_, raw_ == 0);
+  // Held long enough: a lasting change. It is the background from now on (the model learns it too).
+  work.copyTo(background_, still_ >= params_.hold_still_frames);
+}
+
 void BackgroundSubtraction::apply(const cv::Mat& image, cv::Mat& silhouette, cv::Mat* raw)
 {
   if (image.empty())
@@ -267,10 +324,7 @@ void BackgroundSubtraction::apply(const cv::Mat& image, cv::Mat& silhouette, cv:
   if (!initialised_ && params_.init_frames > 0)
     bootstrap(work);
   else
-  {
-    model_->apply(work, raw_, params_.learning_rate);
-    initialised_ = true;
-  }
+    applyModel(work);
   ++frames_seen_;
   toInputSize(image.size(), silhouette, raw);
   morph(silhouette, cv::MORPH_OPEN, params_.open_size);

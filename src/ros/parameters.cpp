@@ -276,6 +276,7 @@ BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& c)
   p.init_frames = c.init_frames;
   p.init_stride = c.init_stride;
   p.model_width = c.model_width;
+  p.hold_still_frames = c.hold_still_frames;
   return p;
 }
 

@@ -196,3 +196,43 @@ TEST(BackgroundInit, ModelAtHalfWidthGivesAFullSizeSilhouetteOfTheFigure)
   EXPECT_NE(bs.setParams(p), "") << "a width below 16 is refused";
 }
 }  // namespace torso_tracker
+
+namespace torso_tracker
+{
+namespace
+{
+// Frames a figure that stops in an empty, primed scene stays foreground (IoU >= 0.5), up to `limit`.
+int framesStoppedFigureStaysForeground(int hold_still_frames, int limit)
+{
+  const cv::Mat bg = texture(kScene);
+  BackgroundSubtractionParams p;
+  p.learning_rate = 0.002;
+  p.hold_still_frames = hold_still_frames;
+  BackgroundSubtraction bs(p);
+  bs.prime({scene(bg, 0, cv::Rect()), scene(bg, 1, cv::Rect()), scene(bg, 2, cv::Rect())});
+  cv::Mat sil;
+  for (int i = 0; i < 20; ++i)  // walks in, then stops at x = 80
+    bs.apply(scene(bg, 10 + i, cv::Rect(20 + 3 * i, 30, 30, 50)), sil);
+  const cv::Rect still(80, 30, 30, 50);
+  for (int i = 0; i < limit; ++i)
+  {
+    bs.apply(scene(bg, 30 + i, still), sil);
+    if (iou(sil, still) < 0.5)
+      return i;
+  }
+  return limit;
+}
+}  // namespace
+
+TEST(BackgroundInit, WithHoldStillAFigureThatStopsStaysForegroundForThreeHundredFrames)
+{
+  EXPECT_GE(framesStoppedFigureStaysForeground(300, 320), 290);
+  // Without it the model absorbs the figure within about 50 frames: the check can fail.
+  EXPECT_LT(framesStoppedFigureStaysForeground(0, 320), 100);
+}
+
+TEST(BackgroundInit, WithHoldStillALastingChangeIsLearntAfterTheHoldFrames)
+{
+  EXPECT_LT(framesStoppedFigureStaysForeground(100, 400), 250);  // 100 frames held, then about 50 to learn it
+}
+}  // namespace torso_tracker
