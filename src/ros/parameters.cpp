@@ -67,6 +67,7 @@ PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
   FigureTrackingParams& fig = params.figures;
   fig.max_figures = config.max_figures;
   fig.min_figure_fraction = config.min_figure_fraction;
+  fig.min_image_fraction = config.min_image_fraction;
   fig.max_bridge = config.max_bridge;
   fig.gate_distance = config.gate_distance;
   fig.gate_area_ratio = config.gate_area_ratio;
@@ -127,6 +128,7 @@ void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
   const FigureTrackingParams& fig = params.figures;
   config->max_figures = fig.max_figures;
   config->min_figure_fraction = fig.min_figure_fraction;
+  config->min_image_fraction = fig.min_image_fraction;
   config->max_bridge = fig.max_bridge;
   config->gate_distance = fig.gate_distance;
   config->gate_area_ratio = fig.gate_area_ratio;
@@ -145,17 +147,77 @@ namespace
 // Keys of config/default.yaml that only the nodelet reads.
 const std::set<std::string> kRosLayerKeys = {"queue_size", "lazy"};
 
-template <typename T>
-T describedValue(const TorsoTrackerConfig::AbstractParamDescriptionConstPtr& desc, const TorsoTrackerConfig& config)
+template <typename T, typename Desc, typename Config>
+T describedValue(const Desc& desc, const Config& config)
 {
   boost::any value;
   desc->getValue(config, value);
   return boost::any_cast<T>(value);
 }
 
-}  // namespace
+// One key of a parameter file: checked against the cfg's type and range, then added to `update`.
+template <typename Config, typename Desc>
+std::string parseEntry(const std::string& path, const std::string& key, const cv::FileNode& node, const Desc& desc,
+                       const Config& min, const Config& max, dynamic_reconfigure::Config* update_out)
+{
+  dynamic_reconfigure::Config& update = *update_out;
+  std::ostringstream range;
+  if (desc->type == "double")
+  {
+    if (!node.isReal() && !node.isInt())
+      return "'" + path + "': " + key + " must be a number";
+    const double v = static_cast<double>(node);
+    const double lo = describedValue<double>(desc, min), hi = describedValue<double>(desc, max);
+    if (!std::isfinite(v) || v < lo || v > hi)
+    {
+      range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
+      return range.str();
+    }
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = key;
+    p.value = v;
+    update.doubles.push_back(p);
+  }
+  else if (desc->type == "int")
+  {
+    if (!node.isInt())
+      return "'" + path + "': " + key + " must be an integer";
+    const int v = static_cast<int>(node);
+    const int lo = describedValue<int>(desc, min), hi = describedValue<int>(desc, max);
+    if (v < lo || v > hi)
+    {
+      range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
+      return range.str();
+    }
+    dynamic_reconfigure::IntParameter p;
+    p.name = key;
+    p.value = v;
+    update.ints.push_back(p);
+  }
+  else if (desc->type == "bool")
+  {
+    // OpenCV reads YAML booleans as strings.
+    const std::string s = node.isString() ? static_cast<std::string>(node) : std::string();
+    dynamic_reconfigure::BoolParameter p;
+    p.name = key;
+    if (s == "true" || s == "True" || s == "TRUE")
+      p.value = true;
+    else if (s == "false" || s == "False" || s == "FALSE")
+      p.value = false;
+    else
+      return "'" + path + "': " + key + " must be true or false";
+    update.bools.push_back(p);
+  }
+  else
+  {
+    return "'" + path + "': parameter '" + key + "' has unsupported type " + desc->type;
+  }
+  return std::string();
+}
 
-std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
+// Reads a YAML map into a dynamic_reconfigure config of either nodelet (TorsoTrackerConfig, SilhouetteConfig).
+template <typename Config>
+std::string loadYaml(const std::string& path, Config* config, const std::set<std::string>& skip)
 {
   std::ifstream in(path);
   if (!in)
@@ -176,72 +238,23 @@ std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
     const cv::FileNode root = fs.root();
     if (!root.isMap())
       return "'" + path + "' is not a YAML map of parameter: value";
-    const TorsoTrackerConfig min = TorsoTrackerConfig::__getMin__();
-    const TorsoTrackerConfig max = TorsoTrackerConfig::__getMax__();
-    const auto& descriptions = TorsoTrackerConfig::__getParamDescriptions__();
+    const Config min = Config::__getMin__();
+    const Config max = Config::__getMax__();
+    const auto& descriptions = Config::__getParamDescriptions__();
     for (const std::string& key : root.keys())
     {
-      if (kRosLayerKeys.count(key) != 0)
+      if (skip.count(key) != 0)
         continue;
       const cv::FileNode node = root[key];
       auto it = std::find_if(descriptions.begin(), descriptions.end(),
-                             [&key](const TorsoTrackerConfig::AbstractParamDescriptionConstPtr& d) {
+                             [&key](const typename Config::AbstractParamDescriptionConstPtr& d) {
                                return d->name == key;
                              });
       if (it == descriptions.end())
         return "'" + path + "': unknown parameter '" + key + "'";
-      const auto& desc = *it;
-      std::ostringstream range;
-      if (desc->type == "double")
-      {
-        if (!node.isReal() && !node.isInt())
-          return "'" + path + "': " + key + " must be a number";
-        const double v = static_cast<double>(node);
-        const double lo = describedValue<double>(desc, min), hi = describedValue<double>(desc, max);
-        if (!std::isfinite(v) || v < lo || v > hi)
-        {
-          range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
-          return range.str();
-        }
-        dynamic_reconfigure::DoubleParameter p;
-        p.name = key;
-        p.value = v;
-        update.doubles.push_back(p);
-      }
-      else if (desc->type == "int")
-      {
-        if (!node.isInt())
-          return "'" + path + "': " + key + " must be an integer";
-        const int v = static_cast<int>(node);
-        const int lo = describedValue<int>(desc, min), hi = describedValue<int>(desc, max);
-        if (v < lo || v > hi)
-        {
-          range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
-          return range.str();
-        }
-        dynamic_reconfigure::IntParameter p;
-        p.name = key;
-        p.value = v;
-        update.ints.push_back(p);
-      }
-      else if (desc->type == "bool")
-      {
-        // OpenCV reads YAML booleans as strings.
-        const std::string s = node.isString() ? static_cast<std::string>(node) : std::string();
-        dynamic_reconfigure::BoolParameter p;
-        p.name = key;
-        if (s == "true" || s == "True" || s == "TRUE")
-          p.value = true;
-        else if (s == "false" || s == "False" || s == "FALSE")
-          p.value = false;
-        else
-          return "'" + path + "': " + key + " must be true or false";
-        update.bools.push_back(p);
-      }
-      else
-      {
-        return "'" + path + "': parameter '" + key + "' has unsupported type " + desc->type;
-      }
+      const std::string error = parseEntry(path, key, node, *it, min, max, &update);
+      if (!error.empty())
+        return error;
     }
   }
   catch (const cv::Exception& e)
@@ -250,6 +263,37 @@ std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
   }
   config->__fromMessage__(update);
   return std::string();
+}
+}  // namespace
+
+std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
+{
+  return loadYaml(path, config, kRosLayerKeys);
+}
+
+BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& c)
+{
+  BackgroundSubtractionParams p;
+  p.method = c.method == 1 ? BackgroundMethod::KNN : BackgroundMethod::MOG2;
+  p.history = c.history;
+  p.var_threshold = c.var_threshold;
+  p.dist2_threshold = c.dist2_threshold;
+  p.remove_shadows = c.remove_shadows;
+  p.shadow_threshold = c.shadow_threshold;
+  // The slider is continuous; anything below 0 means "automatic".
+  p.learning_rate = c.learning_rate < 0.0 ? -1.0 : c.learning_rate;
+  p.open_size = c.open_size;
+  p.close_size = c.close_size;
+  p.init_frames = c.init_frames;
+  p.init_stride = c.init_stride;
+  p.model_width = c.model_width;
+  p.hold_still_frames = c.hold_still_frames;
+  return p;
+}
+
+std::string loadSilhouetteConfigFile(const std::string& path, SilhouetteConfig* config)
+{
+  return loadYaml(path, config, kRosLayerKeys);
 }
 
 }  // namespace torso_tracker
