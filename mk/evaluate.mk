@@ -7,17 +7,17 @@
 # 0.76), at most MAX_ID_SWITCHES identity switches on the crossing (recorded 0), and the body-part scores
 # in pixels of the default variant (docs/evaluation.md, "Body parts in pixels"): segment purity >=
 # PURITY_FLOOR, share of frames with the torso isolated >= TORSO_ISOLATED_FLOOR, label accuracy >=
-# LABEL_ACCURACY_FLOOR. The part floors are 0 until the segmentation of issue 13 lands (quick set with the
-# segmentation of 48e7de3, before it: purity 0.679, torso isolated 0.133, label accuracy 0.446, mean IoU
-# 0.762); at 0 they still fail when no part score comes out at all (no /parts_ground_truth in the
-# generated bags, or no /torso from track_bag).
+# LABEL_ACCURACY_FLOOR. Quick set recorded with the Narrowing segmentation (issue 13): purity 0.722, torso
+# isolated 0.35, label accuracy 0.758 (before it, 48e7de3: 0.679, 0.133, 0.446, so the last two floors fail on
+# the thesis's segmentation); they also fail when no part score comes out at all (no /parts_ground_truth in
+# the generated bags, or no /torso from track_bag).
 TEST_HOOKS += test-accuracy
 EVAL_DATA := $(BUILD)/eval_data
 ACCURACY_FLOOR ?= 0.60
 MAX_ID_SWITCHES ?= 2
-PURITY_FLOOR ?= 0
-TORSO_ISOLATED_FLOOR ?= 0
-LABEL_ACCURACY_FLOOR ?= 0
+PURITY_FLOOR ?= 0.66
+TORSO_ISOLATED_FLOOR ?= 0.2
+LABEL_ACCURACY_FLOOR ?= 0.65
 ACCURACY_XML := $(BUILD)/test_results/torso_tracker/accuracy.xml
 .PHONY: evaluate test-accuracy
 
