@@ -10,7 +10,7 @@ open_size: 3
 close_size: 7
 init_frames: 20        # first background: per-pixel median of 20 frames ...
 init_stride: 5         # ... one every 5 frames (track_bag --camera samples the whole input instead)
-hold_still_frames: 300  # people who stop stay foreground this long (10 s at 30 Hz) before the model may learn them
+hold_still_frames: 100  # people who stop stay foreground this long (3.3 s at 30 Hz) before the model may learn them
 model_width: 384      # wider images are modelled at this width (768x576: 4x faster); the silhouette has the input size
 queue_size: 1         # read once: input queue
 lazy: true            # read once: subscribe the camera only while an output has a subscriber
