@@ -16,8 +16,12 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,7 +44,7 @@ const char* const kUsage =
     "usage: rosrun torso_tracker track_bag --input IN --output OUT.bag [--topic /silhouette]\n"
     "                                      [--params F.yaml] [--debug] [--quiet]\n"
     "                                      [--fps 30] [--start 0] [--frame-id camera] [--max-frames N]\n"
-    "                                      [--camera [--silhouette-params F.yaml] [--prime N]]\n"
+    "                                      [--camera [--silhouette-params F.yaml] [--prime N]] [--keep-partial]\n"
     "\n"
     "Runs the torso tracker (the same code as the nodelet) over every image of IN and writes /torso\n"
     "(torso_tracker/TorsoStamped, the primary figure) and /torsos (torso_tracker/TorsoArray, every tracked\n"
@@ -66,7 +70,11 @@ const char* const kUsage =
     "thresholded, which only suits silhouette videos.\n"
     "\n"
     "  --input IN        bag, folder of PNGs or video file to read\n"
-    "  --output OUT.bag  bag to write (overwritten; only the outputs are written)\n"
+    "  --output OUT.bag  bag to write (overwritten; only the outputs are written). It is written to a temporary\n"
+    "                    file beside it (.OUT.bag.XXXXXX) and renamed when the run succeeds, so a failed run\n"
+    "                    leaves no partial bag. It must be a regular file (not a device, FIFO or folder) and\n"
+    "                    not one of the inputs (exit 2).\n"
+    "  --keep-partial    after a failed run, keep what was written in OUT.bag\n"
     "  --topic T         image topic in IN.bag (default /silhouette; with --camera /camera/image_raw)\n"
     "  --params F.yaml   parameter file with the keys of config/default.yaml (default: the cfg defaults)\n"
     "  --debug           also write /debug_image (bgr8); with --camera also /silhouette (mono8)\n"
@@ -74,14 +82,18 @@ const char* const kUsage =
     "  --silhouette-params F.yaml  front end parameters (keys of config/silhouette.yaml)\n"
     "  --prime N         frames of the offline initial background (0..200; default init_frames of the file)\n"
     "  --max-frames N    stop after N frames (and prime from those only)\n"
-    "  --fps F           frame rate of a folder or video (default 30; > 0); ignored for a bag\n"
+    "  --fps F           frame rate of a folder or video (default 30; > 0); ignored for a bag. With --start,\n"
+    "                    the last frame's stamp must stay within ROS time (< 4294967295 s), else exit 2\n"
     "  --start S         stamp of the first frame of a folder or video [s] (default 0)\n"
     "  --frame-id ID     header.frame_id of a folder's or video's frames (default camera)\n"
     "  --quiet           no progress on stderr\n"
     "  --help            this text\n"
     "\n"
     "Progress goes to stderr (every 0.5 s), a summary to stdout.\n"
-    "Exit status: 0 done, 1 bad input (file, folder, video, topic, type, parameters), 2 bad arguments.\n"
+    "PNG files whose header gives more pixels than the size limit (8192 px a side, 25 Mpx) are skipped\n"
+    "without being decoded.\n"
+    "Exit status: 0 done, 1 bad input (file, folder, video, topic, type, parameters, a corrupted bag message)\n"
+    "or output that cannot be written, 2 bad arguments (also: --output is an input, stamps out of range).\n"
     "\n"
     "Examples:\n"
     "  track_bag --input rosbag/demo.bag --output /tmp/out.bag --debug\n"
@@ -94,7 +106,7 @@ struct Options
   std::string input, output, topic = "/silhouette", params, frame_id = "camera", silhouette_params;
   double fps = 30.0, start = 0.0;
   bool fps_given = false, start_given = false, topic_given = false;
-  bool debug = false, quiet = false, help = false, camera = false;
+  bool debug = false, quiet = false, help = false, camera = false, keep_partial = false;
   int prime = -1;         ///< -1: init_frames of the front end's parameters
   int64_t max_frames = -1;
 };
@@ -178,6 +190,8 @@ std::string parseArgs(int argc, char** argv, Options* opt)
       opt->quiet = true;
     else if (arg == "--camera")
       opt->camera = true;
+    else if (arg == "--keep-partial")
+      opt->keep_partial = true;
     else if (arg == "--input" || arg == "--output" || arg == "--topic" || arg == "--params" || arg == "--frame-id" ||
              arg == "--silhouette-params")
     {
@@ -317,19 +331,32 @@ public:
   {
     if (it_ == view_->end())
       return false;
-    const rosbag::MessageInstance& m = *it_;
-    frame->image = m.instantiate<sensor_msgs::Image>();
-    if (!frame->image)
-      throw std::runtime_error("a message on '" + topic_ + "' is not a sensor_msgs/Image");
-    frame->receive_time = m.getTime();
-    frame->skipped.clear();
-    ++it_;
+    const uint64_t index = index_++;
+    try
+    {
+      const rosbag::MessageInstance& m = *it_;
+      frame->receive_time = m.getTime();
+      frame->image = m.instantiate<sensor_msgs::Image>();
+      if (!frame->image)
+        throw std::runtime_error("not a sensor_msgs/Image");
+      frame->skipped.clear();
+      ++it_;
+    }
+    catch (const std::exception& e)
+    {
+      // A corrupted bag: name the message (a StreamOverrunException says only "Buffer Overrun").
+      char when[48];
+      std::snprintf(when, sizeof when, "%u.%09u", frame->receive_time.sec, frame->receive_time.nsec);
+      throw std::runtime_error("cannot read message " + std::to_string(index) + " (counting from 0) on '" + topic_ +
+                               "' of '" + path_ + "', received at " + when + " s: " + e.what());
+    }
     return true;
   }
 
   int64_t total() const override { return view_ ? static_cast<int64_t>(view_->size()) : 0; }
   bool rewind() override
   {
+    index_ = 0;
     view_ = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(topic_));
     it_ = view_->begin();
     return true;
@@ -342,18 +369,65 @@ private:
   rosbag::Bag bag_;
   std::unique_ptr<rosbag::View> view_;
   rosbag::View::iterator it_;
+  uint64_t index_ = 0;
 };
+
+// Largest stamp a folder's or video's frame may get (ros::Time holds 32-bit seconds).
+constexpr double kMaxStamp = 4294967294.0;
+
+// Stamp of frame i of a folder or video.
+double frameStamp(const Options& opt, uint64_t i)
+{
+  return opt.start + static_cast<double>(i) / opt.fps;
+}
 
 // Header of frame i of a folder or video.
 std_msgs::Header syntheticHeader(const Options& opt, uint64_t i, ros::Time* receive)
 {
   std_msgs::Header h;
   h.seq = static_cast<uint32_t>(i);
-  h.stamp.fromSec(opt.start + static_cast<double>(i) / opt.fps);
+  const double stamp = frameStamp(opt, i);
+  if (!(stamp <= kMaxStamp))  // a video of unknown length (a known length is checked before the run)
+    throw std::runtime_error("frame " + std::to_string(i) + " would get the stamp " + std::to_string(stamp) +
+                             " s, beyond ROS time (--fps / --start)");
+  h.stamp.fromSec(stamp);
   h.frame_id = opt.frame_id;
   // rosbag refuses a receive time of 0.
   *receive = std::max(h.stamp, ros::TIME_MIN);
   return h;
+}
+
+// Width and height from a PNG's IHDR chunk (bytes 16..23 of the file); false if it does not start like a PNG.
+bool pngHeaderSize(const std::string& file, uint32_t* width, uint32_t* height)
+{
+  std::ifstream f(file, std::ios::binary);
+  unsigned char b[24] = {0};
+  f.read(reinterpret_cast<char*>(b), sizeof b);
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (f.gcount() != static_cast<std::streamsize>(sizeof b) || std::memcmp(b, kSignature, 8) != 0 ||
+      std::memcmp(b + 12, "IHDR", 4) != 0)
+    return false;
+  auto be32 = [](const unsigned char* p) {
+    return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | uint32_t(p[3]);
+  };
+  *width = be32(b + 16);
+  *height = be32(b + 20);
+  return true;
+}
+
+// Why a PNG must not be decoded (larger than the tracker's size limit, read from its header), or "".
+std::string pngTooLarge(const std::string& file)
+{
+  uint32_t w = 0, h = 0;
+  if (!pngHeaderSize(file, &w, &h))
+    return std::string();  // not a PNG header: imread reports it
+  const torso_tracker::PipelineParams limits;
+  if (w <= static_cast<uint32_t>(limits.max_image_side) && h <= static_cast<uint32_t>(limits.max_image_side) &&
+      static_cast<uint64_t>(w) * h <= static_cast<uint64_t>(limits.max_image_pixels))
+    return std::string();
+  return "'" + file + "' is " + std::to_string(w) + "x" + std::to_string(h) + " by its header, beyond the size limit (" +
+         std::to_string(limits.max_image_side) + " px a side, " + std::to_string(limits.max_image_pixels) +
+         " px); not decoded";
 }
 
 class FolderSource : public Source
@@ -392,6 +466,9 @@ public:
     ++index_;
     frame->image.reset();
     frame->skipped.clear();
+    frame->skipped = pngTooLarge(file);
+    if (!frame->skipped.empty())
+      return true;
     cv::Mat img;
     try
     {
@@ -435,6 +512,7 @@ public:
   }
 
   int64_t total() const override { return static_cast<int64_t>(files_.size()); }
+  const std::vector<std::string>& files() const { return files_; }
   bool rewind() override
   {
     index_ = 0;
@@ -690,6 +768,156 @@ std::string primeFrontEnd(const Options& opt, Source* source, torso_tracker::Cam
   return std::string();
 }
 
+// The output bag, written to a temporary file beside --output and renamed over it on success, so a failed run
+// leaves no partial bag (--keep-partial: the partial bag is renamed to --output instead). rosbag::Bag's destructor
+// closes the file and lets a write error escape (std::terminate), so a Bag whose close() failed is deliberately
+// never destroyed (the process ends right after).
+class OutputBag
+{
+public:
+  OutputBag(const std::string& path, bool keep_partial) : path_(path), keep_partial_(keep_partial) {}
+  OutputBag(const OutputBag&) = delete;
+  OutputBag& operator=(const OutputBag&) = delete;
+  ~OutputBag() { discard(); }
+
+  // Returns an empty string or why the output cannot be written.
+  std::string open()
+  {
+    struct stat st;
+    if (::stat(path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      return "cannot write output bag '" + path_ + "': " +
+             (S_ISDIR(st.st_mode) ? "it is a folder; give a bag file name" :
+                                    "not a regular file (a device, FIFO or socket); give a bag file name");
+    const std::filesystem::path out(path_);
+    const std::string dir = out.has_parent_path() ? out.parent_path().string() : std::string(".");
+    std::string name = dir + "/." + out.filename().string() + ".XXXXXX";
+    const int fd = ::mkstemp(&name[0]);
+    if (fd < 0)
+      return "cannot write output bag '" + path_ + "': cannot create a file in '" + dir + "': " + std::strerror(errno);
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(fd, 0666 & ~mask);
+    ::close(fd);
+    tmp_ = name;
+    bag_ = new rosbag::Bag;
+    try
+    {
+      bag_->open(tmp_, rosbag::bagmode::Write);
+    }
+    catch (const rosbag::BagException& e)
+    {
+      // The file header could not be written: close() would fail again, so the Bag is not destroyed.
+      ::unlink(tmp_.c_str());
+      tmp_.clear();
+      bag_ = nullptr;
+      return "cannot create output bag '" + path_ + "': " + e.what();
+    }
+    return std::string();
+  }
+
+  rosbag::Bag* bag() { return bag_; }
+
+  // Closes the bag and renames it to --output; returns an empty string or the error.
+  std::string commit()
+  {
+    try
+    {
+      bag_->close();
+    }
+    catch (const rosbag::BagException& e)
+    {
+      return writeError(e);
+    }
+    delete bag_;
+    bag_ = nullptr;
+    if (::rename(tmp_.c_str(), path_.c_str()) != 0)
+      return "cannot rename '" + tmp_ + "' to '" + path_ + "': " + std::strerror(errno);
+    tmp_.clear();
+    return std::string();
+  }
+
+  // The error line of a failed write.
+  std::string writeError(const rosbag::BagException& e) const
+  {
+    const int err = errno;
+    return "cannot write output bag '" + path_ + "': " + e.what() + (err ? std::string(" (") + std::strerror(err) + ")" : "") +
+           (keep_partial_ ? "; the partial bag is kept (--keep-partial)" : "; no output written");
+  }
+
+private:
+  // After a failure: removes the temporary file, or with --keep-partial renames it to --output.
+  void discard() noexcept
+  {
+    if (tmp_.empty())
+      return;
+    if (keep_partial_)
+    {
+      try
+      {
+        if (bag_)
+          bag_->close();
+        delete bag_;  // closed (or null): safe to destroy
+      }
+      catch (...)
+      {
+      }
+      bag_ = nullptr;
+      if (::rename(tmp_.c_str(), path_.c_str()) == 0)
+        std::cerr << "track_bag: the partial output is kept in '" << path_ << "' (--keep-partial)" << std::endl;
+    }
+    else
+      ::unlink(tmp_.c_str());
+    tmp_.clear();
+  }
+
+  std::string path_, tmp_;
+  bool keep_partial_;
+  rosbag::Bag* bag_ = nullptr;  ///< owned; leaked after a failed close (see above)
+};
+
+// --output must not be --input nor (a folder) one of its files: the same device and inode, or the same real path.
+std::string outputIsAnInput(const Options& opt, InputKind kind, const Source* source)
+{
+  struct stat out;
+  if (::stat(opt.output.c_str(), &out) != 0)
+    return std::string();  // does not exist yet: cannot be an input
+  std::vector<std::string> inputs{opt.input};
+  if (kind == InputKind::Folder)
+  {
+    const auto& files = static_cast<const FolderSource*>(source)->files();
+    inputs.insert(inputs.end(), files.begin(), files.end());
+  }
+  for (const std::string& in : inputs)
+  {
+    struct stat st;
+    if (::stat(in.c_str(), &st) == 0 && st.st_dev == out.st_dev && st.st_ino == out.st_ino)
+      return "--output '" + opt.output + "' is " + (in == opt.input ? "the input" : "the input file '" + in + "'") +
+             "; the output must never be one of the inputs";
+  }
+  return std::string();
+}
+
+// Stamps of a folder or video of known length must stay within ROS time; an empty string or the error.
+std::string stampsOutOfRange(const Options& opt, InputKind kind, const Source* source)
+{
+  if (kind == InputKind::Bag)
+    return std::string();
+  int64_t n = source->total();
+  if (opt.max_frames > 0)
+    n = n > 0 ? std::min(n, opt.max_frames) : opt.max_frames;
+  if (n <= 0)
+    return std::string();  // unknown length: checked frame by frame
+  const double last = frameStamp(opt, static_cast<uint64_t>(n - 1));
+  if (last <= kMaxStamp)
+    return std::string();
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "--fps %g with --start %g gives frame %ld (of %ld) the stamp %.6g s, beyond ROS time's range "
+                "(%.0f s)",
+                opt.fps, opt.start, static_cast<long>(n - 1), static_cast<long>(n), last, kMaxStamp);
+  return text;
+}
+
 struct RunState
 {
   uint64_t time_resets = 0, unreadable = 0, entries = 0, front_end_dropped = 0;
@@ -841,21 +1069,17 @@ int run(const Options& opt)
   const std::string open_error = openSource(opt, kind, &source);
   if (!open_error.empty())
     return fail(open_error);
-  std::error_code ec;
-  if (opt.output == opt.input || std::filesystem::equivalent(opt.output, opt.input, ec))
-    return fail("--output must differ from --input");
-  if (std::filesystem::is_directory(opt.output, ec))
-    return fail("--output '" + opt.output + "' is a folder; give a bag file name");
+  for (const std::string& error : {outputIsAnInput(opt, kind, source.get()), stampsOutOfRange(opt, kind, source.get())})
+    if (!error.empty())
+    {
+      std::cerr << "track_bag: error: " << error << std::endl;
+      return 2;
+    }
 
-  rosbag::Bag out;
-  try
-  {
-    out.open(opt.output, rosbag::bagmode::Write);
-  }
-  catch (const rosbag::BagException& e)
-  {
-    return fail("cannot create output bag '" + opt.output + "': " + e.what());
-  }
+  OutputBag out(opt.output, opt.keep_partial);
+  const std::string out_error = out.open();
+  if (!out_error.empty())
+    return fail(out_error);
   RunState st;
   st.t0 = st.last_progress = std::chrono::steady_clock::now();
   const int prime = opt.prime >= 0 ? opt.prime : (front_end ? front_end->params().init_frames : 0);
@@ -865,8 +1089,19 @@ int run(const Options& opt)
     if (!error.empty())
       return fail(error);
   }
-  loop(opt, source.get(), front_end.get(), &processor, &out, &st);
-  out.close();
+  try
+  {
+    errno = 0;
+    loop(opt, source.get(), front_end.get(), &processor, out.bag(), &st);
+  }
+  catch (const rosbag::BagException& e)
+  {
+    // Reading a bag throws std::runtime_error (see BagSource::next); a BagException here is the output's.
+    return fail((st.progress_shown ? "\n" : "") + out.writeError(e));
+  }
+  const std::string commit_error = out.commit();
+  if (!commit_error.empty())
+    return fail(commit_error);
   if (st.progress_shown)
     std::fprintf(stderr, "\n");
   return summarise(opt, kind, source.get(), processor, st);

@@ -1,11 +1,16 @@
 #!/usr/bin/python3
 """rostest: the offline tool track_bag on drawn bags, folders of PNGs, videos, the committed demo bag, and bad input."""
 import os
+import resource
 import shutil
+import signal
+import stat
+import struct
 import subprocess
 import sys
 import tempfile
 import unittest
+import zlib
 
 import cv2
 import numpy as np
@@ -343,6 +348,139 @@ class TrackBag(unittest.TestCase):
         self.assertEqual(r.returncode, 0)
         for words in ('folder of .png files', 'VideoCapture', '--fps F', '--start S', '--frame-id', 'Exit status'):
             self.assertIn(words, r.stdout)
+
+    # ---- issue 19: output that cannot be written, output = input, stamps out of range, PNG bombs, corrupted bags ----
+    def assert_no_output(self, out):
+        self.assertFalse(os.path.exists(out), 'a failed run left %s' % out)
+        d, name = os.path.split(out)
+        left = [f for f in os.listdir(d) if f.startswith('.' + name + '.')]
+        self.assertEqual(left, [], 'a failed run left its temporary file')
+
+    def test_unwritable_output_is_a_clear_error_not_a_crash(self):
+        fifo = os.path.join(self.tmp, 'out.fifo')
+        os.mkfifo(fifo)
+        plain = os.path.join(self.tmp, 'plain.txt')
+        with open(plain, 'w') as f:
+            f.write('x')
+        for out, reason in (('/dev/full', 'not a regular file'), (fifo, 'not a regular file'),
+                            (self.tmp, 'is a folder'),
+                            (os.path.join(self.tmp, 'no_such_dir', 'o.bag'), 'No such file or directory'),
+                            (os.path.join(plain, 'o.bag'), 'Not a directory')):
+            r = self.run_tool('--input', self.walk, '--output', out)
+            self.assertEqual(r.returncode, 1, (out, r.stderr))
+            self.assertNotIn('terminate called', r.stderr, out)
+            self.assertIn("error: cannot write output bag '%s'" % out, r.stderr, out)
+            self.assertIn(reason, r.stderr, out)
+        self.assertTrue(stat.S_ISFIFO(os.stat(fifo).st_mode), 'the FIFO was replaced')
+
+    def test_disk_filling_up_mid_run_is_a_clear_error_and_leaves_no_partial_bag(self):
+        # RLIMIT_FSIZE with SIGXFSZ ignored: a write past 500 kB fails (EFBIG) like a full disk (ENOSPC).
+        def limit():
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (500000, 500000))
+
+        for keep in (False, True):
+            out = os.path.join(self.tmp, 'full%d.bag' % keep)
+            args = [self.exe, '--input', self.walk, '--output', out, '--debug'] + (['--keep-partial'] if keep else [])
+            r = subprocess.run(args, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               universal_newlines=True, timeout=180, preexec_fn=limit, restore_signals=False)
+            self.assertEqual(r.returncode, 1, r.stderr)
+            self.assertNotIn('terminate called', r.stderr)
+            self.assertIn("error: cannot write output bag '%s'" % out, r.stderr)
+            self.assertIn('File too large', r.stderr)
+            if keep:
+                self.assertTrue(os.path.exists(out), '--keep-partial did not keep the partial bag')
+                self.assertEqual([f for f in os.listdir(self.tmp) if f.startswith('.full1.bag.')], [])
+            else:
+                self.assert_no_output(out)
+
+    def test_output_that_is_an_input_exits_2_and_touches_nothing(self):
+        folder = self.png_folder('self_pngs', self.walk_frames(6))
+        victim = os.path.join(folder, '0005.png')
+        with open(victim, 'rb') as f:
+            before = f.read()
+        link = os.path.join(self.tmp, 'walk_link.bag')
+        os.link(self.walk, link)
+        with open(self.walk, 'rb') as f:
+            walk_before = f.read()
+        for args in (['--input', folder, '--output', victim],
+                     ['--input', folder + '/', '--output', os.path.join(folder, '.', '0005.png')],
+                     ['--input', self.walk, '--output', os.path.join(self.tmp, '.', 'walk.bag')],
+                     ['--input', self.walk, '--output', link]):
+            r = self.run_tool(*args)
+            self.assertEqual(r.returncode, 2, (args, r.stderr))
+            self.assertIn('must never be one of the inputs', r.stderr, args)
+        with open(victim, 'rb') as f:
+            self.assertEqual(f.read(), before, 'the input PNG was overwritten')
+        with open(self.walk, 'rb') as f:
+            self.assertEqual(f.read(), walk_before, 'the input bag was overwritten')
+
+    def test_stamps_beyond_ros_time_are_rejected_before_the_run(self):
+        folder = self.png_folder('tiny_fps', self.walk_frames(12))
+        out = os.path.join(self.tmp, 'tiny_fps.bag')
+        for args in (['--fps', '1e-9'], ['--start', '4e9', '--fps', '1e-8'], ['--fps', '1e-9', '--max-frames', '6']):
+            r = self.run_tool('--input', folder, '--output', out, *args)
+            self.assertEqual(r.returncode, 2, (args, r.stderr))
+            self.assertIn('beyond ROS time', r.stderr, args)
+            self.assertNotIn('partial', r.stderr, args)
+            self.assert_no_output(out)
+        # 1e-9 fps is fine for 4 frames (last stamp 3e9 s).
+        r = self.run_tool('--input', folder, '--output', out, '--fps', '1e-9', '--max-frames', '4')
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(len(self.read(out, '/torso')), 4)
+
+    def test_png_larger_than_the_size_limit_is_refused_from_its_header_before_decoding(self):
+        folder = self.png_folder('bomb', self.walk_frames(4))
+        # A real decompression bomb: 16000x16000 1-bit grey (256 Mpx once decoded to mono8), ~30 KB.
+        w = h = 16000
+        row = b'\x00' + b'\x00' * (w // 8)
+        def chunk(kind, data):
+            return struct.pack('>I', len(data)) + kind + data + struct.pack('>I', zlib.crc32(kind + data) & 0xffffffff)
+        png = (b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', w, h, 1, 0, 0, 0, 0)) +
+               chunk(b'IDAT', zlib.compress(row * h, 9)) + chunk(b'IEND', b''))
+        with open(os.path.join(folder, '0001.png'), 'wb') as f:
+            f.write(png)
+        out = os.path.join(self.tmp, 'bomb.bag')
+        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe, '--input', folder, '--output', out],
+                           stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=180)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn('0001.png', r.stderr)
+        self.assertIn('16000x16000', r.stderr)
+        self.assertIn('not decoded', r.stderr)
+        self.assertIn('unreadable:      1', r.stdout)
+        self.assertEqual([m.header.seq for _, m, _ in self.read(out, '/torso')], [0, 2, 3])
+        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
+        self.assertLess(maxrss, 250000, 'track_bag used %d kB: the PNG was decoded' % maxrss)
+
+    def test_corrupted_bag_message_is_named_and_leaves_no_partial_output(self):
+        path = os.path.join(self.tmp, 'corrupt.bag')
+        with rosbag.Bag(path, 'w') as bag:
+            for i in range(6):
+                stamp = rospy.Time(100 + i)
+                bag.write('/silhouette', bag_test_utils.image_msg(bag_test_utils.figure(), stamp, i), stamp)
+        with open(path, 'rb') as f:
+            data = bytearray(f.read())
+        # Message 3: after its encoding string come is_bigendian (1 byte), step (4) and the data length (4).
+        pos, marker = -1, b'\x05\x00\x00\x00mono8'
+        for _ in range(4):
+            pos = data.index(marker, pos + 1)
+        length_at = pos + len(marker) + 5
+        (length,) = struct.unpack('<I', bytes(data[length_at:length_at + 4]))
+        self.assertEqual(length, 160 * 120)
+        data[length_at:length_at + 4] = struct.pack('<I', length + 10000000)  # 10 MB past the record's end
+        with open(path, 'wb') as f:
+            f.write(data)
+        out = os.path.join(self.tmp, 'corrupt_out.bag')
+        r = self.run_tool('--input', path, '--output', out)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("message 3 (counting from 0) on '/silhouette'", r.stderr)
+        self.assertIn('103.000000000', r.stderr)
+        self.assertNotIn('terminate called', r.stderr)
+        self.assert_no_output(out)
+        r = self.run_tool('--input', path, '--output', out, '--keep-partial')
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertEqual([m.header.seq for _, m, _ in self.read(out, '/torso')], [0, 1, 2])
 
 if __name__ == '__main__':
     rostest.rosrun(PKG, 'track_bag', TrackBag, sys.argv)
