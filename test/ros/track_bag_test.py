@@ -460,7 +460,8 @@ class TrackBag(unittest.TestCase):
                 stamp = rospy.Time(100 + i)
                 bag.write('/silhouette', bag_test_utils.image_msg(bag_test_utils.figure(), stamp, i), stamp)
         with open(path, 'rb') as f:
-            data = bytearray(f.read())
+            original = f.read()
+        data = bytearray(original)
         # Message 3: after its encoding string come is_bigendian (1 byte), step (4) and the data length (4).
         pos, marker = -1, b'\x05\x00\x00\x00mono8'
         for _ in range(4):
@@ -481,6 +482,21 @@ class TrackBag(unittest.TestCase):
         r = self.run_tool('--input', path, '--output', out, '--keep-partial')
         self.assertEqual(r.returncode, 1, r.stderr)
         self.assertEqual([m.header.seq for _, m, _ in self.read(out, '/torso')], [0, 1, 2])
+        # A corrupted record header: message 2's op (0x02, message data) made 0x09.
+        with open(path, 'wb') as f:
+            f.write(original)
+        pos = -1
+        for _ in range(3):
+            pos = original.index(b'op=\x02', pos + 1)
+        with open(path, 'r+b') as f:
+            f.seek(pos + 3)
+            f.write(b'\x09')
+        out2 = os.path.join(self.tmp, 'corrupt_header_out.bag')
+        r = self.run_tool('--input', path, '--output', out2)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("message 2 (counting from 0) on '/silhouette'", r.stderr)
+        self.assertNotIn('terminate called', r.stderr)
+        self.assert_no_output(out2)
 
 if __name__ == '__main__':
     rostest.rosrun(PKG, 'track_bag', TrackBag, sys.argv)
