@@ -346,7 +346,8 @@ class TrackBag(unittest.TestCase):
     def test_help_explains_the_inputs(self):
         r = self.run_tool('--help')
         self.assertEqual(r.returncode, 0)
-        for words in ('folder of .png files', 'VideoCapture', '--fps F', '--start S', '--frame-id', 'Exit status'):
+        for words in ('folder of .png files', 'VideoCapture', '--fps F', '--start S', '--frame-id', 'Exit status',
+                      '--keep-partial', 'temporary', 'size limit'):
             self.assertIn(words, r.stdout)
 
     # ---- issue 19: output that cannot be written, output = input, stamps out of range, PNG bombs, corrupted bags ----
