@@ -49,15 +49,23 @@ add_library(torso_tracker_core
   src/core/figure_tracking.cpp
   src/core/pipeline.cpp
   src/core/debug_drawing.cpp
-  src/core/background_subtraction.cpp)
-target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS})
+  src/core/background_subtraction.cpp
+  src/core/confidence.cpp)
+# The frozen confidence model (config/confidence_model.yaml) compiled in as the default (issue 14).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/confidence_model.yaml)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/config/confidence_model.yaml TORSO_TRACKER_CONFIDENCE_MODEL)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc.tmp
+  "static const char* const kDefaultConfidenceModelYaml = R\"torso_model(${TORSO_TRACKER_CONFIDENCE_MODEL})torso_model\";\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc.tmp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc COPYONLY)
+target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(torso_tracker_core PUBLIC ${OpenCV_LIBS} PRIVATE CGAL::CGAL Eigen3::Eigen)
 
 # ---- ROS layer -----------------------------------------------------------------------------------
 include_directories(include ${catkin_INCLUDE_DIRS})
 
 add_library(torso_tracker_ros src/ros/conversions.cpp src/ros/parameters.cpp src/ros/image_input.cpp
-  src/ros/frame_processor.cpp src/ros/lazy_input.cpp src/ros/exceptions.cpp)
+  src/ros/frame_processor.cpp src/ros/lazy_input.cpp src/ros/exceptions.cpp src/ros/feature_csv.cpp)
 target_link_libraries(torso_tracker_ros torso_tracker_core ${catkin_LIBRARIES})
 add_dependencies(torso_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 

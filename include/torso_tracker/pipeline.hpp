@@ -2,6 +2,7 @@
 #pragma once
 
 #include <torso_tracker/body_labelling.hpp>
+#include <torso_tracker/confidence.hpp>
 #include <torso_tracker/contour_sampling.hpp>
 #include <torso_tracker/figure_tracking.hpp>
 #include <torso_tracker/flow_segmentation.hpp>
@@ -23,6 +24,7 @@ struct PipelineParams
   LabellingParams labelling;
   FigureTrackingParams figures;     ///< several people (thesis 6.3.1)
   bool label_parts = true;          ///< label head, arms and legs (thesis 6.1); false: only "torso"
+  ConfidenceModel confidence_model = defaultConfidenceModel();  ///< confidence = its probability (not with Thesis)
   int max_image_side = 8192;        ///< larger images are refused (documented size limit) [px]
   long max_image_pixels = 25000000; ///< larger images are refused [px]
 };
@@ -40,6 +42,7 @@ struct FrameResult
   std::vector<FigureResult> figures;  ///< every live track, lowest id first (thesis 6.3.1)
   int primary = -1;              ///< index into figures of the primary figure, -1 when no track was seen
   std::vector<Segmentation> merged;   ///< blobs of several overlapping people (their tracks are occluded)
+  std::vector<ConfidenceFeatures> confidence_features;  ///< per entry of figures (confidence.hpp)
 };
 
 class Pipeline
@@ -67,6 +70,7 @@ private:
 
   PipelineParams params_;
   FigureTracker figure_tracker_;
+  ConfidenceEstimator confidence_;
 };
 
 }  // namespace torso_tracker

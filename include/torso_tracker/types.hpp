@@ -50,7 +50,9 @@ struct TorsoEstimate
 {
   bool valid = false;           ///< false: no torso this frame (box empty, confidence 0)
   cv::Rect2f box;               ///< torso box in input pixels
-  float confidence = 0.f;       ///< 0..1
+  float confidence = 0.f;       ///< 0..1: the calibrated probability that box has IoU >= 0.5 with the true torso
+                                ///< (confidence.hpp); with TrackerMethod::Thesis the thesis's area confidence
+  float area_confidence = 0.f;  ///< the thesis's confidence (area confidence eq. 3.6, combine, match, hold)
   int segment_index = -1;       ///< index into Segmentation::segments, -1 when combined or synthesised
   std::vector<cv::Point2f> vertices;  ///< the torso's contour vertices (inside the box)
   std::string source;           ///< "init", "largest", "combined", "matched", "held", "none"

@@ -118,7 +118,9 @@ void drawTorso(cv::Mat& img, double s, const TorsoEstimate& t, const std::string
   else
     cv::rectangle(img, box, color, 2);
   char text[96];
-  std::snprintf(text, sizeof(text), "%s %.2f %s", name.c_str(), t.confidence, t.source.c_str());
+  // The calibrated probability, then the thesis's area confidence (issue 14).
+  std::snprintf(text, sizeof(text), "%s p%.2f a%.2f %s", name.c_str(), t.confidence, t.area_confidence,
+                t.source.c_str());
   label(img, text, text_below ? cv::Point(box.x, std::min(box.br().y + 14, img.rows - 4)) : cv::Point(box.x, std::max(box.y - 4, 12)),
         color, 0.45);
 }

@@ -172,6 +172,7 @@ std::string Pipeline::setParams(const PipelineParams& params)
 void Pipeline::reset()
 {
   figure_tracker_.reset();
+  confidence_.reset();
 }
 
 Segmentation Pipeline::segment(const cv::Mat& silhouette, PreprocessResult* preprocessed) const
@@ -245,7 +246,14 @@ FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
     if (!pre.empty())
       r.preprocess = std::move(pre.front());
     FigureFrame frame = figure_tracker_.update(std::move(segmentations), stamp);
+    if (frame.reset)
+      confidence_.reset();
     r.figures = std::move(frame.figures);
+    // Issue 14: confidence = the calibrated probability that the box is right (the thesis's stays in
+    // area_confidence, and is what the Thesis method publishes).
+    confidence_.apply(r.figures, silhouette.size(), params_.confidence_model,
+                      params_.tracker.method != TrackerMethod::Thesis, params_.tracker, fp.confirm_frames,
+                      &r.confidence_features);
     r.primary = frame.primary;
     r.merged = std::move(frame.merged);
     if (r.primary >= 0)

@@ -48,6 +48,7 @@ private:
   ros::Publisher torso_pub_;
   ros::Publisher torsos_pub_;
   std::string input_topic_;
+  ConfidenceModel confidence_model_ = defaultConfidenceModel();  // ~confidence_model, read once (issue 14)
   int queue_size_ = 1;
   bool lazy_ = true;
 
@@ -81,6 +82,13 @@ void TorsoTrackerNodelet::onInit()
       queue_size_ = 1;
     }
     pnh.param("lazy", lazy_, true);
+    std::string model_path;
+    if (pnh.getParam("confidence_model", model_path) && !model_path.empty())
+    {
+      const std::string error = loadConfidenceModel(model_path, &confidence_model_);
+      if (!error.empty())
+        NODELET_ERROR("%s; using the built-in model", error.c_str());
+    }
     input_topic_ = nh.resolveName("image");
 
     processor_ = std::make_unique<FrameProcessor>();
@@ -169,7 +177,9 @@ void TorsoTrackerNodelet::imageCb(const sensor_msgs::ImageConstPtr& msg)
     }
     if (generation != applied_generation_)
     {
-      const std::string error = processor_->setParams(toPipelineParams(config));
+      PipelineParams params = toPipelineParams(config);
+      params.confidence_model = confidence_model_;
+      const std::string error = processor_->setParams(params);
       if (!error.empty())
         NODELET_ERROR_THROTTLE(1.0, "torso_tracker: parameters not applied: %s", error.c_str());
       applied_generation_ = generation;

@@ -1,6 +1,7 @@
 // track_bag: runs the tracker over every image of a bag, a folder of PNGs or a video file, offline (no roscore),
 // as fast as possible, and writes the results to a bag.
 #include <torso_tracker/ros/camera_front_end.hpp>
+#include <torso_tracker/ros/feature_csv.hpp>
 #include <torso_tracker/ros/frame_processor.hpp>
 #include <torso_tracker/ros/parameters.hpp>
 
@@ -77,6 +78,9 @@ const char* const kUsage =
     "  --fps F           frame rate of a folder or video (default 30; > 0); ignored for a bag\n"
     "  --start S         stamp of the first frame of a folder or video [s] (default 0)\n"
     "  --frame-id ID     header.frame_id of a folder's or video's frames (default camera)\n"
+    "  --features F.csv  also write one CSV row per frame and figure: seq, stamp, track id, box, confidence,\n"
+    "                    the thesis's area confidence and the confidence features (scripts/fit_confidence)\n"
+    "  --confidence-model M.yaml  the calibrated-confidence model (default: config/confidence_model.yaml as built)\n"
     "  --quiet           no progress on stderr\n"
     "  --help            this text\n"
     "\n"
@@ -92,6 +96,7 @@ const char* const kUsage =
 struct Options
 {
   std::string input, output, topic = "/silhouette", params, frame_id = "camera", silhouette_params;
+  std::string features, confidence_model;  // issue 14
   double fps = 30.0, start = 0.0;
   bool fps_given = false, start_given = false, topic_given = false;
   bool debug = false, quiet = false, help = false, camera = false;
@@ -178,6 +183,11 @@ std::string parseArgs(int argc, char** argv, Options* opt)
       opt->quiet = true;
     else if (arg == "--camera")
       opt->camera = true;
+    else if (arg == "--features" || arg == "--confidence-model")
+    {
+      if (!value(arg == "--features" ? &opt->features : &opt->confidence_model))
+        return arg + " needs a value";
+    }
     else if (arg == "--input" || arg == "--output" || arg == "--topic" || arg == "--params" || arg == "--frame-id" ||
              arg == "--silhouette-params")
     {
@@ -696,6 +706,7 @@ struct RunState
   std::string first_error, first_unreadable;
   bool progress_shown = false;
   std::chrono::steady_clock::time_point t0, last_progress;
+  torso_tracker::FeatureCsv* features = nullptr;  // --features
 };
 
 void showProgress(const Options& opt, int64_t total, RunState* st)
@@ -753,6 +764,8 @@ void processFrame(const Options& opt, const Frame& frame, torso_tracker::CameraF
     return;
   }
   out->write("/torso", frame.receive_time, result.torso);
+  if (st->features)
+    st->features->write(image->header.seq, image->header.stamp.toSec(), result);
   out->write("/torsos", frame.receive_time, result.torsos);
   if (opt.debug && front_end)
     out->write("/silhouette", frame.receive_time, silhouette);
@@ -824,7 +837,17 @@ int run(const Options& opt)
       return fail(error);
   }
   torso_tracker::FrameProcessor processor;
-  const std::string param_error = processor.setParams(torso_tracker::toPipelineParams(config));
+  torso_tracker::PipelineParams pipeline_params = torso_tracker::toPipelineParams(config);
+  if (opt.confidence_model.empty() && !torso_tracker::defaultConfidenceModelError().empty())
+    std::cerr << "track_bag: warning: " << torso_tracker::defaultConfidenceModelError()
+              << "; publishing the thesis's area confidence" << std::endl;
+  if (!opt.confidence_model.empty())
+  {
+    const std::string error = torso_tracker::loadConfidenceModel(opt.confidence_model, &pipeline_params.confidence_model);
+    if (!error.empty())
+      return fail(error);
+  }
+  const std::string param_error = processor.setParams(pipeline_params);
   if (!param_error.empty())
     return fail("invalid parameters: " + param_error);
   std::unique_ptr<torso_tracker::CameraFrontEnd> front_end;
@@ -847,6 +870,15 @@ int run(const Options& opt)
   if (std::filesystem::is_directory(opt.output, ec))
     return fail("--output '" + opt.output + "' is a folder; give a bag file name");
 
+  torso_tracker::FeatureCsv features;
+  if (!opt.features.empty())
+  {
+    const std::string error = features.open(opt.features);
+    if (!error.empty())
+      return fail(error);
+    processor.setRecordFeatures(true);
+  }
+
   rosbag::Bag out;
   try
   {
@@ -857,6 +889,7 @@ int run(const Options& opt)
     return fail("cannot create output bag '" + opt.output + "': " + e.what());
   }
   RunState st;
+  st.features = features.isOpen() ? &features : nullptr;
   st.t0 = st.last_progress = std::chrono::steady_clock::now();
   const int prime = opt.prime >= 0 ? opt.prime : (front_end ? front_end->params().init_frames : 0);
   if (front_end && prime > 0)

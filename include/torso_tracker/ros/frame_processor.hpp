@@ -22,6 +22,17 @@ struct ProcessedFrame
   TorsoArray torsos;        ///< every tracked figure (thesis 6.3.1); header copied from the image
   cv::Mat debug;            ///< CV_8UC3 bgr debug drawing, only when asked for
   std::string debug_error;  ///< why `debug` is empty although it was asked for
+  /// With setRecordFeatures(true): per figure (every live track) its confidence features (issue 14).
+  struct FigureFeatures
+  {
+    int track_id = 0;
+    bool primary = false, confirmed = false, valid = false;
+    std::string state, source;
+    cv::Rect2f box, figure_box;
+    float confidence = 0.f, area_confidence = 0.f;
+    ConfidenceFeatures x{};
+  };
+  std::vector<FigureFeatures> features;
 };
 
 struct FrameCounters
@@ -51,11 +62,14 @@ public:
 
   void reset();
   const FrameCounters& counters() const { return counters_; }
+  /// Fill ProcessedFrame::features (off by default: it costs a copy per figure).
+  void setRecordFeatures(bool on) { record_features_ = on; }
 
 private:
   Pipeline pipeline_;
   FrameCounters counters_;
   bool has_stamp_ = false;
+  bool record_features_ = false;
   ros::Time last_stamp_;
 };
 
