@@ -19,7 +19,7 @@ namespace torso_tracker
 {
 
 /// Number of features; their order is confidenceFeatureNames().
-constexpr int kNumConfidenceFeatures = 28;
+constexpr int kNumConfidenceFeatures = 33;
 
 using ConfidenceFeatures = std::array<double, kNumConfidenceFeatures>;
 
@@ -54,8 +54,11 @@ std::string loadConfidenceModel(const std::string& path, ConfidenceModel* model)
 /// The same from the file's text.
 std::string parseConfidenceModel(const std::string& text, ConfidenceModel* model);
 
-/// The model frozen in the repository (config/confidence_model.yaml, compiled in at build time).
+/// The model frozen in the repository (config/confidence_model.yaml, compiled in at build time). Empty when that
+/// file does not fit this build's features (defaultConfidenceModelError() says why; the confidence is then the
+/// thesis's until the model is refitted with scripts/fit_confidence and the package rebuilt).
 const ConfidenceModel& defaultConfidenceModel();
+const std::string& defaultConfidenceModelError();
 
 /// Per track, the previous frame's box, so that temporal stability can be computed; applies a model to every
 /// figure of a frame.

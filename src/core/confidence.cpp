@@ -89,7 +89,8 @@ const std::vector<std::string>& confidenceFeatureNames()
       "segment_iou",     "segments",       "head_above",      "legs_below",      "has_previous",
       "previous_iou",    "figure_height",  "figure_size",     "figure_fill",     "figure_aspect",
       "border_sides",    "box_outside",    "age",             "confirmed",       "ball_ratio",
-      "box_height_ratio", "box_aspect",    "missed"};
+      "box_height_ratio", "box_aspect",    "missed",          "figure_fill_sq",  "figure_aspect_sq",
+      "ball_ratio_sq",   "box_aspect_sq",  "ball_width"};
   return names;
 }
 
@@ -169,6 +170,12 @@ ConfidenceFeatures confidenceFeatures(const FigureResult& figure, const cv::Size
   x[25] = fb.height > 0.f ? clamp01(box.height / fb.height) : 0.0;
   x[26] = box.width > 0.f ? clampedLog(box.height / box.width, 2.0) : 0.0;
   x[27] = clamp01(figure.missed / 30.0);
+  // A person's shape cues lie in a band (neither a thin bar nor a round blob): squares let the logistic peak there.
+  x[28] = x[18] * x[18];
+  x[29] = x[19] * x[19];
+  x[30] = x[24] * x[24];
+  x[31] = x[26] * x[26];
+  x[32] = fb.width > 0.f ? clamp01(2.0 * ball / fb.width) : 0.0;  // 1: the thickest part spans the whole figure
   return x;
 }
 
@@ -211,17 +218,28 @@ std::string parseConfidenceModel(const std::string& text, ConfidenceModel* model
   }
 }
 
-const ConfidenceModel& defaultConfidenceModel()
+namespace
 {
-  static const ConfidenceModel model = [] {
-    ConfidenceModel m;
-    const std::string err = parseConfidenceModel(kDefaultConfidenceModelYaml, &m);
-    if (!err.empty())
-      throw std::runtime_error("the compiled-in " + err);
-    return m;
-  }();
-  return model;
+struct DefaultModel
+{
+  ConfidenceModel model;
+  std::string error;
+  DefaultModel()
+  {
+    error = parseConfidenceModel(kDefaultConfidenceModelYaml, &model);
+    if (!error.empty())
+      error = "the compiled-in " + error;
+  }
+};
+const DefaultModel& defaultModel()
+{
+  static const DefaultModel m;
+  return m;
 }
+}  // namespace
+
+const ConfidenceModel& defaultConfidenceModel() { return defaultModel().model; }
+const std::string& defaultConfidenceModelError() { return defaultModel().error; }
 
 void ConfidenceEstimator::apply(std::vector<FigureResult>& figures, const cv::Size& image,
                                 const ConfidenceModel& model, bool calibrated, const TrackerParams& tracker,

@@ -10,8 +10,8 @@ std::string FeatureCsv::open(const std::string& path)
   out_.open(path, std::ios::out | std::ios::trunc);
   if (!out_)
     return "cannot create features file '" + path + "'";
-  out_ << "seq,stamp,track_id,primary,confirmed,valid,state,source,box_x,box_y,box_w,box_h,"
-          "figure_x,figure_y,figure_w,figure_h,confidence,area_confidence";
+  out_ << "seq,stamp,track_id,primary,track_confirmed,valid,state,source,box_x,box_y,box_w,box_h,"
+          "figure_x,figure_y,figure_w,figure_h,confidence,thesis_confidence";
   for (const std::string& n : confidenceFeatureNames())
     out_ << ',' << n;
   out_ << '\n';

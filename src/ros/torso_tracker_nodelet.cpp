@@ -82,6 +82,8 @@ void TorsoTrackerNodelet::onInit()
       queue_size_ = 1;
     }
     pnh.param("lazy", lazy_, true);
+    if (!defaultConfidenceModelError().empty())
+      NODELET_ERROR("%s; publishing the thesis's area confidence", defaultConfidenceModelError().c_str());
     std::string model_path;
     if (pnh.getParam("confidence_model", model_path) && !model_path.empty())
     {

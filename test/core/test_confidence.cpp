@@ -81,6 +81,7 @@ TEST(ConfidenceModel, BadFilesAreRefused)
 TEST(ConfidenceModel, FrozenDefaultLoads)
 {
   const ConfidenceModel& m = defaultConfidenceModel();
+  ASSERT_EQ(defaultConfidenceModelError(), "");
   ASSERT_FALSE(m.empty());
   EXPECT_EQ(m.names, confidenceFeatureNames());
   // fitted, not the all-zero bootstrap
@@ -143,6 +144,11 @@ TEST(ConfidenceFeatures, HandWorkedValues)
   EXPECT_NEAR(at("box_height_ratio"), 0.4, 1e-6);
   EXPECT_NEAR(at("box_aspect"), std::log(2.0), 1e-6);
   EXPECT_NEAR(at("missed"), 0.1, 1e-12);
+  EXPECT_NEAR(at("figure_fill_sq"), 0.16, 1e-6);
+  EXPECT_NEAR(at("figure_aspect_sq"), std::log(2.5) * std::log(2.5), 1e-6);
+  EXPECT_NEAR(at("ball_ratio_sq"), 0.01, 1e-6);
+  EXPECT_NEAR(at("box_aspect_sq"), std::log(2.0) * std::log(2.0), 1e-6);
+  EXPECT_NEAR(at("ball_width"), 0.5, 1e-6);  // 2 * 10 / 40
   // no previous box, half the box outside the image
   t.box = cv::Rect2f(-10, 20, 20, 40);
   const ConfidenceFeatures y = confidenceFeatures(f, cv::Size(320, 240), nullptr, tp, 3);

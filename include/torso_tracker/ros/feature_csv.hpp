@@ -16,8 +16,8 @@ public:
   /// Opens (truncates) the file and writes the header; empty string or what went wrong.
   std::string open(const std::string& path);
   bool isOpen() const { return out_.is_open(); }
-  /// Columns: seq, stamp, track_id, primary, confirmed, valid, state, source, box x/y/w/h, figure box x/y/w/h,
-  /// confidence, area_confidence, then every feature of confidenceFeatureNames().
+  /// Columns: seq, stamp, track_id, primary, track_confirmed, valid, state, source, box x/y/w/h, figure box x/y/w/h,
+  /// confidence, thesis_confidence (the area confidence), then every feature of confidenceFeatureNames().
   void write(uint32_t seq, double stamp, const ProcessedFrame& frame);
   void close() { out_.close(); }
 
