@@ -104,6 +104,28 @@ void BM_EndToEnd(benchmark::State& state)
   }
 }
 
+// The calibrated confidence alone (issue 14): features of every figure and the logistic model, on the results of
+// the end-to-end pipeline (part of BM_EndToEnd; here to show what it adds).
+void BM_Confidence(benchmark::State& state)
+{
+  const auto frames = sequence(kSizes[state.range(0)]);
+  Pipeline pipeline;
+  std::vector<FrameResult> results;
+  for (size_t i = 0; i < frames.size(); ++i)
+    results.push_back(pipeline.process(frames[i], i / 30.0));
+  ConfidenceEstimator estimator;
+  std::vector<ConfidenceFeatures> features;
+  const PipelineParams& p = pipeline.params();
+  size_t i = 0;
+  for (auto _ : state)
+  {
+    FrameResult& r = results[i++ % results.size()];
+    estimator.apply(r.figures, frames[0].size(), p.confidence_model, true, p.tracker, p.figures.confirm_frames,
+                    &features);
+    benchmark::DoNotOptimize(features.data());
+  }
+}
+
 // Cost against the number of contour samples: the sample spacing (state.range(0) / 4 px) of the pipeline
 // at 640x480 sets how many samples the triangulation and segmentation see.
 void BM_SegmentVsSamples(benchmark::State& state)
@@ -157,6 +179,7 @@ BENCHMARK(BM_TriangulationAndFlowSegmentation)->Apply(sizes);
 BENCHMARK(BM_PreprocessPlusSegmentation)->Apply(sizes);
 BENCHMARK(BM_TrackingUpdateAndMatching)->Apply(sizes);
 BENCHMARK(BM_EndToEnd)->Apply(sizes);
+BENCHMARK(BM_Confidence)->Apply(sizes);
 BENCHMARK(BM_SeveralPeople)
     ->Arg(1)->Arg(2)->Arg(4)->Arg(8)
     ->ArgName("max_figures")

@@ -149,6 +149,27 @@ TEST(ConfidenceFeatures, HandWorkedValues)
   EXPECT_NEAR(at("ball_ratio_sq"), 0.01, 1e-6);
   EXPECT_NEAR(at("box_aspect_sq"), std::log(2.0) * std::log(2.0), 1e-6);
   EXPECT_NEAR(at("ball_width"), 0.5, 1e-6);  // 2 * 10 / 40
+  // with the segment graph: the head must touch the torso segment, the legs be at most two links away
+  SegmentLink torso_head;
+  torso_head.a = 0;
+  torso_head.b = 1;
+  f.segmentation.links = {torso_head};  // the leg segment is linked to nothing
+  const ConfidenceFeatures g = confidenceFeatures(f, cv::Size(320, 240), &previous, tp, 3);
+  EXPECT_EQ(g[12], 1.0);
+  EXPECT_EQ(g[13], 0.0);
+  SegmentLink head_leg;  // leg two links from the torso (via the head): counts
+  head_leg.a = 1;
+  head_leg.b = 2;
+  f.segmentation.links = {torso_head, head_leg};
+  EXPECT_EQ(confidenceFeatures(f, cv::Size(320, 240), &previous, tp, 3)[13], 1.0);
+  SegmentLink leg_only;  // head not adjacent to the torso: no head
+  leg_only.a = 0;
+  leg_only.b = 2;
+  f.segmentation.links = {leg_only};
+  const ConfidenceFeatures k = confidenceFeatures(f, cv::Size(320, 240), &previous, tp, 3);
+  EXPECT_EQ(k[12], 0.0);
+  EXPECT_EQ(k[13], 1.0);
+  f.segmentation.links.clear();
   // no previous box, half the box outside the image
   t.box = cv::Rect2f(-10, 20, 20, 40);
   const ConfidenceFeatures y = confidenceFeatures(f, cv::Size(320, 240), nullptr, tp, 3);
@@ -208,5 +229,29 @@ TEST(NobodyThere, ThesisMethodPublishesTheAreaConfidence)
     ASSERT_TRUE(r.torso.valid);
     EXPECT_EQ(r.torso.confidence, r.torso.area_confidence);
     ASSERT_EQ(r.confidence_features.size(), r.figures.size());
+  }
+}
+
+TEST(NobodyThere, TheModelChangesNoBox)
+{
+  // The confidence is computed after the tracker and fed back into nothing: boxes, sources and tracks are
+  // those of the thesis's confidence (an empty model publishes the area confidence).
+  PipelineParams with, without;
+  without.confidence_model = ConfidenceModel();
+  Pipeline a(with), b(without);
+  for (int i = 0; i < 20; ++i)
+  {
+    cv::Mat m = test::stickFigure(120 + 3 * i, 110);
+    if (i % 7 == 3)
+      m.setTo(0);  // a dropped frame: held tracks
+    const FrameResult ra = a.process(m, 1.0 + i / 30.0), rb = b.process(m, 1.0 + i / 30.0);
+    ASSERT_EQ(ra.figures.size(), rb.figures.size());
+    for (size_t k = 0; k < ra.figures.size(); ++k)
+    {
+      EXPECT_EQ(ra.figures[k].torso.box, rb.figures[k].torso.box);
+      EXPECT_EQ(ra.figures[k].torso.source, rb.figures[k].torso.source);
+      EXPECT_EQ(ra.figures[k].torso.area_confidence, rb.figures[k].torso.confidence);
+    }
+    EXPECT_EQ(ra.primary, rb.primary);
   }
 }
