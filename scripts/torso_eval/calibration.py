@@ -97,8 +97,10 @@ def reliability_diagram(path, curves, title='reliability'):
     """curves: [(label, scores dict)] drawn as share right against mean confidence per bin (dot area ~
     items), with the diagonal and a count histogram below. Written with cv2 (no matplotlib)."""
     colours = [(40, 40, 220), (200, 120, 30), (40, 160, 40), (160, 40, 160), (0, 140, 255), (120, 120, 120)]
-    W, H, m = 520, 600, 50
+    W, m = 560, 50
     side = W - 2 * m
+    hist_h = 70
+    H = m + side + 40 + hist_h + 18 + 14 * len(curves) + 10
     img = np.full((H, W, 3), 255, np.uint8)
     x0, y0 = m, m + side              # origin of the diagram (bottom left)
 
@@ -114,11 +116,13 @@ def reliability_diagram(path, curves, title='reliability'):
                     (0, 0, 0), 1, cv2.LINE_AA)
         cv2.putText(img, '%.1f' % (k / 10.0), (8, pt(0, k / 10.0)[1] + 4), cv2.FONT_HERSHEY_SIMPLEX, 0.38,
                     (0, 0, 0), 1, cv2.LINE_AA)
-    cv2.putText(img, title, (m, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 0, 0), 1, cv2.LINE_AA)
+    cv2.putText(img, title[:80], (m // 2, 30), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.putText(img, 'confidence', (x0 + side // 2 - 35, y0 + 32), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1,
                 cv2.LINE_AA)
     cv2.putText(img, 'share right', (x0 + 4, m + 14), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (0, 0, 0), 1, cv2.LINE_AA)
-    hist_top, hist_h = y0 + 45, H - (y0 + 45) - 40
+    hist_top = y0 + 40
+    cv2.putText(img, 'boxes per bin', (x0 + 4, hist_top + 10), cv2.FONT_HERSHEY_SIMPLEX, 0.36, (0, 0, 0), 1,
+                cv2.LINE_AA)
     for ci, (label, s) in enumerate(curves):
         col = colours[ci % len(colours)]
         pts = [(pt(c, r), k) for k, c, r in s['bins'] if k]
@@ -129,7 +133,7 @@ def reliability_diagram(path, curves, title='reliability'):
             cv2.circle(img, p, max(2, int(round(2 + 8 * math.sqrt(k / total)))), col, -1, cv2.LINE_AA)
         txt = '%s: AUROC %s  Brier %s  ECE %s  (n=%d)' % (
             label, _f(s['auroc']), _f(s['brier']), _f(s['ece']), s['boxes'])
-        cv2.putText(img, txt, (m, H - 28 + 14 * ci - 14 * (len(curves) - 1)), cv2.FONT_HERSHEY_SIMPLEX, 0.36, col, 1,
+        cv2.putText(img, txt, (m // 2, hist_top + hist_h + 18 + 14 * ci), cv2.FONT_HERSHEY_SIMPLEX, 0.38, col, 1,
                     cv2.LINE_AA)
         # histogram: share of the items per bin, one thin bar per curve
         bw = side / 10.0 / (len(curves) + 1)
