@@ -151,6 +151,42 @@ class TrackBag(unittest.TestCase):
             self.assertEqual([t.track_id for t in array.torsos], [1, 2], 'frame %d' % i)
             self.assertEqual(left_id(array), left_id(arrays[2]), 'the ids swapped at frame %d' % i)
 
+    def test_features_csv_has_one_row_per_frame_and_figure_matching_the_bag(self):
+        # issue 14: the confidence features for scripts/fit_confidence
+        out, csv_path = os.path.join(self.tmp, 'feat.bag'), os.path.join(self.tmp, 'feat.csv')
+        r = self.run_tool('--input', self.walk, '--output', out, '--features', csv_path)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        import csv
+        with open(csv_path) as f:
+            rows = list(csv.reader(f))
+        header, rows = rows[0], rows[1:]
+        self.assertEqual(len(set(header)), len(header), 'no duplicate columns')
+        self.assertEqual(header[:3], ['seq', 'stamp', 'track_id'])
+        self.assertIn('area_confidence', header)
+        self.assertTrue(rows, 'rows for the frames with a figure')
+        self.assertTrue(all(len(row) == len(header) for row in rows))
+        torso = {m.header.seq: m for _, m, _ in self.read(out, '/torso')}
+        col = {n: k for k, n in enumerate(header)}
+        for row in rows:
+            if row[col['primary']] == '1':
+                m = torso[int(row[col['seq']])]
+                self.assertAlmostEqual(float(row[col['confidence']]), m.confidence, places=4)
+        # on the frames without a figure (every 7th) the track is held, with no segmentation behind it
+        empty = [row for row in rows if int(row[col['seq']]) % 7 == 6]
+        self.assertTrue(empty)
+        self.assertTrue(all(row[col['state']] != 'tracked' and float(row[col['segments']]) == 0.0 for row in empty))
+
+    def test_bad_confidence_model_is_a_clear_error(self):
+        bad = os.path.join(self.tmp, 'bad_model.yaml')
+        with open(bad, 'w') as f:
+            f.write('%YAML:1.0\n---\nnames: [ "x" ]\nmean: [ 0 ]\nscale: [ 1 ]\nweights: [ 0 ]\nbias: 0\n')
+        r = self.run_tool('--input', self.walk, '--output', os.path.join(self.tmp, 'm.bag'), '--confidence-model', bad)
+        self.assertEqual(r.returncode, 1)
+        self.assertIn('confidence model', r.stderr)
+        r = self.run_tool('--input', self.walk, '--output', os.path.join(self.tmp, 'm.bag'), '--confidence-model',
+                          os.path.join(self.pkg_dir, 'config', 'confidence_model.yaml'))
+        self.assertEqual(r.returncode, 0, r.stderr)
+
     def test_missing_file_is_a_clear_error(self):
         r = self.run_tool('--input', os.path.join(self.tmp, 'nope.bag'), '--output', os.path.join(self.tmp, 'x.bag'))
         self.assertEqual(r.returncode, 1)
