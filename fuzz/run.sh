@@ -10,12 +10,18 @@ OUT=${FUZZ_BUILD:-$ROOT/build/fuzz}
 SECONDS_EACH=${FUZZ_SECONDS:-30}
 JUNIT=${1:-}
 mkdir -p "$OUT" "$ROOT/fuzz/crashes"
-FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -frounding-math -I$ROOT/include -I/usr/include/opencv4"
+# The frozen confidence model compiled in as src/core/confidence.cpp's default (CMake does the same, issue 14).
+mkdir -p "$OUT/generated"
+{ printf 'static const char* const kDefaultConfidenceModelYaml = R"torso_model('; cat "$ROOT/config/confidence_model.yaml"
+  printf ')torso_model";\n'; } > "$OUT/generated/confidence_model_default.inc.tmp"
+cmp -s "$OUT/generated/confidence_model_default.inc.tmp" "$OUT/generated/confidence_model_default.inc" ||
+  mv "$OUT/generated/confidence_model_default.inc.tmp" "$OUT/generated/confidence_model_default.inc"
+FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -frounding-math -I$ROOT/include -I$OUT/generated -I/usr/include/opencv4"
 CORE=$(cd "$ROOT/src/core" && ls *.cpp | sed "s/\.cpp$//")  # every core stage
 objs=()
 for f in $CORE; do
   o="$OUT/$f.o"
-  if [ ! -f "$o" ] || [ "$ROOT/src/core/$f.cpp" -nt "$o" ] || [ -n "$(find "$ROOT/include" "$ROOT/src/core" -name '*.hpp' -newer "$o")" ]; then
+  if [ ! -f "$o" ] || [ "$ROOT/src/core/$f.cpp" -nt "$o" ] || { [ "$f" = confidence ] && [ "$OUT/generated/confidence_model_default.inc" -nt "$o" ]; } || [ -n "$(find "$ROOT/include" "$ROOT/src/core" -name '*.hpp' -newer "$o")" ]; then
     clang++ $FLAGS -fsanitize=fuzzer-no-link -c "$ROOT/src/core/$f.cpp" -o "$o" &
   fi
   objs+=("$o")
