@@ -3,7 +3,7 @@ int32 track_id                            # stable while the figure is tracked; 
 string state                              # "tracked": seen this frame; "occluded": merged into one blob with
                                           # another figure; "held": not seen. Not tracked: box predicted
 sensor_msgs/RegionOfInterest box          # torso box in input pixels; width = height = 0 when there is none
-float32 confidence                        # 0..1; decays while held
+float32 confidence                        # as TorsoStamped.confidence; below 0.1 while held with its blob gone
 sensor_msgs/RegionOfInterest figure_box   # the figure's bounding box (predicted while held)
 Segment[] segments                        # the figure's segments, largest area first; empty while held
 int32 torso_segment                       # index in segments of the torso's segment, -1 if none

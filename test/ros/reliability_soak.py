@@ -11,6 +11,7 @@ Needs a sourced devel space (track_bag, the nodelet plugin, rosmaster). Prints a
 and DIR/soak.json. Exit 0 when every check passed.
 """
 import argparse
+import glob
 import json
 import os
 import re
@@ -138,11 +139,14 @@ def soak_bag(n, work, results):
     sizes = []
 
     def progress():
-        # track_bag's output grows linearly with the frames processed.
-        try:
-            s = os.path.getsize(out)
-        except OSError:
-            s = 0
+        # track_bag's output grows linearly with the frames processed; it is written to a temporary file
+        # beside it (.NAME.XXXXXX) and renamed at the end.
+        s = 0
+        for f in [out] + glob.glob(os.path.join(os.path.dirname(out), '.' + os.path.basename(out) + '.*')):
+            try:
+                s = max(s, os.path.getsize(f))
+            except OSError:
+                pass
         sizes.append(s)
         return s
     sampler.progress = progress
