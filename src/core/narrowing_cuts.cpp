@@ -161,6 +161,15 @@ private:
     const int e = edgeIndex(a, b);
     return cv::norm(t.p[(e + 1) % 3] - t.p[(e + 2) % 3]);
   }
+  // The other inside neighbour of a sleeve triangle (two inside neighbours), coming from `prev`.
+  int nextInSleeve(int cur, int prev) const
+  {
+    int nxt = -1;
+    for (int j : f_.triangles[cur].neighbor)
+      if (j >= 0 && j != prev)
+        nxt = j;
+    return nxt;
+  }
   int degree(int t) const
   {
     return static_cast<int>(std::count_if(f_.triangles[t].neighbor.begin(), f_.triangles[t].neighbor.end(),
@@ -231,10 +240,7 @@ private:
     int prev = from, cur = start;
     while (degree(cur) == 2 && cv::norm(centroid(f_.triangles[cur]) - m) <= 2.0 * p_.behind * len)
     {
-      int nxt = -1;
-      for (int j : f_.triangles[cur].neighbor)
-        if (j >= 0 && j != prev)
-          nxt = j;
+      const int nxt = nextInSleeve(cur, prev);
       prev = cur;
       cur = nxt;
     }
@@ -302,10 +308,7 @@ private:
     int prev = c.limb_side == c.child ? c.parent : c.child, cur = c.limb_side;
     while (degree(cur) == 2)
     {
-      int nxt = -1;
-      for (int j : f_.triangles[cur].neighbor)
-        if (j >= 0 && j != prev)
-          nxt = j;
+      const int nxt = nextInSleeve(cur, prev);
       if (cv::norm(midpoint(cur, nxt) - m) > reach)
         break;
       const float a = across(cur, nxt);
@@ -334,10 +337,7 @@ private:
       int prev = start == c.parent ? c.child : c.parent, cur = start;
       while (degree(cur) == 2 && cv::norm(centroid(f_.triangles[cur]) - m) <= reach)
       {
-        int nxt = -1;
-        for (int j : f_.triangles[cur].neighbor)
-          if (j >= 0 && j != prev)
-            nxt = j;
+        const int nxt = nextInSleeve(cur, prev);
         const int child = tree_.parent[nxt] == cur ? nxt : cur;
         suppressed_[child] = 1;
         prev = cur;
