@@ -156,43 +156,42 @@ T describedValue(const Desc& desc, const Config& config)
 }
 
 // One key of a parameter file: checked against the cfg's type and range, then added to `update`.
+// A number of the file: within the cfg's range (and finite), appended to `out`; else the error naming it.
+template <typename T, typename Param, typename Desc, typename Config>
+std::string rangedEntry(const std::string& path, const std::string& key, const cv::FileNode& node, const Desc& desc,
+                        const Config& min, const Config& max, std::vector<Param>* out)
+{
+  const T v = static_cast<T>(node);
+  const T lo = describedValue<T>(desc, min), hi = describedValue<T>(desc, max);
+  if (!std::isfinite(static_cast<double>(v)) || v < lo || v > hi)
+  {
+    std::ostringstream range;
+    range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
+    return range.str();
+  }
+  Param p;
+  p.name = key;
+  p.value = v;
+  out->push_back(p);
+  return {};
+}
+
 template <typename Config, typename Desc>
 std::string parseEntry(const std::string& path, const std::string& key, const cv::FileNode& node, const Desc& desc,
                        const Config& min, const Config& max, dynamic_reconfigure::Config* update_out)
 {
   dynamic_reconfigure::Config& update = *update_out;
-  std::ostringstream range;
   if (desc->type == "double")
   {
     if (!node.isReal() && !node.isInt())
       return "'" + path + "': " + key + " must be a number";
-    const double v = static_cast<double>(node);
-    const double lo = describedValue<double>(desc, min), hi = describedValue<double>(desc, max);
-    if (!std::isfinite(v) || v < lo || v > hi)
-    {
-      range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
-      return range.str();
-    }
-    dynamic_reconfigure::DoubleParameter p;
-    p.name = key;
-    p.value = v;
-    update.doubles.push_back(p);
+    return rangedEntry<double, dynamic_reconfigure::DoubleParameter>(path, key, node, desc, min, max, &update.doubles);
   }
   else if (desc->type == "int")
   {
     if (!node.isInt())
       return "'" + path + "': " + key + " must be an integer";
-    const int v = static_cast<int>(node);
-    const int lo = describedValue<int>(desc, min), hi = describedValue<int>(desc, max);
-    if (v < lo || v > hi)
-    {
-      range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
-      return range.str();
-    }
-    dynamic_reconfigure::IntParameter p;
-    p.name = key;
-    p.value = v;
-    update.ints.push_back(p);
+    return rangedEntry<int, dynamic_reconfigure::IntParameter>(path, key, node, desc, min, max, &update.ints);
   }
   else if (desc->type == "bool")
   {
