@@ -46,6 +46,7 @@ add_library(torso_tracker_core
   src/core/torso_model.cpp
   src/core/matching.cpp
   src/core/body_labelling.cpp
+  src/core/torso_carving.cpp
   src/core/figure_tracking.cpp
   src/core/pipeline.cpp
   src/core/debug_drawing.cpp

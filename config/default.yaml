@@ -39,6 +39,7 @@ run_weight: 0.7     # was 0.5/0.7: sides closer to the median run, the torso wit
 run_quantile: 0.55
 # thesis 6.1: label head, arms, legs
 label_parts: true
+carve_torso: true
 part_window: 7
 part_tolerance: 2.0
 # thesis 6.3.1: several people, one track per connected component

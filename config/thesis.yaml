@@ -5,5 +5,6 @@ merge_rule: 0
 num_segments: 6
 box_model: 0
 label_parts: false
+carve_torso: false
 # one person: the largest connected component
 max_figures: 1

@@ -24,6 +24,7 @@ struct PipelineParams
   LabellingParams labelling;
   FigureTrackingParams figures;     ///< several people (thesis 6.3.1)
   bool label_parts = true;          ///< label head, arms and legs (thesis 6.1); false: only "torso"
+  bool carve_torso = true;          ///< with the Improved method: cut the torso segment along its box (torso_carving.hpp)
   ConfidenceModel confidence_model = defaultConfidenceModel();  ///< confidence = its probability (not with Thesis)
   int max_image_side = 8192;        ///< larger images are refused (documented size limit) [px]
   long max_image_pixels = 25000000; ///< larger images are refused [px]
@@ -67,6 +68,7 @@ public:
 
 private:
   Segmentation segmentFigure(const PreprocessResult& pre) const;
+  void carve(FigureResult& figure) const;
 
   PipelineParams params_;
   FigureTracker figure_tracker_;

@@ -1,6 +1,7 @@
 #include <torso_tracker/pipeline.hpp>
 
 #include <torso_tracker/curve_reconstruction.hpp>
+#include <torso_tracker/torso_carving.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -205,6 +206,18 @@ Segmentation Pipeline::segmentFigure(const PreprocessResult& pre) const
   return seg;
 }
 
+// After the confidence, which was fitted on the segments as the flow gives them.
+void Pipeline::carve(FigureResult& figure) const
+{
+  TorsoEstimate& t = figure.torso;
+  if (!t.valid || t.segment_index < 0)
+    return;
+  CarvedTorso c = carveTorso(figure.segmentation, t.segment_index, t.box, params_.segmentation.min_area_fraction,
+                             params_.label_parts);
+  figure.segmentation = std::move(c.segmentation);
+  t.segment_index = c.torso_index;
+}
+
 FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
 {
   FrameResult r;
@@ -254,6 +267,9 @@ FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
     confidence_.apply(r.figures, silhouette.size(), params_.confidence_model,
                       params_.tracker.method != TrackerMethod::Thesis, params_.tracker, fp.confirm_frames,
                       &r.confidence_features);
+    if (params_.carve_torso && params_.tracker.method == TrackerMethod::Improved)
+      for (FigureResult& figure : r.figures)
+        carve(figure);
     r.primary = frame.primary;
     r.merged = std::move(frame.merged);
     if (r.primary >= 0)

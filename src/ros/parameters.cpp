@@ -61,6 +61,7 @@ PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
   tr.run_weight = config.run_weight;
   tr.run_quantile = config.run_quantile;
   params.label_parts = config.label_parts;
+  params.carve_torso = config.carve_torso;
   params.labelling.window_size = config.part_window;
   params.labelling.tolerance = config.part_tolerance;
 
@@ -122,6 +123,7 @@ void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
   config->run_weight = tr.run_weight;
   config->run_quantile = tr.run_quantile;
   config->label_parts = params.label_parts;
+  config->carve_torso = params.carve_torso;
   config->part_window = params.labelling.window_size;
   config->part_tolerance = params.labelling.tolerance;
 

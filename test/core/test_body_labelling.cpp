@@ -39,12 +39,19 @@ std::map<std::string, int> labelCounts(const Segmentation& seg)
     ++n[s.label];
   return n;
 }
+
+// The labels of the segment graph, without the carving of the torso segment (test_torso_carving.cpp).
+PipelineParams graphOnly()
+{
+  PipelineParams p;
+  p.carve_torso = false;
+  return p;
+}
 }  // namespace
 
 TEST(BodyLabelling, StickFigureGetsTorsoHeadTwoArmsTwoLegs)
 {
-  PipelineParams p;
-  Pipeline pipeline(p);
+  Pipeline pipeline(graphOnly());
   const FrameResult r = pipeline.process(test::stickFigure(), 0.0);
   ASSERT_TRUE(r.ok);
   const auto n = labelCounts(r.segmentation);
@@ -64,7 +71,7 @@ TEST(BodyLabelling, StickFigureGetsTorsoHeadTwoArmsTwoLegs)
 TEST(BodyLabelling, LabelsFollowTheFigureOverASequenceNotTheAreaRank)
 {
   // The figure walks right; the head's area rank changes when it grows, its label must not.
-  Pipeline pipeline;
+  Pipeline pipeline(graphOnly());
   for (int i = 0; i < 12; ++i)
   {
     cv::Mat m = test::stickFigure(120 + 4 * i, 110);
@@ -100,7 +107,7 @@ TEST(BodyLabelling, RaisedHandsAboveTheShouldersAreArmsNotASecondHead)
   // Both forearms raised over the head, hands near the centre line.
   cv::line(m, {138, 80}, {150, 20}, 255, 9);
   cv::line(m, {182, 80}, {170, 20}, 255, 9);
-  Pipeline pipeline;
+  Pipeline pipeline(graphOnly());
   const FrameResult r = pipeline.process(m, 0.0);
   ASSERT_TRUE(r.ok);
   const auto n = labelCounts(r.segmentation);

@@ -75,7 +75,7 @@ TEST(PipelineDegenerate, FigureWithHolesIsFilledAndSegmented)
     cv::circle(m, {150 + 5 * k, 100 + 4 * k}, 2, 0, cv::FILLED);
   const FrameResult r = run(m);
   ASSERT_TRUE(r.ok);
-  EXPECT_EQ(r.segmentation.segments.size(), 6u);
+  EXPECT_EQ(Pipeline().segment(m).segments.size(), 6u);  // the flow's segments, before the torso is carved
 }
 
 TEST(PipelineDegenerate, TwoFiguresGiveTheLargerOne)

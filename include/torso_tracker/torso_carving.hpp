@@ -1,0 +1,25 @@
+// The torso segment cut along the torso box (not the thesis). A silhouette has no narrowing where an arm hangs
+// against the body or the legs stand together, so no chord of the triangulation separates them from the torso:
+// the torso segment carries them (on the evaluation set half of its pixels were arms and legs). The torso
+// box (bodyProportionBox) knows where the torso ends; the parts of the torso segment outside it become
+// segments of their own: above it the neck, beside it an arm, below it the legs (one segment each).
+#pragma once
+
+#include <torso_tracker/types.hpp>
+
+namespace torso_tracker
+{
+struct CarvedTorso
+{
+  Segmentation segmentation;  ///< sorted by area again; links renumbered, one link per new piece to the torso
+  int torso_index = -1;       ///< the torso's segment in it (-1 when the input had none)
+};
+
+/// Cuts segmentation.segments[torso_index] along `box` (pixels). Pieces smaller than min_fraction of the figure
+/// stay with the torso. With `labels`, the pieces are labelled "head" (above), "arm" (beside) or "leg"
+/// (below), and the torso piece "torso"; without, only the torso. An invalid index or an empty box returns
+/// the input unchanged.
+CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const cv::Rect2f& box,
+                       double min_fraction, bool labels);
+
+}  // namespace torso_tracker

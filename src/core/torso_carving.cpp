@@ -1,0 +1,265 @@
+#include <torso_tracker/torso_carving.hpp>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+namespace torso_tracker
+{
+namespace
+{
+constexpr double kMinArmWidth = 0.3;  // of the torso segment's ball radius
+
+enum Side : uint8_t
+{
+  kInside = 1,
+  kAbove,
+  kBelow,
+  kLeft,
+  kRight
+};
+
+// Pixel (x, y) covers the point (x, y), as cv::fillPoly and the evaluation rasterise.
+Side sideOf(int x, int y, const cv::Rect2f& b)
+{
+  if (static_cast<float>(y) < b.y)
+    return kAbove;
+  if (static_cast<float>(y) >= b.y + b.height)
+    return kBelow;
+  if (static_cast<float>(x) < b.x)
+    return kLeft;
+  if (static_cast<float>(x) >= b.x + b.width)
+    return kRight;
+  return kInside;
+}
+
+const char* partOf(Side s)
+{
+  switch (s)
+  {
+    case kAbove:
+      return "head";
+    case kBelow:
+      return "leg";
+    case kLeft:
+    case kRight:
+      return "arm";
+    default:
+      return "";
+  }
+}
+
+struct Piece
+{
+  cv::Mat mask;  ///< CV_8U over the region of interest, 255 inside
+  Side side;
+};
+
+cv::Rect2f pointBounds(const std::vector<cv::Point2f>& pts)
+{
+  float x0 = pts[0].x, y0 = pts[0].y, x1 = x0, y1 = y0;
+  for (const cv::Point2f& p : pts)
+  {
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+// The segment's pixels, each marked with its side of the box, over roi (the outline's bounds plus a margin).
+cv::Mat sideImage(const std::vector<cv::Point2f>& outline, const cv::Rect2f& box, cv::Rect* roi)
+{
+  const cv::Rect2f b = pointBounds(outline);
+  *roi = cv::Rect(cv::Point(static_cast<int>(std::floor(b.x)) - 1, static_cast<int>(std::floor(b.y)) - 1),
+                  cv::Point(static_cast<int>(std::ceil(b.br().x)) + 2, static_cast<int>(std::ceil(b.br().y)) + 2));
+  cv::Mat img = cv::Mat::zeros(roi->size(), CV_8U);
+  std::vector<cv::Point> pts;
+  pts.reserve(outline.size());
+  for (const cv::Point2f& p : outline)
+    pts.emplace_back(cvRound((p.x - static_cast<float>(roi->x)) * 16.f), cvRound((p.y - static_cast<float>(roi->y)) * 16.f));
+  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, 4);
+  for (int y = 0; y < img.rows; ++y)
+  {
+    uint8_t* row = img.ptr<uint8_t>(y);
+    for (int x = 0; x < img.cols; ++x)
+      if (row[x])
+        row[x] = sideOf(x + roi->x, y + roi->y, box);
+  }
+  return img;
+}
+
+// The connected pieces outside the box of at least min_px pixels; smaller ones are marked inside again, and
+// so are pieces beside it that stick out less than min_side px: the rounding of the torso's flanks, not an arm.
+std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
+{
+  std::vector<Piece> out;
+  for (const Side s : {kAbove, kBelow, kLeft, kRight})
+  {
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(sides == s, labels, stats, centroids, 8, CV_32S);
+    for (int k = 1; k < n; ++k)
+    {
+      const cv::Mat m = labels == k;
+      const bool beside = s == kLeft || s == kRight;
+      if (stats.at<int>(k, cv::CC_STAT_AREA) >= min_px && (!beside || stats.at<int>(k, cv::CC_STAT_WIDTH) >= min_side))
+        out.push_back(Piece{m, s});
+      else
+        sides.setTo(kInside, m);
+    }
+  }
+  return out;
+}
+
+// A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball.
+Segment segmentOf(const cv::Mat& mask, const cv::Point& offset)
+{
+  Segment s;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  if (contours.empty())
+    return s;
+  const auto& c = *std::max_element(contours.begin(), contours.end(),
+                                    [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  for (const cv::Point& p : c)
+    s.outline.emplace_back(static_cast<float>(p.x + offset.x), static_cast<float>(p.y + offset.y));
+  const cv::Moments m = cv::moments(mask, true);
+  s.area = m.m00;
+  const cv::Point2f g(static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00));
+  s.centroid = g + cv::Point2f(offset);
+  // Equivalent rectangle: a uniform rectangle of side a has sigma a / sqrt(12), so half-side sqrt(3) sigma.
+  const float hx = static_cast<float>(std::sqrt(3.0 * m.mu20 / m.m00)), hy = static_cast<float>(std::sqrt(3.0 * m.mu02 / m.m00));
+  s.core_box = cv::Rect2f(s.centroid.x - hx, s.centroid.y - hy, 2.f * hx, 2.f * hy);
+  s.box = pointBounds(s.outline);
+  cv::Mat dist;
+  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_5);
+  double radius = 0.0;
+  cv::Point at;
+  cv::minMaxLoc(dist, nullptr, &radius, nullptr, &at);
+  s.ball_center = cv::Point2f(at + offset);
+  s.ball_radius = static_cast<float>(radius);
+  return s;
+}
+
+// The link of a piece to the torso: the piece's side of its bounds that faces the box.
+SegmentLink linkTo(int torso, int piece, const Segment& s, Side side)
+{
+  const cv::Rect2f& b = s.box;
+  SegmentLink l;
+  l.a = std::min(torso, piece);
+  l.b = std::max(torso, piece);
+  switch (side)
+  {
+    case kAbove:
+      l.p = {b.x, b.br().y}, l.q = b.br();
+      break;
+    case kBelow:
+      l.p = b.tl(), l.q = {b.br().x, b.y};
+      break;
+    case kLeft:
+      l.p = {b.br().x, b.y}, l.q = b.br();
+      break;
+    default:
+      l.p = b.tl(), l.q = {b.x, b.br().y};
+  }
+  l.length = static_cast<float>(cv::norm(l.p - l.q));
+  return l;
+}
+}  // namespace
+
+CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const cv::Rect2f& box, double min_fraction,
+                       bool labels)
+{
+  CarvedTorso out{segmentation, torso_index};
+  const int n = static_cast<int>(segmentation.segments.size());
+  if (torso_index < 0 || torso_index >= n || !(box.area() > 0.f) || !std::isfinite(box.x + box.y + box.width + box.height))
+    return out;
+  const Segment& torso = segmentation.segments[static_cast<size_t>(torso_index)];
+  if (torso.outline.size() < 3)
+    return out;
+  cv::Rect roi;
+  cv::Mat sides = sideImage(torso.outline, box, &roi);
+  const int min_px = std::max(1, static_cast<int>(std::ceil(min_fraction * segmentation.figure_area)));
+  // An arm is about half a torso ball radius wide (thickest ball of the segment; the evaluation's figures).
+  const int min_side = std::max(1, static_cast<int>(std::lround(kMinArmWidth * torso.ball_radius)));
+  std::vector<Piece> pieces = outsidePieces(sides, min_px, min_side);
+  if (pieces.empty())
+    return out;
+  cv::Mat labels_img, stats, centroids;
+  const int k = cv::connectedComponentsWithStats(sides == kInside, labels_img, stats, centroids, 8, CV_32S);
+  if (k < 2)
+    return out;  // nothing of the segment inside the box: not cut
+  int main = 1;
+  for (int i = 2; i < k; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(main, cv::CC_STAT_AREA))
+      main = i;
+  // Inside bits that the cut separated from the torso (a corner beyond an arm) stay unlabelled pieces.
+  for (int i = 1; i < k; ++i)
+    if (i != main && stats.at<int>(i, cv::CC_STAT_AREA) >= min_px)
+      pieces.push_back(Piece{labels_img == i, kInside});
+
+  std::vector<Segment> segs;
+  std::vector<Side> side_of;
+  segs.push_back(segmentOf(labels_img == main, roi.tl()));
+  segs.back().label = torso.label;
+  side_of.push_back(kInside);
+  for (const Piece& p : pieces)
+  {
+    segs.push_back(segmentOf(p.mask, roi.tl()));
+    segs.back().label = labels ? partOf(p.side) : "";
+    side_of.push_back(p.side);
+  }
+  // The torso's contour samples go to the piece that covers them, the rest stay with the torso.
+  for (const cv::Point2f& q : torso.samples)
+  {
+    const cv::Point at(cvRound(q.x) - roi.x, cvRound(q.y) - roi.y);
+    size_t owner = 0;
+    if (at.inside(cv::Rect(cv::Point(), sides.size())))
+      for (size_t j = 0; j < pieces.size(); ++j)
+        if (pieces[j].mask.at<uint8_t>(at))
+          owner = j + 1;
+    segs[owner].samples.push_back(q);
+  }
+
+  // All segments, the torso's pieces appended, sorted by area again.
+  std::vector<Segment> all = segmentation.segments;
+  all[static_cast<size_t>(torso_index)] = segs[0];
+  std::vector<int> slot{torso_index};
+  for (size_t j = 1; j < segs.size(); ++j)
+  {
+    slot.push_back(static_cast<int>(all.size()));
+    all.push_back(segs[j]);
+  }
+  std::vector<int> order(all.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return all[a].area > all[b].area; });
+  std::vector<int> rank(all.size());
+  out.segmentation.segments.clear();
+  for (size_t r = 0; r < order.size(); ++r)
+  {
+    rank[static_cast<size_t>(order[r])] = static_cast<int>(r);
+    out.segmentation.segments.push_back(std::move(all[static_cast<size_t>(order[r])]));
+  }
+  out.torso_index = rank[static_cast<size_t>(torso_index)];
+  out.segmentation.links.clear();
+  for (SegmentLink l : segmentation.links)
+  {
+    const int a = rank[static_cast<size_t>(l.a)], b = rank[static_cast<size_t>(l.b)];
+    l.a = std::min(a, b);
+    l.b = std::max(a, b);
+    out.segmentation.links.push_back(l);
+  }
+  for (size_t j = 1; j < segs.size(); ++j)
+    if (side_of[j] != kInside)
+    {
+      const int piece = rank[static_cast<size_t>(slot[j])];
+      out.segmentation.links.push_back(linkTo(out.torso_index, piece, out.segmentation.segments[static_cast<size_t>(piece)], side_of[j]));
+    }
+  return out;
+}
+
+}  // namespace torso_tracker

@@ -1,0 +1,124 @@
+// The torso segment cut along the torso box: what lies beside it becomes an arm, below it a leg each, above
+// it the neck; the links and the torso index follow the new order.
+#include <torso_tracker/pipeline.hpp>
+#include <torso_tracker/torso_carving.hpp>
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+using namespace torso_tracker;
+
+namespace
+{
+// One segment: the outline of a mask's largest blob, as the segmentation gives it.
+Segmentation oneSegment(const cv::Mat& mask)
+{
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  Segmentation seg;
+  Segment s;
+  for (const cv::Point& p : contours.at(0))
+  {
+    s.outline.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+    s.samples.push_back(s.outline.back());
+  }
+  s.area = cv::contourArea(s.outline);
+  s.label = "torso";
+  seg.segments.push_back(s);
+  seg.figure_area = s.area;
+  return seg;
+}
+
+int countLabel(const Segmentation& seg, const std::string& label)
+{
+  int n = 0;
+  for (const Segment& s : seg.segments)
+    n += s.label == label;
+  return n;
+}
+}  // namespace
+
+TEST(TorsoCarving, ArmAgainstTheSideAndTwoLegsBelowBecomeTheirOwnSegments)
+{
+  cv::Mat m = cv::Mat::zeros(200, 200, CV_8UC1);
+  cv::rectangle(m, cv::Rect(80, 40, 40, 60), 255, cv::FILLED);   // torso 40 x 60
+  cv::rectangle(m, cv::Rect(120, 40, 10, 50), 255, cv::FILLED);  // an arm against its right side
+  cv::rectangle(m, cv::Rect(82, 100, 14, 40), 255, cv::FILLED);  // two legs below, 8 px apart
+  cv::rectangle(m, cv::Rect(104, 100, 14, 40), 255, cv::FILLED);
+  const CarvedTorso c = carveTorso(oneSegment(m), 0, cv::Rect2f(80, 40, 40, 60), 0.01, true);
+  ASSERT_EQ(c.segmentation.segments.size(), 4u);
+  const Segment& torso = c.segmentation.segments.at(static_cast<size_t>(c.torso_index));
+  EXPECT_EQ(torso.label, "torso");
+  EXPECT_NEAR(torso.box.x, 80.f, 1.f);
+  EXPECT_NEAR(torso.box.width, 39.f, 1.5f);
+  EXPECT_NEAR(torso.area, 40.0 * 60.0, 60.0);
+  EXPECT_EQ(countLabel(c.segmentation, "arm"), 1);
+  EXPECT_EQ(countLabel(c.segmentation, "leg"), 2);
+  for (const Segment& s : c.segmentation.segments)
+    if (s.label == "arm")
+      EXPECT_NEAR(s.box.x, 120.f, 1.f);
+  // Sorted by area, each new piece linked to the torso.
+  for (size_t i = 1; i < c.segmentation.segments.size(); ++i)
+    EXPECT_GE(c.segmentation.segments[i - 1].area, c.segmentation.segments[i].area);
+  ASSERT_EQ(c.segmentation.links.size(), 3u);
+  for (const SegmentLink& l : c.segmentation.links)
+    EXPECT_TRUE(l.a == c.torso_index || l.b == c.torso_index);
+  size_t samples = 0;
+  for (const Segment& s : c.segmentation.segments)
+    samples += s.samples.size();
+  EXPECT_EQ(samples, oneSegment(m).segments[0].samples.size());  // every contour sample kept, once
+}
+
+TEST(TorsoCarving, ASegmentInsideItsBoxIsUnchanged)
+{
+  cv::Mat m = cv::Mat::zeros(200, 200, CV_8UC1);
+  cv::rectangle(m, cv::Rect(80, 40, 40, 60), 255, cv::FILLED);
+  const Segmentation seg = oneSegment(m);
+  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(78, 38, 45, 65), 0.01, true);
+  ASSERT_EQ(c.segmentation.segments.size(), 1u);
+  EXPECT_EQ(c.torso_index, 0);
+  EXPECT_EQ(c.segmentation.segments[0].outline.size(), seg.segments[0].outline.size());
+}
+
+TEST(TorsoCarving, SliversSmallerThanTheMinimumStayWithTheTorso)
+{
+  cv::Mat m = cv::Mat::zeros(200, 200, CV_8UC1);
+  cv::rectangle(m, cv::Rect(80, 40, 40, 60), 255, cv::FILLED);
+  // The box misses a 1 px column on the left: 60 px, under 5 % of the 2400 px figure.
+  const CarvedTorso c = carveTorso(oneSegment(m), 0, cv::Rect2f(81, 40, 40, 60), 0.05, true);
+  EXPECT_EQ(c.segmentation.segments.size(), 1u);
+}
+
+TEST(TorsoCarving, WithoutLabelsOnlyTheTorsoIsNamed)
+{
+  cv::Mat m = cv::Mat::zeros(200, 200, CV_8UC1);
+  cv::rectangle(m, cv::Rect(80, 40, 40, 100), 255, cv::FILLED);
+  const CarvedTorso c = carveTorso(oneSegment(m), 0, cv::Rect2f(80, 40, 40, 60), 0.01, false);
+  ASSERT_EQ(c.segmentation.segments.size(), 2u);
+  EXPECT_EQ(c.segmentation.segments[static_cast<size_t>(c.torso_index)].label, "torso");
+  EXPECT_EQ(c.segmentation.segments[static_cast<size_t>(1 - c.torso_index)].label, "");
+}
+
+TEST(TorsoCarving, AStickFigureThroughThePipelineKeepsOneTorsoWithinItsBox)
+{
+  cv::Mat m = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::circle(m, cv::Point(160, 40), 14, 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(138, 56, 44, 70), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(182, 58, 9, 60), 255, cv::FILLED);   // arm against the side: no narrowing
+  cv::rectangle(m, cv::Rect(129, 58, 9, 60), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(142, 126, 15, 80), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(163, 126, 15, 80), 255, cv::FILLED);
+  Pipeline pipeline{PipelineParams()};
+  FrameResult r;
+  for (int i = 0; i < 3; ++i)
+    r = pipeline.process(m, 0.1 * i);
+  ASSERT_TRUE(r.ok);
+  ASSERT_TRUE(r.torso.valid);
+  ASSERT_GE(r.torso.segment_index, 0);
+  const Segment& torso = r.segmentation.segments.at(static_cast<size_t>(r.torso.segment_index));
+  EXPECT_EQ(torso.label, "torso");
+  EXPECT_EQ(countLabel(r.segmentation, "torso"), 1);
+  const cv::Rect2f inside = r.torso.box & torso.box;
+  EXPECT_GE(inside.area(), 0.95f * torso.box.area());  // the torso segment does not leave its box
+}
