@@ -8,16 +8,16 @@
 # in pixels of the default variant (docs/evaluation.md, "Body parts in pixels"): segment purity >=
 # PURITY_FLOOR, share of frames with the torso isolated >= TORSO_ISOLATED_FLOOR, label accuracy >=
 # LABEL_ACCURACY_FLOOR. Quick set recorded with the torso carved along its box (torso_carving.hpp): purity
-# 0.781, torso isolated 0.61, label accuracy 0.832; with the Narrowing segmentation alone 0.722, 0.35, 0.758
+# 0.812, torso isolated 0.80, label accuracy 0.854 (0.781, 0.61, 0.832 with the cut on the box itself); with the Narrowing segmentation alone 0.722, 0.35, 0.758
 # (so the floors fail without the carving), and before it (48e7de3) 0.679, 0.133, 0.446; they also fail when no part score comes out at all (no /parts_ground_truth in
 # the generated bags, or no /torso from track_bag).
 TEST_HOOKS += test-accuracy
 EVAL_DATA := $(BUILD)/eval_data
 ACCURACY_FLOOR ?= 0.60
 MAX_ID_SWITCHES ?= 2
-PURITY_FLOOR ?= 0.74
-TORSO_ISOLATED_FLOOR ?= 0.45
-LABEL_ACCURACY_FLOOR ?= 0.78
+PURITY_FLOOR ?= 0.77
+TORSO_ISOLATED_FLOOR ?= 0.6
+LABEL_ACCURACY_FLOOR ?= 0.81
 ACCURACY_XML := $(BUILD)/test_results/torso_tracker/accuracy.xml
 .PHONY: evaluate test-accuracy
 

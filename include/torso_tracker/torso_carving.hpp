@@ -15,7 +15,8 @@ struct CarvedTorso
   int torso_index = -1;       ///< the torso's segment in it (-1 when the input had none)
 };
 
-/// Cuts segmentation.segments[torso_index] along `box` (pixels). Pieces smaller than min_fraction of the figure
+/// Cuts segmentation.segments[torso_index] along `box` (pixels) narrowed by a tenth of its width on each side
+/// and lowered by a tenth of its height (the torso's own columns, the pelvis). Pieces smaller than min_fraction of the figure
 /// stay with the torso. With `labels`, the pieces are labelled "head" (above), "arm" (beside) or "leg"
 /// (below), and the torso piece "torso"; without, only the torso. An invalid index or an empty box returns
 /// the input unchanged.

@@ -12,6 +12,16 @@ namespace torso_tracker
 namespace
 {
 constexpr double kMinArmWidth = 0.3;  // of the torso segment's ball radius
+// The torso's own columns are narrower than the box, whose sides are read from the silhouette's rows (an arm
+// against the body widens them), and the pelvis reaches below it: the cut runs kInset of the box's width
+// inside each side and kPelvis of its height below it (chosen on training seeds 1-3 of the generator).
+constexpr float kInset = 0.1f;
+constexpr float kPelvis = 0.1f;
+
+cv::Rect2f carvingBox(const cv::Rect2f& b)
+{
+  return {b.x + kInset * b.width, b.y, (1.f - 2.f * kInset) * b.width, (1.f + kPelvis) * b.height};
+}
 
 enum Side : uint8_t
 {
@@ -36,8 +46,11 @@ Side sideOf(int x, int y, const cv::Rect2f& b)
   return kInside;
 }
 
-const char* partOf(Side s)
+// A piece below the box whose centroid is beside the box's columns is a hand hanging beside the thighs.
+const char* partOf(Side s, const cv::Point2f& centroid, const cv::Rect2f& box)
 {
+  if (s == kBelow && (centroid.x < box.x || centroid.x > box.br().x))
+    return "arm";
   switch (s)
   {
     case kAbove:
@@ -182,7 +195,7 @@ CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const 
   if (torso.outline.size() < 3)
     return out;
   cv::Rect roi;
-  cv::Mat sides = sideImage(torso.outline, box, &roi);
+  cv::Mat sides = sideImage(torso.outline, carvingBox(box), &roi);
   const int min_px = std::max(1, static_cast<int>(std::ceil(min_fraction * segmentation.figure_area)));
   // An arm is about half a torso ball radius wide (thickest ball of the segment; the evaluation's figures).
   const int min_side = std::max(1, static_cast<int>(std::lround(kMinArmWidth * torso.ball_radius)));
@@ -210,7 +223,7 @@ CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const 
   for (const Piece& p : pieces)
   {
     segs.push_back(segmentOf(p.mask, roi.tl()));
-    segs.back().label = labels ? partOf(p.side) : "";
+    segs.back().label = labels ? partOf(p.side, segs.back().centroid, carvingBox(box)) : "";
     side_of.push_back(p.side);
   }
   // The torso's contour samples go to the piece that covers them, the rest stay with the torso.

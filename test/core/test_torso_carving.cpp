@@ -24,6 +24,7 @@ Segmentation oneSegment(const cv::Mat& mask)
     s.samples.push_back(s.outline.back());
   }
   s.area = cv::contourArea(s.outline);
+  s.ball_radius = 20.f;  // a 40 px wide torso
   s.label = "torso";
   seg.segments.push_back(s);
   seg.figure_area = s.area;
@@ -50,14 +51,16 @@ TEST(TorsoCarving, ArmAgainstTheSideAndTwoLegsBelowBecomeTheirOwnSegments)
   ASSERT_EQ(c.segmentation.segments.size(), 4u);
   const Segment& torso = c.segmentation.segments.at(static_cast<size_t>(c.torso_index));
   EXPECT_EQ(torso.label, "torso");
+  // The cut runs 4 px inside the box's sides and 6 px below it: the left 4 px strip is thinner than an arm
+  // (0.3 x 20 px) and stays; the right one goes with the arm; the legs' top 6 rows stay (the pelvis).
   EXPECT_NEAR(torso.box.x, 80.f, 1.f);
-  EXPECT_NEAR(torso.box.width, 39.f, 1.5f);
-  EXPECT_NEAR(torso.area, 40.0 * 60.0, 60.0);
+  EXPECT_NEAR(torso.box.width, 35.f, 1.5f);
+  EXPECT_NEAR(torso.area, 40.0 * 60.0 - 4.0 * 60.0 + 2.0 * 14.0 * 6.0, 60.0);
   EXPECT_EQ(countLabel(c.segmentation, "arm"), 1);
   EXPECT_EQ(countLabel(c.segmentation, "leg"), 2);
   for (const Segment& s : c.segmentation.segments)
     if (s.label == "arm")
-      EXPECT_NEAR(s.box.x, 120.f, 1.f);
+      EXPECT_NEAR(s.box.x, 116.f, 1.f);
   // Sorted by area, each new piece linked to the torso.
   for (size_t i = 1; i < c.segmentation.segments.size(); ++i)
     EXPECT_GE(c.segmentation.segments[i - 1].area, c.segmentation.segments[i].area);
@@ -81,13 +84,15 @@ TEST(TorsoCarving, ASegmentInsideItsBoxIsUnchanged)
   EXPECT_EQ(c.segmentation.segments[0].outline.size(), seg.segments[0].outline.size());
 }
 
-TEST(TorsoCarving, SliversSmallerThanTheMinimumStayWithTheTorso)
+TEST(TorsoCarving, PiecesSmallerThanTheMinimumStayWithTheTorso)
 {
   cv::Mat m = cv::Mat::zeros(200, 200, CV_8UC1);
   cv::rectangle(m, cv::Rect(80, 40, 40, 60), 255, cv::FILLED);
-  // The box misses a 1 px column on the left: 60 px, under 5 % of the 2400 px figure.
-  const CarvedTorso c = carveTorso(oneSegment(m), 0, cv::Rect2f(81, 40, 40, 60), 0.05, true);
-  EXPECT_EQ(c.segmentation.segments.size(), 1u);
+  cv::rectangle(m, cv::Rect(120, 60, 8, 6), 255, cv::FILLED);  // a bump: 48 px, 2 % of the figure
+  // The box's inset sides fall on the torso's columns 80 and 119.6.
+  const cv::Rect2f box(75.5f, 40.f, 49.f, 60.f);
+  EXPECT_EQ(carveTorso(oneSegment(m), 0, box, 0.05, true).segmentation.segments.size(), 1u);
+  EXPECT_EQ(carveTorso(oneSegment(m), 0, box, 0.01, true).segmentation.segments.size(), 2u);
 }
 
 TEST(TorsoCarving, WithoutLabelsOnlyTheTorsoIsNamed)
@@ -100,15 +105,16 @@ TEST(TorsoCarving, WithoutLabelsOnlyTheTorsoIsNamed)
   EXPECT_EQ(c.segmentation.segments[static_cast<size_t>(1 - c.torso_index)].label, "");
 }
 
-TEST(TorsoCarving, AStickFigureThroughThePipelineKeepsOneTorsoWithinItsBox)
+TEST(TorsoCarving, LegsInOneColumnWithTheTorsoAreCutOffAtThePelvisThroughThePipeline)
 {
   cv::Mat m = cv::Mat::zeros(240, 320, CV_8UC1);
   cv::circle(m, cv::Point(160, 40), 14, 255, cv::FILLED);
-  cv::rectangle(m, cv::Rect(138, 56, 44, 70), 255, cv::FILLED);
-  cv::rectangle(m, cv::Rect(182, 58, 9, 60), 255, cv::FILLED);   // arm against the side: no narrowing
-  cv::rectangle(m, cv::Rect(129, 58, 9, 60), 255, cv::FILLED);
-  cv::rectangle(m, cv::Rect(142, 126, 15, 80), 255, cv::FILLED);
-  cv::rectangle(m, cv::Rect(163, 126, 15, 80), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(138, 56, 44, 70), 255, cv::FILLED);  // torso
+  cv::rectangle(m, cv::Rect(130, 58, 8, 60), 255, cv::FILLED);   // thin arms against its sides
+  cv::rectangle(m, cv::Rect(182, 58, 8, 60), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(142, 126, 36, 40), 255, cv::FILLED);  // thighs together, then two shins
+  cv::rectangle(m, cv::Rect(142, 166, 15, 44), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(163, 166, 15, 44), 255, cv::FILLED);
   Pipeline pipeline{PipelineParams()};
   FrameResult r;
   for (int i = 0; i < 3; ++i)
@@ -119,6 +125,9 @@ TEST(TorsoCarving, AStickFigureThroughThePipelineKeepsOneTorsoWithinItsBox)
   const Segment& torso = r.segmentation.segments.at(static_cast<size_t>(r.torso.segment_index));
   EXPECT_EQ(torso.label, "torso");
   EXPECT_EQ(countLabel(r.segmentation, "torso"), 1);
-  const cv::Rect2f inside = r.torso.box & torso.box;
-  EXPECT_GE(inside.area(), 0.95f * torso.box.area());  // the torso segment does not leave its box
+  const cv::Rect2f& b = r.torso.box;
+  EXPECT_LE(torso.box.br().y, b.y + 1.1f * b.height + 1.f) << "box " << b << ", torso segment " << torso.box;
+  for (const Segment& s : r.segmentation.segments)
+    if (s.box.y >= b.br().y)
+      EXPECT_EQ(s.label, "leg") << s.box;
 }
