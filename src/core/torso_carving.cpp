@@ -17,6 +17,9 @@ constexpr double kMinArmWidth = 0.3;  // of the torso segment's ball radius
 // inside each side and kPelvis of its height below it (chosen on training seeds 1-3 of the generator).
 constexpr float kInset = 0.1f;
 constexpr float kPelvis = 0.1f;
+// A head with raised arms joined to it is wide; the head itself lies over the central columns of the torso.
+constexpr float kWideHead = 0.7f;
+constexpr float kHeadColumns = 0.6f;
 
 cv::Rect2f carvingBox(const cv::Rect2f& b)
 {
@@ -84,8 +87,9 @@ cv::Rect2f pointBounds(const std::vector<cv::Point2f>& pts)
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
-// The segment's pixels, each marked with its side of the box, over roi (the outline's bounds plus a margin).
-cv::Mat sideImage(const std::vector<cv::Point2f>& outline, const cv::Rect2f& box, cv::Rect* roi)
+// The segment's pixels, each marked with side(x, y), over roi (the outline's bounds plus a margin).
+template <typename SideFn>
+cv::Mat sideImage(const std::vector<cv::Point2f>& outline, SideFn side, cv::Rect* roi)
 {
   const cv::Rect2f b = pointBounds(outline);
   *roi = cv::Rect(cv::Point(static_cast<int>(std::floor(b.x)) - 1, static_cast<int>(std::floor(b.y)) - 1),
@@ -101,7 +105,7 @@ cv::Mat sideImage(const std::vector<cv::Point2f>& outline, const cv::Rect2f& box
     uint8_t* row = img.ptr<uint8_t>(y);
     for (int x = 0; x < img.cols; ++x)
       if (row[x])
-        row[x] = sideOf(x + roi->x, y + roi->y, box);
+        row[x] = side(x + roi->x, y + roi->y);
   }
   return img;
 }
@@ -182,6 +186,121 @@ SegmentLink linkTo(int torso, int piece, const Segment& s, Side side)
   l.length = static_cast<float>(cv::norm(l.p - l.q));
   return l;
 }
+
+// A segment cut in pieces: the kept piece first, then the others with the side they lie on.
+struct Cut
+{
+  std::vector<Segment> segments;
+  std::vector<Side> sides;
+};
+
+// Cuts `segment` by side(x, y): pieces off kInside of at least min_px pixels (beside: min_side px wide) are
+// cut off, the largest inside piece is kept, other inside pieces of min_px are unlabelled pieces. Empty when
+// nothing is cut.
+template <typename SideFn>
+Cut cutSegment(const Segment& segment, SideFn side, int min_px, int min_side)
+{
+  cv::Rect roi;
+  cv::Mat sides = sideImage(segment.outline, side, &roi);
+  std::vector<Piece> pieces = outsidePieces(sides, min_px, min_side);
+  cv::Mat inside, stats, centroids;
+  const int k = pieces.empty() ? 0 : cv::connectedComponentsWithStats(sides == kInside, inside, stats, centroids, 8, CV_32S);
+  if (k < 2)
+    return {};  // nothing cut off, or nothing left inside
+  int main = 1;
+  for (int i = 2; i < k; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(main, cv::CC_STAT_AREA))
+      main = i;
+  for (int i = 1; i < k; ++i)
+    if (i != main && stats.at<int>(i, cv::CC_STAT_AREA) >= min_px)
+      pieces.push_back(Piece{inside == i, kInside});  // cut off from the kept piece by the others
+  Cut cut;
+  cut.segments.push_back(segmentOf(inside == main, roi.tl()));
+  cut.segments.back().label = segment.label;
+  cut.sides.push_back(kInside);
+  for (const Piece& p : pieces)
+  {
+    cut.segments.push_back(segmentOf(p.mask, roi.tl()));
+    cut.sides.push_back(p.side);
+  }
+  // The contour samples go to the piece that covers them, the rest stay with the kept piece.
+  for (const cv::Point2f& q : segment.samples)
+  {
+    const cv::Point at(cvRound(q.x) - roi.x, cvRound(q.y) - roi.y);
+    size_t owner = 0;
+    if (at.inside(cv::Rect(cv::Point(), sides.size())))
+      for (size_t j = 0; j < pieces.size(); ++j)
+        if (pieces[j].mask.at<uint8_t>(at))
+          owner = j + 1;
+    cut.segments[owner].samples.push_back(q);
+  }
+  return cut;
+}
+
+// segments[index] replaced by the cut's kept piece, the others appended, all sorted by area again; links
+// renumbered and one added from each piece off kInside to the kept piece. *tracked (an index into the input)
+// is renumbered too.
+void splice(Segmentation& seg, int index, Cut cut, int* tracked)
+{
+  std::vector<Segment> all = std::move(seg.segments);
+  all[static_cast<size_t>(index)] = std::move(cut.segments[0]);
+  std::vector<int> slot{index};
+  for (size_t j = 1; j < cut.segments.size(); ++j)
+  {
+    slot.push_back(static_cast<int>(all.size()));
+    all.push_back(std::move(cut.segments[j]));
+  }
+  std::vector<int> order(all.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return all[a].area > all[b].area; });
+  std::vector<int> rank(all.size());
+  seg.segments.clear();
+  for (size_t r = 0; r < order.size(); ++r)
+  {
+    rank[static_cast<size_t>(order[r])] = static_cast<int>(r);
+    seg.segments.push_back(std::move(all[static_cast<size_t>(order[r])]));
+  }
+  for (SegmentLink& l : seg.links)
+  {
+    const int a = rank[static_cast<size_t>(l.a)], b = rank[static_cast<size_t>(l.b)];
+    l.a = std::min(a, b);
+    l.b = std::max(a, b);
+  }
+  const int kept = rank[static_cast<size_t>(index)];
+  for (size_t j = 1; j < slot.size(); ++j)
+    if (cut.sides[j] != kInside)
+    {
+      const int piece = rank[static_cast<size_t>(slot[j])];
+      seg.links.push_back(linkTo(kept, piece, seg.segments[static_cast<size_t>(piece)], cut.sides[j]));
+    }
+  if (tracked && *tracked >= 0)
+    *tracked = rank[static_cast<size_t>(*tracked)];
+}
+
+// Raised arms that the flow joined to the head: a head segment above the box at least kWideHead of the box's
+// width keeps the central kHeadColumns of the box's columns; what lies beside them is an arm.
+void trimRaisedArms(Segmentation& seg, const cv::Rect2f& box, int min_px, int min_side, int* torso_index)
+{
+  const float x0 = box.x + 0.5f * (1.f - kHeadColumns) * box.width, x1 = x0 + kHeadColumns * box.width;
+  auto side = [&](int x, int) { return static_cast<float>(x) < x0 ? kLeft : static_cast<float>(x) >= x1 ? kRight : kInside; };
+  // A splice reorders the segments: scan again after each (the kept head is narrower than kWideHead then).
+  for (bool cut_one = true; cut_one;)
+  {
+    cut_one = false;
+    for (int i = 0; i < static_cast<int>(seg.segments.size()) && !cut_one; ++i)
+    {
+      const Segment& s = seg.segments[static_cast<size_t>(i)];
+      if (s.label != "head" || s.centroid.y > box.y || s.box.width < kWideHead * box.width || s.outline.size() < 3)
+        continue;
+      Cut cut = cutSegment(s, side, min_px, min_side);
+      for (size_t j = 1; j < cut.segments.size(); ++j)
+        cut.segments[j].label = cut.sides[j] == kInside ? "" : "arm";
+      cut_one = !cut.segments.empty();
+      if (cut_one)
+        splice(seg, i, std::move(cut), torso_index);
+    }
+  }
+}
 }  // namespace
 
 CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const cv::Rect2f& box, double min_fraction,
@@ -194,84 +313,17 @@ CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const 
   const Segment& torso = segmentation.segments[static_cast<size_t>(torso_index)];
   if (torso.outline.size() < 3)
     return out;
-  cv::Rect roi;
-  cv::Mat sides = sideImage(torso.outline, carvingBox(box), &roi);
+  const cv::Rect2f cut_box = carvingBox(box);
   const int min_px = std::max(1, static_cast<int>(std::ceil(min_fraction * segmentation.figure_area)));
   // An arm is about half a torso ball radius wide (thickest ball of the segment; the evaluation's figures).
   const int min_side = std::max(1, static_cast<int>(std::lround(kMinArmWidth * torso.ball_radius)));
-  std::vector<Piece> pieces = outsidePieces(sides, min_px, min_side);
-  if (pieces.empty())
-    return out;
-  cv::Mat labels_img, stats, centroids;
-  const int k = cv::connectedComponentsWithStats(sides == kInside, labels_img, stats, centroids, 8, CV_32S);
-  if (k < 2)
-    return out;  // nothing of the segment inside the box: not cut
-  int main = 1;
-  for (int i = 2; i < k; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(main, cv::CC_STAT_AREA))
-      main = i;
-  // Inside bits that the cut separated from the torso (a corner beyond an arm) stay unlabelled pieces.
-  for (int i = 1; i < k; ++i)
-    if (i != main && stats.at<int>(i, cv::CC_STAT_AREA) >= min_px)
-      pieces.push_back(Piece{labels_img == i, kInside});
-
-  std::vector<Segment> segs;
-  std::vector<Side> side_of;
-  segs.push_back(segmentOf(labels_img == main, roi.tl()));
-  segs.back().label = torso.label;
-  side_of.push_back(kInside);
-  for (const Piece& p : pieces)
-  {
-    segs.push_back(segmentOf(p.mask, roi.tl()));
-    segs.back().label = labels ? partOf(p.side, segs.back().centroid, carvingBox(box)) : "";
-    side_of.push_back(p.side);
-  }
-  // The torso's contour samples go to the piece that covers them, the rest stay with the torso.
-  for (const cv::Point2f& q : torso.samples)
-  {
-    const cv::Point at(cvRound(q.x) - roi.x, cvRound(q.y) - roi.y);
-    size_t owner = 0;
-    if (at.inside(cv::Rect(cv::Point(), sides.size())))
-      for (size_t j = 0; j < pieces.size(); ++j)
-        if (pieces[j].mask.at<uint8_t>(at))
-          owner = j + 1;
-    segs[owner].samples.push_back(q);
-  }
-
-  // All segments, the torso's pieces appended, sorted by area again.
-  std::vector<Segment> all = segmentation.segments;
-  all[static_cast<size_t>(torso_index)] = segs[0];
-  std::vector<int> slot{torso_index};
-  for (size_t j = 1; j < segs.size(); ++j)
-  {
-    slot.push_back(static_cast<int>(all.size()));
-    all.push_back(segs[j]);
-  }
-  std::vector<int> order(all.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return all[a].area > all[b].area; });
-  std::vector<int> rank(all.size());
-  out.segmentation.segments.clear();
-  for (size_t r = 0; r < order.size(); ++r)
-  {
-    rank[static_cast<size_t>(order[r])] = static_cast<int>(r);
-    out.segmentation.segments.push_back(std::move(all[static_cast<size_t>(order[r])]));
-  }
-  out.torso_index = rank[static_cast<size_t>(torso_index)];
-  out.segmentation.links.clear();
-  for (SegmentLink l : segmentation.links)
-  {
-    const int a = rank[static_cast<size_t>(l.a)], b = rank[static_cast<size_t>(l.b)];
-    l.a = std::min(a, b);
-    l.b = std::max(a, b);
-    out.segmentation.links.push_back(l);
-  }
-  for (size_t j = 1; j < segs.size(); ++j)
-    if (side_of[j] != kInside)
-    {
-      const int piece = rank[static_cast<size_t>(slot[j])];
-      out.segmentation.links.push_back(linkTo(out.torso_index, piece, out.segmentation.segments[static_cast<size_t>(piece)], side_of[j]));
-    }
+  Cut cut = cutSegment(torso, [&](int x, int y) { return sideOf(x, y, cut_box); }, min_px, min_side);
+  for (size_t j = 1; j < cut.segments.size(); ++j)
+    cut.segments[j].label = labels ? partOf(cut.sides[j], cut.segments[j].centroid, cut_box) : "";
+  if (!cut.segments.empty())
+    splice(out.segmentation, torso_index, std::move(cut), &out.torso_index);
+  if (labels)
+    trimRaisedArms(out.segmentation, box, min_px, min_side, &out.torso_index);
   return out;
 }
 

@@ -25,10 +25,22 @@ Segmentation oneSegment(const cv::Mat& mask)
   }
   s.area = cv::contourArea(s.outline);
   s.ball_radius = 20.f;  // a 40 px wide torso
+  const cv::Rect b = cv::boundingRect(contours.at(0));
+  s.box = cv::Rect2f(static_cast<float>(b.x), static_cast<float>(b.y), static_cast<float>(b.width - 1),
+                     static_cast<float>(b.height - 1));
+  const cv::Moments m = cv::moments(mask, true);
+  s.centroid = cv::Point2f(static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00));
   s.label = "torso";
   seg.segments.push_back(s);
   seg.figure_area = s.area;
   return seg;
+}
+
+Segment outlineOf(const cv::Mat& mask, const std::string& label)
+{
+  Segment s = oneSegment(mask).segments[0];
+  s.label = label;
+  return s;
 }
 
 int countLabel(const Segmentation& seg, const std::string& label)
@@ -130,4 +142,40 @@ TEST(TorsoCarving, LegsInOneColumnWithTheTorsoAreCutOffAtThePelvisThroughThePipe
   for (const Segment& s : r.segmentation.segments)
     if (s.box.y >= b.br().y)
       EXPECT_EQ(s.label, "leg") << s.box;
+}
+
+TEST(TorsoCarving, RaisedArmsJoinedToTheHeadBecomeArms)
+{
+  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
+  cv::rectangle(torso, cv::Rect(80, 60, 40, 60), 255, cv::FILLED);
+  cv::circle(head, cv::Point(100, 48), 9, 255, cv::FILLED);
+  cv::rectangle(head, cv::Rect(70, 20, 60, 8), 255, cv::FILLED);  // both forearms over the head
+  cv::rectangle(head, cv::Rect(96, 20, 8, 30), 255, cv::FILLED);
+  Segmentation seg;
+  seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
+  seg.segments[0].ball_radius = 20.f;
+  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
+  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
+  EXPECT_EQ(c.segmentation.segments[static_cast<size_t>(c.torso_index)].label, "torso");
+  ASSERT_EQ(countLabel(c.segmentation, "head"), 1);
+  EXPECT_EQ(countLabel(c.segmentation, "arm"), 2);
+  for (const Segment& s : c.segmentation.segments)
+    if (s.label == "head")  // the box's central 0.6: columns 88-111
+    {
+      EXPECT_GE(s.box.x, 88.f);
+      EXPECT_LE(s.box.br().x, 112.f);
+    }
+}
+
+TEST(TorsoCarving, ANarrowHeadIsLeftAlone)
+{
+  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
+  cv::rectangle(torso, cv::Rect(80, 60, 40, 60), 255, cv::FILLED);
+  cv::circle(head, cv::Point(100, 48), 11, 255, cv::FILLED);  // 23 px: wider than the central columns
+  Segmentation seg;
+  seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
+  seg.segments[0].ball_radius = 20.f;
+  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
+  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
+  EXPECT_EQ(c.segmentation.segments.size(), 2u);
 }
