@@ -17,6 +17,7 @@ constexpr double kMinArmWidth = 0.3;  // of the torso segment's ball radius
 // inside each side and kPelvis of its height below it (chosen on training seeds 1-3 of the generator).
 constexpr float kInset = 0.1f;
 constexpr float kPelvis = 0.1f;
+constexpr double kOutlineTolerance = 0.5;  // px: a piece's outline simplified from its pixel contour
 // A head with raised arms joined to it is wide; the head itself lies over the central columns of the torso.
 constexpr float kWideHead = 0.7f;
 constexpr float kHeadColumns = 0.6f;
@@ -110,6 +111,53 @@ cv::Mat sideImage(const std::vector<cv::Point2f>& outline, SideFn side, cv::Rect
   return img;
 }
 
+struct Component
+{
+  int area = 0;
+  int x0 = 0, x1 = 0;  ///< columns it spans, inclusive
+};
+
+// 8-connected components of the pixels of `img` equal to `value`: labels (CV_32S, 0 elsewhere, k >= 1 for the
+// k-th component) and per component its area and columns (index 0 unused). Written here because OpenCV's
+// connectedComponents hands a region this small to its thread pool, which costs more than the labelling.
+std::vector<Component> components(const cv::Mat& img, uint8_t value, cv::Mat& labels)
+{
+  labels = cv::Mat::zeros(img.size(), CV_32S);
+  std::vector<Component> out(1);
+  std::vector<cv::Point> stack;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x)
+    {
+      if (img.at<uint8_t>(y, x) != value || labels.at<int>(y, x))
+        continue;
+      const int k = static_cast<int>(out.size());
+      Component c{0, x, x};
+      labels.at<int>(y, x) = k;
+      stack.assign(1, cv::Point(x, y));
+      while (!stack.empty())
+      {
+        const cv::Point p = stack.back();
+        stack.pop_back();
+        ++c.area;
+        c.x0 = std::min(c.x0, p.x);
+        c.x1 = std::max(c.x1, p.x);
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx)
+          {
+            const cv::Point q(p.x + dx, p.y + dy);
+            if (q.x >= 0 && q.y >= 0 && q.x < img.cols && q.y < img.rows && img.at<uint8_t>(q) == value &&
+                !labels.at<int>(q))
+            {
+              labels.at<int>(q) = k;
+              stack.push_back(q);
+            }
+          }
+      }
+      out.push_back(c);
+    }
+  return out;
+}
+
 // The connected pieces outside the box of at least min_px pixels; smaller ones are marked inside again, and
 // so are pieces beside it that stick out less than min_side px: the rounding of the torso's flanks, not an arm.
 std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
@@ -117,13 +165,13 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
   std::vector<Piece> out;
   for (const Side s : {kAbove, kBelow, kLeft, kRight})
   {
-    cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(sides == s, labels, stats, centroids, 8, CV_32S);
-    for (int k = 1; k < n; ++k)
+    cv::Mat labels;
+    const std::vector<Component> comp = components(sides, s, labels);
+    for (int k = 1; k < static_cast<int>(comp.size()); ++k)
     {
       const cv::Mat m = labels == k;
       const bool beside = s == kLeft || s == kRight;
-      if (stats.at<int>(k, cv::CC_STAT_AREA) >= min_px && (!beside || stats.at<int>(k, cv::CC_STAT_WIDTH) >= min_side))
+      if (comp[k].area >= min_px && (!beside || comp[k].x1 - comp[k].x0 + 1 >= min_side))
         out.push_back(Piece{m, s});
       else
         sides.setTo(kInside, m);
@@ -132,17 +180,26 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
   return out;
 }
 
-// A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball.
-Segment segmentOf(const cv::Mat& mask, const cv::Point& offset)
+// A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. Works on
+// the piece's bounds (the mask has a zero margin): the distance transform is the costly part.
+Segment segmentOf(const cv::Mat& full_mask, const cv::Point& roi_offset)
 {
   Segment s;
+  const cv::Rect bounds = cv::boundingRect(full_mask);
+  if (bounds.area() == 0)
+    return s;
+  const cv::Rect sub = (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(cv::Point(), full_mask.size());
+  const cv::Mat mask = full_mask(sub);
+  const cv::Point offset = roi_offset + sub.tl();
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   if (contours.empty())
     return s;
   const auto& c = *std::max_element(contours.begin(), contours.end(),
                                     [](const auto& a, const auto& b) { return a.size() < b.size(); });
-  for (const cv::Point& p : c)
+  std::vector<cv::Point> simple;
+  cv::approxPolyDP(c, simple, kOutlineTolerance, true);  // the pixel staircase is not the shape
+  for (const cv::Point& p : simple.size() >= 3 ? simple : c)
     s.outline.emplace_back(static_cast<float>(p.x + offset.x), static_cast<float>(p.y + offset.y));
   const cv::Moments m = cv::moments(mask, true);
   s.area = m.m00;
@@ -203,16 +260,17 @@ Cut cutSegment(const Segment& segment, SideFn side, int min_px, int min_side)
   cv::Rect roi;
   cv::Mat sides = sideImage(segment.outline, side, &roi);
   std::vector<Piece> pieces = outsidePieces(sides, min_px, min_side);
-  cv::Mat inside, stats, centroids;
-  const int k = pieces.empty() ? 0 : cv::connectedComponentsWithStats(sides == kInside, inside, stats, centroids, 8, CV_32S);
+  cv::Mat inside;
+  const std::vector<Component> comp = pieces.empty() ? std::vector<Component>() : components(sides, kInside, inside);
+  const int k = static_cast<int>(comp.size());
   if (k < 2)
     return {};  // nothing cut off, or nothing left inside
   int main = 1;
   for (int i = 2; i < k; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(main, cv::CC_STAT_AREA))
+    if (comp[i].area > comp[main].area)
       main = i;
   for (int i = 1; i < k; ++i)
-    if (i != main && stats.at<int>(i, cv::CC_STAT_AREA) >= min_px)
+    if (i != main && comp[i].area >= min_px)
       pieces.push_back(Piece{inside == i, kInside});  // cut off from the kept piece by the others
   Cut cut;
   cut.segments.push_back(segmentOf(inside == main, roi.tl()));
