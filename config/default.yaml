@@ -2,7 +2,7 @@
 # Thesis section 4.5:
 sigma: 1.5
 window_size: 7
-morph_size: 5
+morph_size: 3     # thesis 5: a 5 px close fills the slit between a hanging arm and the body
 threshold: 80
 tolerance: 1.0
 # Added by the segmentation and tracking stages:

@@ -18,7 +18,7 @@ struct PreprocessParams
 {
   PreprocessMode mode = PreprocessMode::Contour;
   double sigma = 1.5;         ///< Gaussian smoothing [px]; >= 1.0 also closes first (thesis 4.4.1.4)
-  int morph_size = 5;         ///< W_m, side of the square closing element [px]; 0 or 1 = none
+  int morph_size = 3;         ///< W_m, side of the square closing element [px]; 0 or 1 = none (thesis 5)
   int threshold = 80;         ///< t, intensity threshold after smoothing (0..255)
   double dog_delta = 0.5;     ///< second Gaussian of the DoG has sigma + delta (thesis 4.4.1.4)
   double min_figure_area = 60.0;  ///< components smaller than this are noise [px^2]
