@@ -22,6 +22,7 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio tracking)
 find_package(CGAL REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)  # the config file: CGAL's FindEigen3 module has no Eigen3::Eigen target
+find_package(yaml-cpp REQUIRED)  # parameter files, read as rosparam's C++ side does (not OpenCV's FileStorage)
 
 file(GLOB TORSO_TRACKER_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
 add_message_files(FILES ${TORSO_TRACKER_MSGS})
@@ -58,7 +59,16 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc.tm
   "static const char* const kDefaultConfidenceModelYaml = R\"torso_model(${TORSO_TRACKER_CONFIDENCE_MODEL})torso_model\";\n")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc.tmp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc COPYONLY)
-target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The parameter table of cfg/TorsoTracker.cfg as an X-macro header (mapping, ranges, reset levels).
+set(TORSO_TRACKER_TABLE_H ${CMAKE_CURRENT_BINARY_DIR}/param_tables/torso_tracker/TorsoTrackerParams.h)
+add_custom_command(OUTPUT ${TORSO_TRACKER_TABLE_H}
+  COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_param_table.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/cfg/TorsoTracker.cfg ${TORSO_TRACKER_TABLE_H} TORSO_TRACKER_PARAMS
+  DEPENDS cfg/TorsoTracker.cfg scripts/gen_param_table.py)
+add_custom_target(torso_tracker_param_tables DEPENDS ${TORSO_TRACKER_TABLE_H})
+add_dependencies(torso_tracker_core torso_tracker_param_tables)
+target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS}
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/param_tables> PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(torso_tracker_core PUBLIC ${OpenCV_LIBS} PRIVATE CGAL::CGAL Eigen3::Eigen)
 
 # ---- ROS layer -----------------------------------------------------------------------------------
@@ -66,7 +76,7 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 
 add_library(torso_tracker_ros src/ros/conversions.cpp src/ros/parameters.cpp src/ros/image_input.cpp
   src/ros/frame_processor.cpp src/ros/lazy_input.cpp src/ros/exceptions.cpp src/ros/feature_csv.cpp)
-target_link_libraries(torso_tracker_ros torso_tracker_core ${catkin_LIBRARIES})
+target_link_libraries(torso_tracker_ros torso_tracker_core yaml-cpp ${catkin_LIBRARIES})
 add_dependencies(torso_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_library(torso_tracker_nodelet src/ros/torso_tracker_nodelet.cpp)
@@ -112,6 +122,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_nodelet ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/bag_playback.test)
   add_rostest(test/ros/track_bag.test)
+  # Launch-file YAML with hostile values: rejected alone, rosparam and dynparam report what runs.
+  add_rostest(test/ros/launch_params.test)
   add_dependencies(tests torso_tracker_nodelet torso_tracker_node track_bag)
 
   find_package(roslaunch REQUIRED)

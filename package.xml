@@ -28,6 +28,7 @@
   <build_depend>libopencv-dev</build_depend>
   <build_depend>libcgal-dev</build_depend>
   <build_depend>eigen</build_depend>
+  <depend>yaml-cpp</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

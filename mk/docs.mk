@@ -1,4 +1,4 @@
-# Parameter docs: docs/parameters.md and the README section between <!-- params:begin/end --> are generated
+# Parameter docs: docs/parameters.md, config/default.yaml and the README section between <!-- params:begin/end --> are generated
 # from cfg/TorsoTracker.cfg by scripts/gen_param_docs.py; `make docs` regenerates them, `make test` fails
 # while they are out of date.
 TEST_HOOKS += test-docs

@@ -15,7 +15,7 @@ PACKAGES=(
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   librosbag-dev python3-rosbag
   librostest-dev python3-rostest python3-roslaunch python3-rosmaster rosout rosbash
-  libcgal-dev libeigen3-dev libgtest-dev
+  libcgal-dev libeigen3-dev libgtest-dev libyaml-cpp-dev
   python3-rostopic python3-rosnode python3-rosmsg
   python3-opencv python3-numpy libbenchmark-dev
   opencv-doc python3-pil libroslib-dev  # vtest.avi for make evaluate, its GIF; track_bag finds config/ via roslib

@@ -29,8 +29,13 @@ struct PipelineParams
   long max_image_pixels = 25000000; ///< larger images are refused [px]
 };
 
-/// Empty when the parameters are usable; otherwise what is wrong with them.
+/// Empty when the parameters are usable; otherwise what is wrong with them: each parameter of
+/// cfg/TorsoTracker.cfg outside its range there (or not finite), the rules between parameters, core-only fields.
 std::string validateParams(const PipelineParams& params);
+
+/// The rules between parameters (torso_top < torso_bottom): empty when they hold, else the reason, and the
+/// cfg names of the parameters involved in `involved` (if given).
+std::string crossFieldError(const PipelineParams& params, std::vector<std::string>* involved);
 
 struct FrameResult
 {
@@ -51,8 +56,8 @@ public:
   explicit Pipeline(const PipelineParams& params = PipelineParams());
 
   /// Applies new parameters (validated first; returns the error and keeps the old ones if invalid).
-  /// Changes that make the back window meaningless (pre-processing, sampling, segmentation, window size)
-  /// reset the tracker.
+  /// A change of a parameter of level RESET in cfg/TorsoTracker.cfg resets the tracker (its back window
+  /// would mix two settings); other changes apply from the next frame.
   std::string setParams(const PipelineParams& params);
   const PipelineParams& params() const { return params_; }
 

@@ -1,37 +1,53 @@
 #include <torso_tracker/pipeline.hpp>
 
+#include <torso_tracker/TorsoTrackerParams.h>
 #include <torso_tracker/curve_reconstruction.hpp>
 
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 namespace torso_tracker
 {
 namespace
 {
-bool segmentationChanged(const PipelineParams& a, const PipelineParams& b)
+template <typename T>
+double asNumber(T v)
 {
-  const auto& pa = a.preprocess;
-  const auto& pb = b.preprocess;
-  const auto& sa = a.segmentation;
-  const auto& sb = b.segmentation;
-  return pa.mode != pb.mode || pa.sigma != pb.sigma || pa.morph_size != pb.morph_size ||
-         pa.threshold != pb.threshold || pa.dog_delta != pb.dog_delta || pa.min_figure_area != pb.min_figure_area ||
-         a.sampling.spacing != b.sampling.spacing || a.sampling.smoothing_sigma != b.sampling.smoothing_sigma ||
-         sa.num_segments != sb.num_segments || sa.merge_rule != sb.merge_rule || sa.merge_ratio != sb.merge_ratio ||
-         sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction ||
-         sa.narrowing.neck_ratio != sb.narrowing.neck_ratio || sa.narrowing.limb_width != sb.narrowing.limb_width ||
-         sa.narrowing.elongation != sb.narrowing.elongation ||
-         sa.narrowing.min_part_fraction != sb.narrowing.min_part_fraction ||
-         sa.narrowing.max_part_fraction != sb.narrowing.max_part_fraction ||
-         sa.narrowing.hip_height != sb.narrowing.hip_height ||
-         a.figures.max_figures != b.figures.max_figures ||
-         a.figures.min_figure_fraction != b.figures.min_figure_fraction || a.figures.max_bridge != b.figures.max_bridge ||
-         a.figures.min_image_fraction != b.figures.min_image_fraction;
+  if constexpr (std::is_enum_v<T>)
+    return static_cast<int>(v);
+  else
+    return static_cast<double>(v);
+}
+
+std::string fmt(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", v);
+  return text;
+}
+
+// A table row's range: the numbers of cfg/TorsoTracker.cfg, so every path checks the same ones.
+void checkRange(const char* name, double v, double lo, double hi, std::ostringstream& err)
+{
+  if (!std::isfinite(v) || v < lo || v > hi)
+    err << name << " = " << fmt(v) << " is outside [" << fmt(lo) << ", " << fmt(hi) << "]; ";
+}
+
+// A change of a row of level RESET makes the back window meaningless.
+bool resetNeeded(const PipelineParams& a, const PipelineParams& b)
+{
+#define TT_RESET_ROW(name, type, level, def, lo, hi, field) \
+  if (((level)&TORSO_TRACKER_PARAMS_RESET_LEVEL) != 0 && !(a.field == b.field))  \
+    return true;
+  TORSO_TRACKER_PARAMS(TT_RESET_ROW)
+#undef TT_RESET_ROW
+  return false;
 }
 
 // Raw edge pixels sit on a grid: ties between 1 px and sqrt(2) px neighbours make NN-crust branch at
@@ -82,67 +98,34 @@ std::vector<std::vector<cv::Point2f>> boundaryCurves(const PreprocessResult& pre
 }
 }  // namespace
 
+std::string crossFieldError(const PipelineParams& p, std::vector<std::string>* involved)
+{
+  if (p.tracker.torso_top < p.tracker.torso_bottom)
+    return {};
+  if (involved)
+    *involved = {"torso_top", "torso_bottom"};
+  return "torso_top = " + fmt(p.tracker.torso_top) + " must be below torso_bottom = " + fmt(p.tracker.torso_bottom);
+}
+
 std::string validateParams(const PipelineParams& p)
 {
   std::ostringstream err;
+#define TT_RANGE_ROW(name, type, level, def, lo, hi, field) checkRange(#name, asNumber(p.field), lo, hi, err);
+  TORSO_TRACKER_PARAMS(TT_RANGE_ROW)
+#undef TT_RANGE_ROW
+  const std::string cross = crossFieldError(p, nullptr);
+  if (!cross.empty())
+    err << cross << "; ";
+  // Fields of the core that are no parameters of the table.
   const auto bad = [](double v, double lo, double hi) { return !std::isfinite(v) || v < lo || v > hi; };
-  if (bad(p.preprocess.sigma, 0.0, 50.0))
-    err << "sigma must be in [0, 50]; ";
-  if (p.preprocess.morph_size < 0 || p.preprocess.morph_size > 255)
-    err << "morph_size must be in [0, 255]; ";
-  if (p.preprocess.threshold < 0 || p.preprocess.threshold > 254)
-    err << "threshold must be in [0, 254]; ";
-  if (bad(p.preprocess.dog_delta, 0.01, 20.0))
-    err << "dog_delta must be in [0.01, 20]; ";
-  if (bad(p.preprocess.min_figure_area, 0.0, 1e12))
-    err << "min_figure_area must be >= 0; ";
-  if (bad(p.sampling.spacing, 0.5, 1000.0))
-    err << "sample_spacing must be in [0.5, 1000]; ";
-  if (bad(p.sampling.smoothing_sigma, 0.0, 100.0))
-    err << "contour_smoothing must be in [0, 100]; ";
   if (p.sampling.max_samples < 3)
     err << "max_samples must be >= 3; ";
-  if (p.segmentation.num_segments < 1 || p.segmentation.num_segments > 1000)
-    err << "num_segments must be in [1, 1000]; ";
-  if (bad(p.segmentation.merge_ratio, 0.0, 100.0) || bad(p.segmentation.persistence_ratio, 0.0, 100.0))
-    err << "merge ratios must be in [0, 100]; ";
-  if (bad(p.segmentation.min_area_fraction, 0.0, 1.0))
-    err << "min_area_fraction must be in [0, 1]; ";
   const NarrowingParams& nw = p.segmentation.narrowing;
-  if (bad(nw.neck_ratio, 0.05, 1.0) || bad(nw.limb_width, 0.1, 2.0) || bad(nw.elongation, 0.0, 10.0) ||
-      bad(nw.max_part_fraction, 0.0, 0.5) || bad(nw.min_part_fraction, 0.0, nw.max_part_fraction) ||
-      bad(nw.hip_height, 0.0, 0.9) || bad(nw.hip_reach, 0.0, 1.0) || bad(nw.behind, 0.1, 10.0))
-    err << "neck_ratio must be in [0.05, 1], limb_width in [0.1, 2], limb_elongation in [0, 10], "
-           "min_part_fraction in [0, max_part_fraction (0.3)], hip_height in [0, 0.9]; ";
-  if (p.tracker.window_size < 1 || p.tracker.window_size > 10000)
-    err << "window_size must be in [1, 10000]; ";
-  if (bad(p.tracker.tolerance, 0.0, 1000.0))
-    err << "tolerance must be in [0, 1000]; ";
-  if (bad(p.tracker.hausdorff_fraction, 1e-3, 1.0))
-    err << "hausdorff_fraction must be in (0, 1]; ";
-  if (p.tracker.search_radius < 0 || p.tracker.search_radius > 1000)
-    err << "search_radius must be in [0, 1000]; ";
-  if (bad(p.tracker.accept_distance, 0.0, 1e6) || bad(p.tracker.max_match_distance, 0.0, 1e6))
-    err << "match distances must be >= 0; ";
-  if (p.labelling.window_size < 1 || p.labelling.window_size > 10000 || bad(p.labelling.tolerance, 0.0, 1000.0))
-    err << "labelling window_size must be in [1, 10000] and tolerance in [0, 1000]; ";
-  const FigureTrackingParams& f = p.figures;
-  if (f.max_figures < 1 || f.max_figures > 64)
-    err << "max_figures must be in [1, 64]; ";
-  if (bad(f.min_figure_fraction, 0.0, 1.0))
-    err << "min_figure_fraction must be in [0, 1]; ";
-  if (bad(f.min_image_fraction, 0.0, 1.0))
-    err << "min_image_fraction must be in [0, 1]; ";
-  if (bad(f.max_bridge, 0.0, 1.0))
-    err << "max_bridge must be in [0, 1]; ";
-  if (bad(f.gate_distance, 0.0, 100.0) || bad(f.gate_area_ratio, 1.0, 1000.0) || bad(f.merge_area_ratio, 1.0, 1000.0))
-    err << "gate_distance must be in [0, 100], gate_area_ratio and merge_area_ratio in [1, 1000]; ";
-  if (f.hold_frames < 0 || f.hold_frames > 100000 || f.confirm_frames < 1 || f.confirm_frames > 1000)
-    err << "hold_frames must be in [0, 100000] and confirm_frames in [1, 1000]; ";
-  if (bad(f.held_confidence_decay, 0.0, 1.0))
+  if (bad(nw.max_part_fraction, 0.0, 0.5) || nw.min_part_fraction > nw.max_part_fraction || bad(nw.hip_reach, 0.0, 1.0) ||
+      bad(nw.behind, 0.1, 10.0))
+    err << "max_part_fraction must be in [min_part_fraction, 0.5], hip_reach in [0, 1], behind in [0.1, 10]; ";
+  if (bad(p.figures.held_confidence_decay, 0.0, 1.0))
     err << "held_confidence_decay must be in [0, 1]; ";
-  if (p.tracker.max_missed_frames < 0)
-    err << "max_missed_frames must be >= 0; ";
   if (p.max_image_side < 1 || p.max_image_pixels < 1)
     err << "image size limits must be positive; ";
   std::string s = err.str();
@@ -161,7 +144,7 @@ std::string Pipeline::setParams(const PipelineParams& params)
   std::string err = validateParams(params);
   if (!err.empty())
     return err;
-  const bool reset_needed = segmentationChanged(params_, params);
+  const bool reset_needed = resetNeeded(params_, params);
   params_ = params;
   figure_tracker_.setParams(params.figures, params.tracker, params.labelling, params.label_parts);
   if (reset_needed)

@@ -1,140 +1,54 @@
 #include <torso_tracker/ros/parameters.hpp>
 
-#include <dynamic_reconfigure/Config.h>
+#include <torso_tracker/TorsoTrackerParams.h>
 
-#include <opencv2/core/persistence.hpp>
+#include <dynamic_reconfigure/Config.h>
+#include <ros/ros.h>
+
+#include <yaml-cpp/yaml.h>
 
 #include <boost/any.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
-#include <set>
+#include <map>
+#include <regex>
 #include <sstream>
+#include <type_traits>
 
 namespace torso_tracker
 {
+namespace
+{
+// cfg field <-> core field of one table row (enums are ints in the cfg).
+template <typename From, typename To>
+void assign(const From& from, To* to)
+{
+  if constexpr (std::is_enum_v<From>)
+    *to = static_cast<To>(static_cast<int>(from));
+  else
+    *to = static_cast<To>(from);
+}
+}  // namespace
 
 PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
 {
   PipelineParams params;
-  PreprocessParams& pre = params.preprocess;
-  pre.mode = config.preprocess_mode == 1 ? PreprocessMode::ThesisDoG : PreprocessMode::Contour;
-  pre.sigma = config.sigma;
-  pre.morph_size = config.morph_size;
-  pre.threshold = config.threshold;
-  pre.dog_delta = config.dog_delta;
-  pre.min_figure_area = config.min_figure_area;
-
-  params.sampling.spacing = config.sample_spacing;
-  params.sampling.smoothing_sigma = config.contour_smoothing;
-
-  SegmentationParams& seg = params.segmentation;
-  seg.num_segments = config.num_segments;
-  seg.merge_rule = static_cast<MergeRule>(std::clamp(config.merge_rule, 0, 2));
-  seg.merge_ratio = config.merge_ratio;
-  seg.persistence_ratio = config.persistence_ratio;
-  seg.min_area_fraction = config.min_area_fraction;
-  seg.narrowing.neck_ratio = config.neck_ratio;
-  seg.narrowing.limb_width = config.limb_width;
-  seg.narrowing.elongation = config.limb_elongation;
-  seg.narrowing.min_part_fraction = config.min_part_fraction;
-  seg.narrowing.hip_height = config.hip_height;
-
-  TrackerParams& tr = params.tracker;
-  tr.window_size = config.window_size;
-  tr.tolerance = config.tolerance;
-  tr.use_matching = config.use_matching;
-  tr.hausdorff_fraction = config.hausdorff_fraction;
-  tr.search_radius = config.search_radius;
-  tr.accept_distance = config.accept_distance;
-  tr.max_match_distance = config.max_match_distance;
-  tr.drift_correction = config.drift_correction;
-  tr.regression = config.regression;
-  tr.max_missed_frames = config.max_missed_frames;
-  tr.method = config.tracker_method == 0 ? TrackerMethod::Thesis : TrackerMethod::Improved;
-  tr.box_model = config.box_model == 0 ? BoxModel::Bounding : BoxModel::Equivalent;
-  tr.torso_top = config.torso_top;
-  tr.torso_bottom = config.torso_bottom;
-  tr.torso_half_width = config.torso_half_width;
-  tr.head_band = config.head_band;
-  tr.run_weight = config.run_weight;
-  tr.run_quantile = config.run_quantile;
-  params.label_parts = config.label_parts;
-  params.labelling.window_size = config.part_window;
-  params.labelling.tolerance = config.part_tolerance;
-
-  FigureTrackingParams& fig = params.figures;
-  fig.max_figures = config.max_figures;
-  fig.min_figure_fraction = config.min_figure_fraction;
-  fig.min_image_fraction = config.min_image_fraction;
-  fig.max_bridge = config.max_bridge;
-  fig.gate_distance = config.gate_distance;
-  fig.gate_area_ratio = config.gate_area_ratio;
-  fig.merge_area_ratio = config.merge_area_ratio;
-  fig.hold_frames = config.hold_frames;
-  fig.confirm_frames = config.confirm_frames;
+#define TT_TO_CORE(name, type, level, def, lo, hi, field) assign(config.name, &params.field);
+  TORSO_TRACKER_PARAMS(TT_TO_CORE)
+#undef TT_TO_CORE
   return params;
 }
 
 void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
 {
-  const PreprocessParams& pre = params.preprocess;
-  config->preprocess_mode = pre.mode == PreprocessMode::ThesisDoG ? 1 : 0;
-  config->sigma = pre.sigma;
-  config->morph_size = pre.morph_size;
-  config->threshold = pre.threshold;
-  config->dog_delta = pre.dog_delta;
-  config->min_figure_area = pre.min_figure_area;
-
-  config->sample_spacing = params.sampling.spacing;
-  config->contour_smoothing = params.sampling.smoothing_sigma;
-
-  const SegmentationParams& seg = params.segmentation;
-  config->num_segments = seg.num_segments;
-  config->merge_rule = static_cast<int>(seg.merge_rule);
-  config->merge_ratio = seg.merge_ratio;
-  config->persistence_ratio = seg.persistence_ratio;
-  config->min_area_fraction = seg.min_area_fraction;
-  config->neck_ratio = seg.narrowing.neck_ratio;
-  config->limb_width = seg.narrowing.limb_width;
-  config->limb_elongation = seg.narrowing.elongation;
-  config->min_part_fraction = seg.narrowing.min_part_fraction;
-  config->hip_height = seg.narrowing.hip_height;
-
-  const TrackerParams& tr = params.tracker;
-  config->window_size = tr.window_size;
-  config->tolerance = tr.tolerance;
-  config->use_matching = tr.use_matching;
-  config->hausdorff_fraction = tr.hausdorff_fraction;
-  config->search_radius = tr.search_radius;
-  config->accept_distance = tr.accept_distance;
-  config->max_match_distance = tr.max_match_distance;
-  config->drift_correction = tr.drift_correction;
-  config->regression = tr.regression;
-  config->max_missed_frames = tr.max_missed_frames;
-  config->tracker_method = tr.method == TrackerMethod::Thesis ? 0 : 1;
-  config->box_model = tr.box_model == BoxModel::Bounding ? 0 : 1;
-  config->torso_top = tr.torso_top;
-  config->torso_bottom = tr.torso_bottom;
-  config->torso_half_width = tr.torso_half_width;
-  config->head_band = tr.head_band;
-  config->run_weight = tr.run_weight;
-  config->run_quantile = tr.run_quantile;
-  config->label_parts = params.label_parts;
-  config->part_window = params.labelling.window_size;
-  config->part_tolerance = params.labelling.tolerance;
-
-  const FigureTrackingParams& fig = params.figures;
-  config->max_figures = fig.max_figures;
-  config->min_figure_fraction = fig.min_figure_fraction;
-  config->min_image_fraction = fig.min_image_fraction;
-  config->max_bridge = fig.max_bridge;
-  config->gate_distance = fig.gate_distance;
-  config->gate_area_ratio = fig.gate_area_ratio;
-  config->merge_area_ratio = fig.merge_area_ratio;
-  config->hold_frames = fig.hold_frames;
-  config->confirm_frames = fig.confirm_frames;
+#define TT_TO_CFG(name, type, level, def, lo, hi, field) assign(params.field, &config->name);
+  TORSO_TRACKER_PARAMS(TT_TO_CFG)
+#undef TT_TO_CFG
 }
 
 TorsoTrackerConfig defaultConfig()
@@ -142,10 +56,20 @@ TorsoTrackerConfig defaultConfig()
   return TorsoTrackerConfig::__getDefault__();
 }
 
+const std::set<std::string>& rosLayerKeys()
+{
+  static const std::set<std::string> keys = {"queue_size", "lazy", "confidence_model", "image_transport"};
+  return keys;
+}
+
 namespace
 {
-// Keys of config/default.yaml that only the nodelet reads.
-const std::set<std::string> kRosLayerKeys = {"queue_size", "lazy"};
+std::string fmt(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", v);
+  return text;
+}
 
 template <typename T, typename Desc, typename Config>
 T describedValue(const Desc& desc, const Config& config)
@@ -155,119 +79,454 @@ T describedValue(const Desc& desc, const Config& config)
   return boost::any_cast<T>(value);
 }
 
-// One key of a parameter file: checked against the cfg's type and range, then added to `update`.
-// A number of the file: within the cfg's range (and finite), appended to `out`; else the error naming it.
-template <typename T, typename Param, typename Desc, typename Config>
-std::string rangedEntry(const std::string& path, const std::string& key, const cv::FileNode& node, const Desc& desc,
-                        const Config& min, const Config& max, std::vector<Param>* out)
+template <typename Config>
+typename Config::AbstractParamDescriptionConstPtr findDescription(const std::string& key)
 {
-  const T v = static_cast<T>(node);
-  const T lo = describedValue<T>(desc, min), hi = describedValue<T>(desc, max);
-  if (!std::isfinite(static_cast<double>(v)) || v < lo || v > hi)
-  {
-    std::ostringstream range;
-    range << "'" << path << "': " << key << " = " << v << " is outside [" << lo << ", " << hi << "]";
-    return range.str();
-  }
-  Param p;
-  p.name = key;
-  p.value = v;
-  out->push_back(p);
+  for (const auto& d : Config::__getParamDescriptions__())
+    if (d->name == key)
+      return d;
+  return nullptr;
+}
+
+std::string quoted(const RawParam& v)
+{
+  return v.kind == RawParam::Kind::String ? "'" + v.text + "'" : v.text;
+}
+
+// The checked number of a double row, or the reason it is none.
+std::string checkedDouble(const std::string& key, const RawParam& v, double lo, double hi, double* out)
+{
+  if (v.kind == RawParam::Kind::Int && v.integer_fits)
+    *out = static_cast<double>(v.integer);
+  else if (v.kind == RawParam::Kind::Double)
+    *out = v.real;
+  else if (v.kind != RawParam::Kind::Int)
+    return key + " = " + quoted(v) + " must be a number";
+  if (v.kind == RawParam::Kind::Int && !v.integer_fits)
+    return key + " = " + v.text + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]";
+  if (!std::isfinite(*out))
+    return key + " = " + v.text + " must be a finite number in [" + fmt(lo) + ", " + fmt(hi) + "]";
+  if (*out < lo || *out > hi)
+    return key + " = " + v.text + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]";
   return {};
 }
 
-template <typename Config, typename Desc>
-std::string parseEntry(const std::string& path, const std::string& key, const cv::FileNode& node, const Desc& desc,
-                       const Config& min, const Config& max, dynamic_reconfigure::Config* update_out)
+// Compared as 64-bit integers: 4294967496 is not 200, 2147483648 not -2147483648.
+std::string checkedInt(const std::string& key, const RawParam& v, int lo, int hi, int* out)
 {
-  dynamic_reconfigure::Config& update = *update_out;
+  if (v.kind != RawParam::Kind::Int)
+    return key + " = " + quoted(v) + " must be an integer";
+  if (!v.integer_fits || v.integer < lo || v.integer > hi)
+    return key + " = " + v.text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  *out = static_cast<int>(v.integer);
+  return {};
+}
+
+template <typename Config>
+std::string setCheckedIn(const std::string& key, const RawParam& v, Config* config)
+{
+  const auto desc = findDescription<Config>(key);
+  if (!desc)
+    return "unknown parameter '" + key + "'";
+  const Config min = Config::__getMin__(), max = Config::__getMax__();
+  dynamic_reconfigure::Config update;
+  std::string error;
   if (desc->type == "double")
   {
-    if (!node.isReal() && !node.isInt())
-      return "'" + path + "': " + key + " must be a number";
-    return rangedEntry<double, dynamic_reconfigure::DoubleParameter>(path, key, node, desc, min, max, &update.doubles);
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = key;
+    error = checkedDouble(key, v, describedValue<double>(desc, min), describedValue<double>(desc, max), &p.value);
+    update.doubles.push_back(p);
   }
   else if (desc->type == "int")
   {
-    if (!node.isInt())
-      return "'" + path + "': " + key + " must be an integer";
-    return rangedEntry<int, dynamic_reconfigure::IntParameter>(path, key, node, desc, min, max, &update.ints);
+    dynamic_reconfigure::IntParameter p;
+    p.name = key;
+    error = checkedInt(key, v, describedValue<int>(desc, min), describedValue<int>(desc, max), &p.value);
+    update.ints.push_back(p);
   }
   else if (desc->type == "bool")
   {
-    // OpenCV reads YAML booleans as strings.
-    const std::string s = node.isString() ? static_cast<std::string>(node) : std::string();
     dynamic_reconfigure::BoolParameter p;
     p.name = key;
-    if (s == "true" || s == "True" || s == "TRUE")
-      p.value = true;
-    else if (s == "false" || s == "False" || s == "FALSE")
-      p.value = false;
-    else
-      return "'" + path + "': " + key + " must be true or false";
+    p.value = v.boolean;
+    if (v.kind != RawParam::Kind::Bool)
+      error = key + " = " + quoted(v) + " must be true or false";
     update.bools.push_back(p);
   }
   else
   {
-    return "'" + path + "': parameter '" + key + "' has unsupported type " + desc->type;
+    error = "parameter '" + key + "' has unsupported type " + desc->type;
   }
-  return std::string();
+  if (error.empty())
+    desc->fromMessage(update, *config);
+  return error;
 }
 
-// Reads a YAML map into a dynamic_reconfigure config of either nodelet (TorsoTrackerConfig, SilhouetteConfig).
-template <typename Config>
-std::string loadYaml(const std::string& path, Config* config, const std::set<std::string>& skip)
+// ---- cross-field rules ----------------------------------------------------------------------------
+
+std::string crossField(const TorsoTrackerConfig& config, std::vector<std::string>* involved)
 {
-  std::ifstream in(path);
+  return crossFieldError(toPipelineParams(config), involved);
+}
+
+std::string crossField(const SilhouetteConfig& config, std::vector<std::string>* involved)
+{
+  if (config.model_width == 0 || config.model_width >= 16)
+    return {};
+  *involved = {"model_width"};
+  return "model_width = " + std::to_string(config.model_width) + " must be 0 or at least 16";
+}
+
+// Sets the named fields of `config` back to their values in `from`.
+template <typename Config>
+void restore(const std::vector<std::string>& names, const Config& from, Config* config)
+{
+  for (const std::string& name : names)
+  {
+    const auto desc = findDescription<Config>(name);
+    dynamic_reconfigure::Config msg;
+    desc->toMessage(msg, from);
+    desc->fromMessage(msg, *config);
+  }
+}
+
+// ---- YAML files (yaml-cpp, as rosparam's C++ side) -------------------------------------------------
+
+bool isYamlBool(const std::string& s, bool* value)
+{
+  // YAML 1.1, as PyYAML (rosparam, roslaunch) reads it.
+  static const std::set<std::string> yes = {"true", "True", "TRUE", "yes", "Yes", "YES", "on", "On", "ON"};
+  static const std::set<std::string> no = {"false", "False", "FALSE", "no", "No", "NO", "off", "Off", "OFF"};
+  *value = yes.count(s) != 0;
+  return *value || no.count(s) != 0;
+}
+
+bool isYamlSpecialDouble(const std::string& s, double* value)
+{
+  static const std::set<std::string> nan = {".nan", ".NaN", ".NAN"};
+  static const std::set<std::string> inf = {".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF"};
+  static const std::set<std::string> minus_inf = {"-.inf", "-.Inf", "-.INF"};
+  if (nan.count(s))
+    *value = std::nan("");
+  else if (inf.count(s))
+    *value = HUGE_VAL;
+  else if (minus_inf.count(s))
+    *value = -HUGE_VAL;
+  else
+    return false;
+  return true;
+}
+
+RawParam fromYamlScalar(const YAML::Node& node)
+{
+  RawParam v;
+  v.text = node.Scalar();
+  if (node.Tag() == "!")  // quoted: a string whatever it looks like
+  {
+    v.kind = RawParam::Kind::String;
+    return v;
+  }
+  const std::string& s = v.text;
+  static const std::regex integer("[-+]?[0-9]+");
+  static const std::regex real("[-+]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?");
+  if (isYamlBool(s, &v.boolean))
+  {
+    v.kind = RawParam::Kind::Bool;
+  }
+  else if (std::regex_match(s, integer))
+  {
+    v.kind = RawParam::Kind::Int;
+    errno = 0;
+    v.integer = std::strtoll(s.c_str(), nullptr, 10);
+    v.integer_fits = errno != ERANGE;
+  }
+  else if (isYamlSpecialDouble(s, &v.real) || std::regex_match(s, real))
+  {
+    v.kind = RawParam::Kind::Double;
+    if (std::regex_match(s, real))
+      v.real = std::strtod(s.c_str(), nullptr);
+  }
+  else
+  {
+    v.kind = RawParam::Kind::String;
+  }
+  return v;
+}
+
+RawParam fromYaml(const YAML::Node& node)
+{
+  if (node.IsScalar())
+    return fromYamlScalar(node);
+  RawParam v;
+  v.text = node.IsSequence() ? "a list" : node.IsMap() ? "a map" : "null";
+  return v;
+}
+
+// Parameter files are small flat maps: a bound on size and nesting keeps any parser on safe ground.
+std::string guardText(const std::string& text)
+{
+  if (text.size() > (1u << 20))
+    return "is larger than 1 MB";
+  int depth = 0;
+  for (char c : text)
+  {
+    depth += (c == '[' || c == '{') ? 1 : (c == ']' || c == '}') ? -1 : 0;
+    if (depth > 64)
+      return "is nested more than 64 levels deep";
+  }
+  return {};
+}
+
+std::string readText(const std::string& path, std::string* text)
+{
+  std::ifstream in(path, std::ios::binary);
   if (!in)
     return "cannot open parameter file '" + path + "'";
   std::stringstream buffer;
   buffer << in.rdbuf();
-  std::string text = buffer.str();
-  // OpenCV's YAML reader insists on its directive line; ROS YAML files do not have one.
-  if (text.compare(0, 5, "%YAML") != 0)
-    text = "%YAML:1.0\n" + text;
+  *text = buffer.str();
+  if (text->compare(0, 3, "\xEF\xBB\xBF") == 0)  // UTF-8 byte order mark
+    text->erase(0, 3);
+  const std::string guard = guardText(*text);
+  return guard.empty() ? std::string() : "'" + path + "' " + guard;
+}
 
-  dynamic_reconfigure::Config update;
+std::string joined(const std::string& path, const std::vector<std::string>& errors)
+{
+  std::string out = "'" + path + "': ";
+  for (size_t i = 0; i < errors.size(); ++i)
+    out += (i ? "; " : "") + errors[i];
+  return out;
+}
+
+// Every entry of the map `root` into `config`; the reasons for the bad ones in `errors`.
+template <typename Config>
+void readEntries(const YAML::Node& root, Config* config, std::vector<std::string>* errors)
+{
+  std::map<std::string, int> line_of;
+  for (const auto& entry : root)
+  {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string("<not a name>");
+    const int line = entry.first.Mark().line + 1;
+    if (!line_of.emplace(key, line).second)
+    {
+      errors->push_back("duplicate key '" + key + "' (lines " + std::to_string(line_of[key]) + " and " +
+                        std::to_string(line) + ")");
+      continue;
+    }
+    if (rosLayerKeys().count(key) != 0)
+      continue;
+    const std::string error = setCheckedIn(key, fromYaml(entry.second), config);
+    if (!error.empty())
+      errors->push_back(error);
+  }
+}
+
+template <typename Config>
+std::string loadYaml(const std::string& path, Config* config)
+{
+  std::string text;
+  const std::string read_error = readText(path, &text);
+  if (!read_error.empty())
+    return read_error;
+  YAML::Node root;
   try
   {
-    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-    if (!fs.isOpened())
-      return "cannot parse '" + path + "' as YAML";
-    const cv::FileNode root = fs.root();
-    if (!root.isMap())
-      return "'" + path + "' is not a YAML map of parameter: value";
-    const Config min = Config::__getMin__();
-    const Config max = Config::__getMax__();
-    const auto& descriptions = Config::__getParamDescriptions__();
-    for (const std::string& key : root.keys())
-    {
-      if (skip.count(key) != 0)
-        continue;
-      const cv::FileNode node = root[key];
-      auto it = std::find_if(descriptions.begin(), descriptions.end(),
-                             [&key](const typename Config::AbstractParamDescriptionConstPtr& d) {
-                               return d->name == key;
-                             });
-      if (it == descriptions.end())
-        return "'" + path + "': unknown parameter '" + key + "'";
-      const std::string error = parseEntry(path, key, node, *it, min, max, &update);
-      if (!error.empty())
-        return error;
-    }
+    root = YAML::Load(text);
   }
-  catch (const cv::Exception& e)
+  catch (const YAML::Exception& e)
   {
-    return "cannot parse '" + path + "': " + e.what();
+    return "cannot parse '" + path + "' as YAML: " + e.what();
   }
-  config->__fromMessage__(update);
-  return std::string();
+  if (root.IsNull())
+    return {};  // an empty file sets nothing
+  if (!root.IsMap())
+    return "'" + path + "' is not a YAML map of parameter: value";
+  Config candidate = *config;
+  std::vector<std::string> errors;
+  readEntries(root, &candidate, &errors);
+  std::vector<std::string> involved;
+  const std::string cross = crossField(candidate, &involved);
+  if (!cross.empty())
+    errors.push_back(cross);
+  if (!errors.empty())
+    return joined(path, errors);
+  *config = candidate;
+  return {};
+}
+
+// ---- the parameter server --------------------------------------------------------------------------
+
+RawParam fromXmlRpc(XmlRpc::XmlRpcValue& value)
+{
+  RawParam v;
+  switch (value.getType())
+  {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      v.kind = RawParam::Kind::Bool;
+      v.boolean = static_cast<bool>(value);
+      v.text = v.boolean ? "true" : "false";
+      break;
+    case XmlRpc::XmlRpcValue::TypeInt:
+      v.kind = RawParam::Kind::Int;
+      v.integer = static_cast<int>(value);
+      v.text = std::to_string(v.integer);
+      break;
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      v.kind = RawParam::Kind::Double;
+      v.real = static_cast<double>(value);
+      v.text = fmt(v.real);
+      break;
+    case XmlRpc::XmlRpcValue::TypeString:
+      v.kind = RawParam::Kind::String;
+      v.text = static_cast<std::string>(value);
+      break;
+    default:
+      v.text = value.getType() == XmlRpc::XmlRpcValue::TypeArray ? "a list" : "a value of another type";
+  }
+  return v;
+}
+
+// The direct children of nh's namespace (not the parameters of sub-namespaces).
+std::vector<std::string> privateKeys(const ros::NodeHandle& nh)
+{
+  std::vector<std::string> names, keys;
+  ros::param::getParamNames(names);
+  const std::string prefix = nh.getNamespace() == "/" ? "/" : nh.getNamespace() + "/";
+  for (const std::string& name : names)
+    if (name.compare(0, prefix.size(), prefix) == 0 && name.find('/', prefix.size()) == std::string::npos)
+      keys.push_back(name.substr(prefix.size()));
+  return keys;
+}
+
+template <typename Config>
+std::string describeDefault(const std::string& key, const Config& config)
+{
+  const auto desc = findDescription<Config>(key);
+  if (!desc)
+    return {};
+  boost::any value;
+  desc->getValue(config, value);
+  if (desc->type == "double")
+    return fmt(boost::any_cast<double>(value));
+  if (desc->type == "int")
+    return std::to_string(boost::any_cast<int>(value));
+  return boost::any_cast<bool>(value) ? "true" : "false";
+}
+
+template <typename Config>
+std::vector<std::string> readServer(const ros::NodeHandle& nh, Config* config)
+{
+  std::vector<std::string> errors;
+  const Config before = *config;
+  for (const std::string& key : privateKeys(nh))
+  {
+    if (rosLayerKeys().count(key) != 0)
+      continue;
+    XmlRpc::XmlRpcValue value;
+    if (!nh.getParam(key, value))
+      continue;
+    const std::string error = setCheckedIn(key, fromXmlRpc(value), config);
+    if (error.empty())
+      continue;
+    if (findDescription<Config>(key))
+      errors.push_back("parameter ~" + error + ": rejected, keeping " + key + " = " + describeDefault(key, *config));
+    else
+      errors.push_back("unknown parameter ~" + key + " (ignored)");
+  }
+  std::vector<std::string> involved;
+  const std::string cross = crossField(*config, &involved);
+  if (!cross.empty())
+  {
+    restore(involved, before, config);
+    errors.push_back("parameters: " + cross + ": both rejected, keeping the previous values");
+  }
+  config->__toServer__(nh);  // rosparam get now tells what runs
+  return errors;
+}
+
+// ---- dynamic_reconfigure ---------------------------------------------------------------------------
+
+template <typename Config>
+RawParam fromConfig(const typename Config::AbstractParamDescriptionConstPtr& desc, const Config& config)
+{
+  boost::any value;
+  desc->getValue(config, value);
+  XmlRpc::XmlRpcValue x;
+  if (desc->type == "double")
+    x = boost::any_cast<double>(value);
+  else if (desc->type == "int")
+    x = boost::any_cast<int>(value);
+  else if (desc->type == "bool")
+    x = boost::any_cast<bool>(value);
+  else
+    x = boost::any_cast<std::string>(value);
+  return fromXmlRpc(x);
+}
+
+template <typename Config>
+std::vector<std::string> acceptIn(const Config& current, Config* requested)
+{
+  std::vector<std::string> errors;
+  for (const auto& desc : Config::__getParamDescriptions__())
+  {
+    Config probe = *requested;
+    const std::string error = setCheckedIn(desc->name, fromConfig(desc, *requested), &probe);
+    if (error.empty())
+      continue;
+    restore({desc->name}, current, requested);
+    errors.push_back(error + ": rejected, keeping " + desc->name + " = " + describeDefault(desc->name, current));
+  }
+  std::vector<std::string> involved;
+  const std::string cross = crossField(*requested, &involved);
+  if (!cross.empty())
+  {
+    restore(involved, current, requested);
+    errors.push_back(cross + ": rejected, keeping the previous values");
+  }
+  return errors;
 }
 }  // namespace
 
+std::string setChecked(const std::string& key, const RawParam& value, TorsoTrackerConfig* config)
+{
+  return setCheckedIn(key, value, config);
+}
+
+std::string setChecked(const std::string& key, const RawParam& value, SilhouetteConfig* config)
+{
+  return setCheckedIn(key, value, config);
+}
+
 std::string loadConfigFile(const std::string& path, TorsoTrackerConfig* config)
 {
-  return loadYaml(path, config, kRosLayerKeys);
+  return loadYaml(path, config);
+}
+
+std::string loadSilhouetteConfigFile(const std::string& path, SilhouetteConfig* config)
+{
+  return loadYaml(path, config);
+}
+
+std::vector<std::string> readParamServer(const ros::NodeHandle& nh, TorsoTrackerConfig* config)
+{
+  return readServer(nh, config);
+}
+
+std::vector<std::string> readParamServer(const ros::NodeHandle& nh, SilhouetteConfig* config)
+{
+  return readServer(nh, config);
+}
+
+std::vector<std::string> acceptChanges(const TorsoTrackerConfig& current, TorsoTrackerConfig* requested)
+{
+  return acceptIn(current, requested);
+}
+
+std::vector<std::string> acceptChanges(const SilhouetteConfig& current, SilhouetteConfig* requested)
+{
+  return acceptIn(current, requested);
 }
 
 BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& c)
@@ -288,11 +547,6 @@ BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& c)
   p.model_width = c.model_width;
   p.hold_still_frames = c.hold_still_frames;
   return p;
-}
-
-std::string loadSilhouetteConfigFile(const std::string& path, SilhouetteConfig* config)
-{
-  return loadYaml(path, config, kRosLayerKeys);
 }
 
 }  // namespace torso_tracker

@@ -107,6 +107,11 @@ void SilhouetteNodelet::onInit()
     input_topic_ = nh.resolveName("image");
 
     model_ = std::make_unique<BackgroundSubtraction>();
+    // A launch file's or rosparam's bad value is rejected alone (named in the log) and the parameter server
+    // set to what runs; the server below then starts from these values.
+    Config start = Config::__getDefault__();
+    for (const std::string& error : readParamServer(pnh, &start))
+      NODELET_ERROR("silhouette: %s", error.c_str());
     reconfigure_server_ = std::make_unique<ReconfigureServer>(config_mutex_, pnh);
     reconfigure_server_->setCallback([this](Config& config, uint32_t level) { configCb(config, level); });
 
@@ -151,13 +156,18 @@ void SilhouetteNodelet::configCb(Config& config, uint32_t level)
   // Called with config_mutex_ held by the server.
   try
   {
+    // The server has clamped to the cfg ranges; not finite values and broken rules are set back here, and
+    // the server then reports `config` as it is left: the state in effect.
+    const Config current = config_generation_ > 0 ? config_ : Config::__getDefault__();
+    for (const std::string& error : acceptChanges(current, &config))
+      NODELET_ERROR("silhouette: %s", error.c_str());
     const std::string error = validateBackgroundParams(toBackgroundParams(config));
     if (!error.empty())
     {
       NODELET_ERROR("silhouette: rejected parameters (%s); keeping the previous ones", error.c_str());
+      config = current;
       if (config_generation_ > 0)
-        config = config_;
-      return;
+        return;
     }
     config_ = config;
     ++config_generation_;

@@ -94,6 +94,11 @@ void TorsoTrackerNodelet::onInit()
     input_topic_ = nh.resolveName("image");
 
     processor_ = std::make_unique<FrameProcessor>();
+    // A launch file's or rosparam's bad value is rejected alone (named in the log) and the parameter server
+    // set to what runs; the server below then starts from these values.
+    Config start = Config::__getDefault__();
+    for (const std::string& error : readParamServer(pnh, &start))
+      NODELET_ERROR("torso_tracker: %s", error.c_str());
     // Reads the initial values from the private namespace and calls configCb once (level ~0).
     reconfigure_server_ = std::make_unique<ReconfigureServer>(config_mutex_, pnh);
     reconfigure_server_->setCallback([this](Config& config, uint32_t level) { configCb(config, level); });
@@ -143,13 +148,18 @@ void TorsoTrackerNodelet::configCb(Config& config, uint32_t level)
   // Called with config_mutex_ held by the server.
   try
   {
+    // The server has clamped to the cfg ranges; not finite values and broken rules are set back here, and
+    // the server then reports `config` as it is left: the state in effect.
+    const Config current = config_generation_ > 0 ? config_ : Config::__getDefault__();
+    for (const std::string& error : acceptChanges(current, &config))
+      NODELET_ERROR("torso_tracker: %s", error.c_str());
     const std::string error = validateParams(toPipelineParams(config));
     if (!error.empty())
     {
       NODELET_ERROR("torso_tracker: rejected parameters (%s); keeping the previous ones", error.c_str());
+      config = current;
       if (config_generation_ > 0)
-        config = config_;  // tells the reconfigure clients what stayed in effect
-      return;
+        return;
     }
     config_ = config;
     ++config_generation_;

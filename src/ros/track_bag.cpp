@@ -96,8 +96,9 @@ const char* const kUsage =
     "Progress goes to stderr (every 0.5 s), a summary to stdout.\n"
     "PNG files whose header gives more pixels than the size limit (8192 px a side, 25 Mpx) are skipped\n"
     "without being decoded.\n"
-    "Exit status: 0 done, 1 bad input (file, folder, video, topic, type, parameters, a corrupted bag message)\n"
-    "or output that cannot be written, 2 bad arguments (also: --output is an input, stamps out of range).\n"
+    "Exit status: 0 done, 1 bad input (file, folder, video, topic, type, a corrupted bag message) or output\n"
+    "that cannot be written, 2 bad arguments (also: --output is an input, stamps out of range, a --params or\n"
+    "--silhouette-params file with a bad entry: each is named with its value and range).\n"
     "\n"
     "Examples:\n"
     "  track_bag --input rosbag/demo.bag --output /tmp/out.bag --debug\n"
@@ -251,6 +252,13 @@ int fail(const std::string& message)
 {
   std::cerr << "track_bag: error: " << message << std::endl;
   return 1;
+}
+
+// A bad argument or parameter file, found before anything was written.
+int usageFail(const std::string& message)
+{
+  std::cerr << "track_bag: error: " << message << std::endl;
+  return 2;
 }
 
 std::string lower(std::string s)
@@ -1062,7 +1070,7 @@ int run(const Options& opt)
   {
     const std::string error = torso_tracker::loadConfigFile(opt.params, &config);
     if (!error.empty())
-      return fail(error);
+      return usageFail(error);  // a bad --params file is a bad argument: exit 2 before any output
   }
   torso_tracker::FrameProcessor processor;
   torso_tracker::PipelineParams pipeline_params = torso_tracker::toPipelineParams(config);
@@ -1084,7 +1092,7 @@ int run(const Options& opt)
     front_end = std::make_unique<torso_tracker::CameraFrontEnd>();
     const std::string error = configureFrontEnd(opt, front_end.get());
     if (!error.empty())
-      return fail(error);
+      return usageFail(error);
   }
 
   // Open and check the input before creating the output, so a mistake leaves nothing behind.

@@ -13,6 +13,8 @@
 #include <fstream>
 #include <limits>
 
+#include <boost/any.hpp>
+
 using namespace torso_tracker;
 using torso_tracker::test::drawFigure;
 using torso_tracker::test::supportedEncodings;
@@ -615,6 +617,299 @@ TEST(Parameters, BadYamlFilesAreExplained)
   }
   TorsoTrackerConfig config;
   EXPECT_NE(loadConfigFile("/nonexistent/params.yaml", &config).find("cannot open"), std::string::npos);
+}
+
+// ---- one table: every row, both directions, its level ----------------------------------------------
+
+namespace
+{
+// Another valid value of the row `d`: a step towards its max (or min), the other bool, the other enum value.
+boost::any nudged(const TorsoTrackerConfig::AbstractParamDescriptionConstPtr& d)
+{
+  boost::any def, lo, hi;
+  d->getValue(defaultConfig(), def);
+  d->getValue(TorsoTrackerConfig::__getMin__(), lo);
+  d->getValue(TorsoTrackerConfig::__getMax__(), hi);
+  if (d->type == "bool")
+    return !boost::any_cast<bool>(def);
+  if (d->type == "int")
+  {
+    const int v = boost::any_cast<int>(def);
+    return v < boost::any_cast<int>(hi) ? v + 1 : v - 1;
+  }
+  const double v = boost::any_cast<double>(def), top = boost::any_cast<double>(hi);
+  return v < top ? v + 0.1 * (top - v) : v - 0.1 * (v - boost::any_cast<double>(lo));
+}
+
+TorsoTrackerConfig withValue(TorsoTrackerConfig config, const TorsoTrackerConfig::AbstractParamDescriptionConstPtr& d,
+                             const boost::any& value)
+{
+  dynamic_reconfigure::Config msg;
+  if (d->type == "bool")
+    msg.bools.push_back([&] { dynamic_reconfigure::BoolParameter p; p.name = d->name; p.value = boost::any_cast<bool>(value); return p; }());
+  else if (d->type == "int")
+    msg.ints.push_back([&] { dynamic_reconfigure::IntParameter p; p.name = d->name; p.value = boost::any_cast<int>(value); return p; }());
+  else
+    msg.doubles.push_back([&] { dynamic_reconfigure::DoubleParameter p; p.name = d->name; p.value = boost::any_cast<double>(value); return p; }());
+  d->fromMessage(msg, config);
+  return config;
+}
+
+bool sameConfig(const TorsoTrackerConfig& a, const TorsoTrackerConfig& b)
+{
+  dynamic_reconfigure::Config ma, mb;
+  a.__toMessage__(ma);
+  b.__toMessage__(mb);
+  return ma == mb;
+}
+
+int trackIdAfter(Pipeline* pipeline, double stamp)
+{
+  const FrameResult r = pipeline->process(drawFigure(), stamp);
+  return r.ok && r.primary >= 0 ? r.figures[static_cast<size_t>(r.primary)].track_id : -1;
+}
+}  // namespace
+
+TEST(Parameters, EveryRowReachesTheCoreAndComesBackUnchanged)
+{
+  for (const auto& d : TorsoTrackerConfig::__getParamDescriptions__())
+  {
+    SCOPED_TRACE(d->name);
+    const TorsoTrackerConfig changed = withValue(defaultConfig(), d, nudged(d));
+    ASSERT_FALSE(sameConfig(changed, defaultConfig()));
+    const PipelineParams core = toPipelineParams(changed);
+    EXPECT_EQ(validateParams(core), "");
+    TorsoTrackerConfig back = defaultConfig();
+    toConfig(core, &back);
+    EXPECT_TRUE(sameConfig(back, changed));
+    EXPECT_FALSE(sameConfig(back, defaultConfig())) << "the core field of the row does not follow it";
+  }
+}
+
+TEST(Parameters, ChangingAResetLevelParameterResetsTheTrackerALevelZeroOneDoesNot)
+{
+  int resets = 0, keeps = 0;
+  for (const auto& d : TorsoTrackerConfig::__getParamDescriptions__())
+  {
+    SCOPED_TRACE(d->name + " (level " + std::to_string(d->level) + ")");
+    Pipeline pipeline(toPipelineParams(defaultConfig()));
+    int before = -1;
+    for (int i = 0; i < 5; ++i)
+      before = trackIdAfter(&pipeline, 0.1 * i);
+    ASSERT_GT(before, 0);
+    // The nodelet's path: the reconfigured config, converted, handed to the pipeline.
+    ASSERT_EQ(pipeline.setParams(toPipelineParams(withValue(defaultConfig(), d, nudged(d)))), "");
+    const int after = trackIdAfter(&pipeline, 0.5);
+    if ((d->level & 1u) != 0)
+    {
+      EXPECT_NE(after, before) << "a RESET parameter kept the old track";
+      ++resets;
+    }
+    else
+    {
+      EXPECT_EQ(after, before) << "a level-0 parameter reset the tracker";
+      ++keeps;
+    }
+  }
+  EXPECT_GE(resets, 20);  // sigma ... box_model, regression, tracker_method among them
+  EXPECT_GE(keeps, 20);
+}
+
+// ---- issue 19: what a parameter file may not do -----------------------------------------------------
+
+namespace
+{
+std::string loadError(const std::string& text, TorsoTrackerConfig* config = nullptr)
+{
+  const std::string path = writeTemp("params.yaml", text);
+  TorsoTrackerConfig local = defaultConfig();
+  const std::string error = loadConfigFile(path, config ? config : &local);
+  std::remove(path.c_str());
+  return error;
+}
+
+void expectRejected(const std::string& text, const std::vector<std::string>& words)
+{
+  SCOPED_TRACE(text);
+  TorsoTrackerConfig config = defaultConfig();
+  const std::string error = loadError(text, &config);
+  for (const std::string& w : words)
+    EXPECT_NE(error.find(w), std::string::npos) << "'" << w << "' not in: " << error;
+  EXPECT_TRUE(sameConfig(config, defaultConfig())) << "a rejected file changed the parameters";
+}
+}  // namespace
+
+TEST(ParameterFile, WrongTypeNamesTheKeyAndTheValue)
+{
+  expectRejected("sigma: abc\n", {"sigma = 'abc'", "must be a number"});
+  expectRejected("sigma: \"1.5\"\n", {"sigma = '1.5'", "must be a number"});  // quoted: a string, as for rosparam
+  expectRejected("sigma: [1, 2]\n", {"sigma = a list"});
+}
+
+TEST(ParameterFile, OutOfRangeNamesTheRange)
+{
+  expectRejected("threshold: 300\n", {"threshold = 300 is outside [1, 254]"});
+}
+
+TEST(ParameterFile, NonIntegerForAnIntegerParameterIsRejected)
+{
+  expectRejected("num_segments: 2.5\n", {"num_segments = 2.5 must be an integer"});
+}
+
+TEST(ParameterFile, NegativeCountIsRejected)
+{
+  expectRejected("max_figures: -4\n", {"max_figures = -4 is outside [1, 16]"});
+}
+
+TEST(ParameterFile, UnknownKeyIsRejected)
+{
+  expectRejected("sigma: 2.0\nno_such_parameter: 1\n", {"unknown parameter 'no_such_parameter'"});
+}
+
+TEST(ParameterFile, NanAndInfinityAreRejectedForEveryDoubleParameter)
+{
+  int checked = 0;
+  for (const auto& d : TorsoTrackerConfig::__getParamDescriptions__())
+  {
+    if (d->type != "double")
+      continue;
+    for (const std::string v : {".nan", ".NaN", ".inf", "-.inf", "+.inf"})
+    {
+      expectRejected(d->name + ": " + v + "\n", {d->name + " = " + v, "must be a finite number"});
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 5 * 30);
+  for (const char* name : {"torso_top", "torso_bottom", "torso_half_width", "head_band", "run_weight", "run_quantile"})
+    expectRejected(std::string(name) + ": .nan\n", {name});
+}
+
+TEST(ParameterFile, TorsoTopMustBeAboveTorsoBottom)
+{
+  expectRejected("torso_top: 0.6\ntorso_bottom: 0.3\n", {"torso_top = 0.6 must be below torso_bottom = 0.3"});
+  expectRejected("torso_top: 0.5\n", {"torso_top = 0.5 must be below torso_bottom = 0.49"});
+  EXPECT_EQ(loadError("torso_top: 0.3\ntorso_bottom: 0.6\n"), "");
+}
+
+TEST(ParameterFile, IntegersDoNotWrapAndPrintAsWritten)
+{
+  expectRejected("threshold: 4294967496\n", {"threshold = 4294967496 is outside"});
+  expectRejected("window_size: 4294967297\n", {"window_size = 4294967297 is outside"});
+  expectRejected("window_size: 2147483648\n", {"window_size = 2147483648 is outside"});
+  expectRejected("window_size: -2147483649\n", {"window_size = -2147483649 is outside"});
+  expectRejected("window_size: 123456789012345678901234567890\n", {"window_size = 123456789012345678901234567890"});
+  expectRejected("sigma: 123456789012345678901234567890\n", {"sigma = 123456789012345678901234567890 is outside"});
+}
+
+TEST(ParameterFile, ByteOrderMarkAtTheStartIsSkipped)
+{
+  TorsoTrackerConfig config = defaultConfig();
+  EXPECT_EQ(loadError("\xEF\xBB\xBFsigma: 2.5\n", &config), "");
+  EXPECT_DOUBLE_EQ(config.sigma, 2.5);
+}
+
+TEST(ParameterFile, DuplicateKeyIsAnErrorNamingBothLines)
+{
+  expectRejected("sigma: 2.0\nthreshold: 90\nsigma: 3.0\n", {"duplicate key 'sigma' (lines 1 and 3)"});
+}
+
+TEST(ParameterFile, DeeplyNestedInputIsAnErrorNotACrash)
+{
+  expectRejected(std::string(50000, '['), {"nested"});
+  expectRejected("sigma: " + std::string(50000, '{'), {"nested"});
+  std::string nested_list;
+  for (int i = 0; i < 60; ++i)
+    nested_list += "- ";
+  expectRejected(nested_list + "1\n", {"map"});
+}
+
+TEST(ParameterFile, EveryBadEntryIsListedAndNothingIsApplied)
+{
+  const std::string text = "sigma: .nan\nmax_figures: 1\nthreshold: 300\nnum_segments: 2.5\nrun_quantile: .nan\nfoo: 1\n";
+  expectRejected(text, {"sigma = .nan", "threshold = 300", "num_segments = 2.5", "run_quantile = .nan",
+                        "unknown parameter 'foo'"});
+}
+
+TEST(ParameterFile, BooleansAreReadAsRosparamReadsThem)
+{
+  TorsoTrackerConfig config = defaultConfig();
+  ASSERT_EQ(loadError("use_matching: off\nregression: no\nlabel_parts: False\ndrift_correction: yes\n", &config), "");
+  EXPECT_FALSE(config.use_matching);
+  EXPECT_FALSE(config.regression);
+  EXPECT_FALSE(config.label_parts);
+  EXPECT_TRUE(config.drift_correction);
+  expectRejected("use_matching: 1\n", {"use_matching = 1 must be true or false"});
+  expectRejected("use_matching: true # a comment\nregression: maybe\n", {"regression = 'maybe'"});
+}
+
+TEST(ParameterFile, EmptyFileAndCommentsOnlySetNothing)
+{
+  EXPECT_EQ(loadError(""), "");
+  EXPECT_EQ(loadError("# nothing here\n"), "");
+}
+
+TEST(ParameterFile, SilhouetteFileFollowsTheSameRules)
+{
+  const std::string path = writeTemp("silhouette.yaml", "history: 4294967297\nlearning_rate: .nan\nmodel_width: 8\n");
+  SilhouetteConfig config = SilhouetteConfig::__getDefault__();
+  const std::string error = loadSilhouetteConfigFile(path, &config);
+  std::remove(path.c_str());
+  EXPECT_NE(error.find("history = 4294967297 is outside"), std::string::npos) << error;
+  EXPECT_NE(error.find("learning_rate = .nan must be a finite number"), std::string::npos) << error;
+  EXPECT_NE(error.find("model_width = 8 must be 0 or at least 16"), std::string::npos) << error;
+  EXPECT_EQ(config.history, SilhouetteConfig::__getDefault__().history);
+}
+
+// ---- dynamic_reconfigure: what the server reports is what runs ---------------------------------------
+
+TEST(Reconfigure, NanOrInfinityIsSetBackToTheValueInEffectForEveryDoubleParameter)
+{
+  TorsoTrackerConfig current = defaultConfig();
+  current.sigma = 2.0;
+  for (const auto& d : TorsoTrackerConfig::__getParamDescriptions__())
+  {
+    if (d->type != "double")
+      continue;
+    for (const double v : {std::nan(""), HUGE_VAL, -HUGE_VAL})
+    {
+      SCOPED_TRACE(d->name + " = " + std::to_string(v));
+      TorsoTrackerConfig requested = withValue(current, d, v);
+      requested.max_figures = 2;  // a good change in the same request is kept
+      const std::vector<std::string> errors = acceptChanges(current, &requested);
+      ASSERT_EQ(errors.size(), 1u);
+      EXPECT_NE(errors[0].find(d->name + " = "), std::string::npos) << errors[0];
+      EXPECT_NE(errors[0].find("keeping " + d->name), std::string::npos) << errors[0];
+      EXPECT_TRUE(sameConfig(withValue(requested, d, [&] { boost::any a; d->getValue(current, a); return a; }()),
+                             requested));
+      EXPECT_EQ(requested.max_figures, 2);
+      EXPECT_EQ(validateParams(toPipelineParams(requested)), "");
+    }
+  }
+}
+
+TEST(Reconfigure, TorsoTopBelowTorsoBottomIsKeptAndABrokenPairSetBack)
+{
+  TorsoTrackerConfig current = defaultConfig();
+  TorsoTrackerConfig requested = current;
+  requested.torso_top = 0.8;
+  const std::vector<std::string> errors = acceptChanges(current, &requested);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("torso_top = 0.8 must be below torso_bottom = 0.49"), std::string::npos) << errors[0];
+  EXPECT_DOUBLE_EQ(requested.torso_top, current.torso_top);
+  requested.torso_top = 0.3;
+  EXPECT_TRUE(acceptChanges(current, &requested).empty());
+  EXPECT_DOUBLE_EQ(requested.torso_top, 0.3);
+}
+
+TEST(Reconfigure, ValidChangesPassUntouched)
+{
+  for (const auto& d : TorsoTrackerConfig::__getParamDescriptions__())
+  {
+    TorsoTrackerConfig requested = withValue(defaultConfig(), d, nudged(d));
+    const TorsoTrackerConfig asked = requested;
+    EXPECT_TRUE(acceptChanges(defaultConfig(), &requested).empty()) << d->name;
+    EXPECT_TRUE(sameConfig(requested, asked)) << d->name;
+  }
 }
 
 // ---- frame processor -----------------------------------------------------------------------------

@@ -145,7 +145,7 @@ class TrackBagCamera(unittest.TestCase):
         with open(params, 'w') as f:
             f.write('no_such_key: 1\n')
         r = self.run_tool('--camera', '--input', self.bag, '--output', out, '--silhouette-params', params)
-        self.assertEqual(r.returncode, 1)
+        self.assertEqual(r.returncode, 2)
         self.assertIn('unknown parameter', r.stderr)
         r = self.run_tool('--input', self.bag, '--output', out, '--silhouette-params', params)
         self.assertEqual(r.returncode, 2, 'silhouette parameters without --camera')

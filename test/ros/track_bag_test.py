@@ -234,9 +234,31 @@ class TrackBag(unittest.TestCase):
         with open(params, 'w') as f:
             f.write('threshold: 999\n')
         r = self.run_tool('--input', self.walk, '--output', os.path.join(self.tmp, 'w.bag'), '--params', params)
-        self.assertEqual(r.returncode, 1)
-        self.assertIn('threshold', r.stderr)
-        self.assertIn('outside', r.stderr)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn('threshold = 999 is outside [1, 254]', r.stderr)
+
+    def test_hostile_params_files_exit_2_naming_key_and_value_and_write_nothing(self):
+        cases = [
+            ('sigma: 2.0\nthreshold: 90\nsigma: 3.0\n', "duplicate key 'sigma' (lines 1 and 3)"),
+            ('[' * 50000, 'nested'),
+            ('threshold: 4294967496\n', 'threshold = 4294967496 is outside [1, 254]'),
+            ('window_size: 2147483648\n', 'window_size = 2147483648 is outside [1, 100]'),
+            ('run_quantile: .nan\n', 'run_quantile = .nan must be a finite number'),
+            ('torso_top: 0.6\ntorso_bottom: 0.3\n', 'torso_top = 0.6 must be below torso_bottom = 0.3'),
+        ]
+        params = os.path.join(self.tmp, 'hostile.yaml')
+        out = os.path.join(self.tmp, 'hostile_out.bag')
+        for text, reason in cases:
+            with open(params, 'w') as f:
+                f.write(text)
+            r = self.run_tool('--input', self.walk, '--output', out, '--params', params)
+            self.assertEqual(r.returncode, 2, text[:40] + r.stderr)
+            self.assertIn(reason, r.stderr)
+            self.assertFalse(os.path.exists(out))
+        with open(params, 'wb') as f:
+            f.write(b'\xef\xbb\xbfthreshold: 90\n')  # a byte order mark is no part of the first key
+        r = self.run_tool('--input', self.walk, '--output', out, '--params', params)
+        self.assertEqual(r.returncode, 0, r.stderr)
 
 
     # ---- folders of PNGs and videos ---------------------------------------------------------------------
