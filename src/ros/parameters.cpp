@@ -440,7 +440,7 @@ std::vector<std::string> readServer(const ros::NodeHandle& nh, Config* config)
   if (!cross.empty())
   {
     restore(involved, before, config);
-    errors.push_back("parameters: " + cross + ": both rejected, keeping the previous values");
+    errors.push_back("parameters: " + cross + ": rejected, keeping the previous values");
   }
   config->__toServer__(nh);  // rosparam get now tells what runs
   return errors;

@@ -91,19 +91,16 @@ class LaunchParams(unittest.TestCase):
             return cb
         subs = [rospy.Subscriber('/%s/torsos' % k, TorsoArray, on(k), queue_size=100) for k in seen]
         pub = rospy.Publisher('/two_people', Image, queue_size=100)
-        deadline = time.time() + 30
-        while pub.get_num_connections() < 2 and time.time() < deadline:
-            time.sleep(0.1)
-        self.assertEqual(pub.get_num_connections(), 2, 'both trackers subscribe')
+        # Both nodelets share the manager's connection; each answers once it has subscribed (lazy).
         stamp = rospy.Time(1600000000)
-        for i in range(12):
-            pub.publish(two_people(stamp + rospy.Duration(0.1 * i)))
-            time.sleep(0.1)
-        deadline = time.time() + 30
+        deadline = time.time() + 60
+        i = 0
         while time.time() < deadline:
             with lock:
-                if len(seen['hostile']) >= 12 and len(seen['one_person']) >= 12:
+                if min(len(v) for v in seen.values()) >= 12:
                     break
+            pub.publish(two_people(stamp + rospy.Duration(0.1 * i)))
+            i += 1
             time.sleep(0.1)
         for s in subs:
             s.unregister()
