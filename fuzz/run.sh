@@ -1,5 +1,6 @@
 #!/bin/bash
-# Builds the libFuzzer harnesses (clang, ASan + UBSan) against the core sources and runs each for
+# Builds the libFuzzer harnesses (clang, ASan + UBSan) against the core sources (fuzz_params also against
+# the parameter reader, src/ros/parameters.cpp) and runs each for
 # FUZZ_SECONDS (default 30). Crashing inputs are written to fuzz/crashes/ and kept as regression cases:
 # every file in fuzz/regressions/<harness>/ is replayed first.
 # Writes a JUnit file to $1 (optional) so `make test` counts the runs.
@@ -32,10 +33,32 @@ for f in $CORE; do
 done
 wait
 LIBS="-lopencv_core -lopencv_imgproc -lopencv_video -lgmp -lmpfr"
+# The parameter reader (src/ros/parameters.cpp) needs the dynamic_reconfigure headers of a catkin build.
+DEVEL=${FUZZ_DEVEL:-$ROOT/.devel}
+ROS_LIBS="-lroscpp -lrosconsole -lroscpp_serialization -lrostime -lxmlrpcpp -lcpp_common -lyaml-cpp -lboost_system"
+harnesses=(fuzz_pipeline fuzz_segmentation)
+if [ -f "$DEVEL/include/torso_tracker/TorsoTrackerConfig.h" ]; then
+  o="$OUT/parameters.o"
+  if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/parameters.cpp" "$ROOT/include" "$DEVEL/include/torso_tracker" \
+       "$OUT/generated/torso_tracker" -newer "$o" -name '*.*' | head -1)" ]; then
+    clang++ $FLAGS -I"$DEVEL/include" -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/parameters.cpp" -o "$o"
+  fi
+  harnesses+=(fuzz_params)
+else
+  echo "fuzz_params: skipped (no $DEVEL/include/torso_tracker/TorsoTrackerConfig.h: build the package first)"
+fi
 results=()
-for h in fuzz_pipeline fuzz_segmentation; do
-  clang++ $FLAGS "$ROOT/fuzz/$h.cpp" "${objs[@]}" $LIBS -o "$OUT/$h"
+for h in "${harnesses[@]}"; do
+  extra=()
+  extra_libs=
+  if [ "$h" = fuzz_params ]; then
+    extra=("$OUT/parameters.o")
+    extra_libs=$ROS_LIBS
+  fi
+  clang++ $FLAGS -I"$DEVEL/include" "$ROOT/fuzz/$h.cpp" "${objs[@]}" "${extra[@]}" $LIBS $extra_libs -o "$OUT/$h"
   mkdir -p "$OUT/corpus_$h" "$ROOT/fuzz/regressions/$h"
+  # Seeds: the committed parameter files.
+  [ "$h" = fuzz_params ] && cp -n "$ROOT"/config/*.yaml "$ROOT"/test/ros/params/*.yaml "$OUT/corpus_$h/" 2>/dev/null
   status=passed
   mapfile -t cases < <(find "$ROOT/fuzz/regressions/$h" -type f ! -name .keep)
   if [ ${#cases[@]} -gt 0 ]; then

@@ -359,7 +359,8 @@ cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& param
     }
     if (lefts.size() >= 3)
     {
-      const double q = std::clamp(params.run_quantile, 0.0, 1.0);
+      // NaN would reach the size_t casts below: validateParams() refuses it, a direct core caller may not.
+      const double q = std::isnan(params.run_quantile) ? 0.5 : std::clamp(params.run_quantile, 0.0, 1.0);
       auto quantile = [](std::vector<float>& v, double f) {
         std::sort(v.begin(), v.end());
         const double pos = f * static_cast<double>(v.size() - 1);

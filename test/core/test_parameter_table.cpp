@@ -3,6 +3,8 @@
 #include <torso_tracker/TorsoTrackerParams.h>
 #include <torso_tracker/pipeline.hpp>
 
+#include "shapes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -111,4 +113,19 @@ TEST(ParameterTable, TorsoTopMustBeAboveTorsoBottom)
   EXPECT_TRUE(contains(validateParams(p), "torso_top = 0.6 must be below"));
   p.tracker.torso_top = 0.2;
   EXPECT_EQ(crossFieldError(p, nullptr), "");
+}
+
+TEST(ParameterTable, NanRunQuantileHandedToTheCoreDirectlyIsNoUndefinedBehaviour)
+{
+  // The constructor takes what it is given (no validation): the box code must not cast NaN to size_t
+  // (UBSan in make test's sanitize hook catches it).
+  PipelineParams p;
+  p.tracker.run_quantile = std::nan("");
+  Pipeline pipeline(p);
+  FrameResult r;
+  for (int i = 0; i < 4; ++i)
+    r = pipeline.process(test::stickFigure(), 0.1 * i);
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.torso.valid);
+  EXPECT_GT(r.torso.box.height, 0.f);
 }

@@ -1,0 +1,3 @@
+sigma: 2.0
+threshold: 90
+sigma: 3.0
