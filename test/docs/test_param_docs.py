@@ -52,6 +52,28 @@ class CommittedDocs(unittest.TestCase):
         self.assertGreaterEqual(len(gen.params), 5)
 
 
+class ParamTable(unittest.TestCase):
+    """scripts/gen_param_table.py: the C++ view of the same table has one row per cfg parameter."""
+
+    def test_header_has_one_row_per_cfg_parameter_with_its_numbers_and_core_field(self):
+        import gen_param_table
+        tmp = tempfile.mkdtemp(prefix='gen_param_table_')
+        try:
+            out = os.path.join(tmp, 'TorsoTrackerParams.h')
+            self.assertEqual(gen_param_table.main(['x', gen_param_docs.DEFAULT_CFG, out, 'TT_PARAMS']), 0)
+            with open(out) as f:
+                header = f.read()
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+        gen, _ = gen_param_docs.load_cfg(gen_param_docs.DEFAULT_CFG)
+        rows = [l.strip() for l in header.splitlines() if l.strip().startswith('X(')]
+        self.assertEqual([r[2:].split(',')[0] for r in rows], [p['name'] for p in gen.params])
+        self.assertIn('#define TT_PARAMS_RESET_LEVEL 1', header)
+        self.assertIn('X(sigma, double, 1, 1.5, 0.0, 10.0, preprocess.sigma)', header)
+        self.assertIn('X(use_matching, bool, 0, true, false, true, tracker.use_matching)', header)
+        self.assertIn('X(regression, bool, 1, true, false, true, tracker.regression)', header)
+
+
 class Generator(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix='gen_param_docs_')
