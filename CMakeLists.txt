@@ -64,7 +64,7 @@ set(TORSO_TRACKER_TABLE_H ${CMAKE_CURRENT_BINARY_DIR}/param_tables/torso_tracker
 add_custom_command(OUTPUT ${TORSO_TRACKER_TABLE_H}
   COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_param_table.py
           ${CMAKE_CURRENT_SOURCE_DIR}/cfg/TorsoTracker.cfg ${TORSO_TRACKER_TABLE_H} TORSO_TRACKER_PARAMS
-  DEPENDS cfg/TorsoTracker.cfg scripts/gen_param_table.py)
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cfg/TorsoTracker.cfg ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_param_table.py)
 add_custom_target(torso_tracker_param_tables DEPENDS ${TORSO_TRACKER_TABLE_H})
 add_dependencies(torso_tracker_core torso_tracker_param_tables)
 target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS}

@@ -35,7 +35,8 @@ wait
 LIBS="-lopencv_core -lopencv_imgproc -lopencv_video -lgmp -lmpfr"
 # The parameter reader (src/ros/parameters.cpp) needs the dynamic_reconfigure headers of a catkin build.
 DEVEL=${FUZZ_DEVEL:-$ROOT/.devel}
-ROS_LIBS="-lroscpp -lrosconsole -lroscpp_serialization -lrostime -lxmlrpcpp -lcpp_common -lyaml-cpp -lboost_system"
+ROS_LIBS="-ldynamic_reconfigure_config_init_mutex -lroscpp -lrosconsole -lroscpp_serialization -lrostime -lxmlrpcpp \
+  -lcpp_common -lyaml-cpp -lboost_system"
 harnesses=(fuzz_pipeline fuzz_segmentation)
 if [ -f "$DEVEL/include/torso_tracker/TorsoTrackerConfig.h" ]; then
   o="$OUT/parameters.o"
@@ -49,6 +50,7 @@ else
 fi
 results=()
 for h in "${harnesses[@]}"; do
+  [ -n "${FUZZ_ONLY:-}" ] && [ "$h" != "$FUZZ_ONLY" ] && continue  # FUZZ_ONLY=fuzz_params: that harness alone
   extra=()
   extra_libs=
   if [ "$h" = fuzz_params ]; then

@@ -16,7 +16,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <type_traits>
 
@@ -128,7 +127,8 @@ std::string setCheckedIn(const std::string& key, const RawParam& v, Config* conf
   const auto desc = findDescription<Config>(key);
   if (!desc)
     return "unknown parameter '" + key + "'";
-  const Config min = Config::__getMin__(), max = Config::__getMax__();
+  const Config& min = Config::__getMin__();
+  const Config& max = Config::__getMax__();
   dynamic_reconfigure::Config update;
   std::string error;
   if (desc->type == "double")
@@ -218,6 +218,42 @@ bool isYamlSpecialDouble(const std::string& s, double* value)
   return true;
 }
 
+// [-+]?[0-9]+
+bool isIntegerLiteral(const std::string& s)
+{
+  const size_t start = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
+  return s.size() > start && std::all_of(s.begin() + start, s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// [-+]?(digits[.digits]|.digits)([eE][-+]?digits)?, digits on at least one side of the point.
+bool isRealLiteral(const std::string& s)
+{
+  const auto digits = [&s](size_t* i) {
+    const size_t from = *i;
+    while (*i < s.size() && s[*i] >= '0' && s[*i] <= '9')
+      ++*i;
+    return *i > from;
+  };
+  size_t i = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
+  bool mantissa = digits(&i);
+  if (i < s.size() && s[i] == '.')
+  {
+    ++i;
+    mantissa = digits(&i) || mantissa;
+  }
+  if (!mantissa)
+    return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E'))
+  {
+    ++i;
+    if (i < s.size() && (s[i] == '-' || s[i] == '+'))
+      ++i;
+    if (!digits(&i))
+      return false;
+  }
+  return i == s.size();
+}
+
 RawParam fromYamlScalar(const YAML::Node& node)
 {
   RawParam v;
@@ -228,24 +264,25 @@ RawParam fromYamlScalar(const YAML::Node& node)
     return v;
   }
   const std::string& s = v.text;
-  static const std::regex integer("[-+]?[0-9]+");
-  static const std::regex real("[-+]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?");
   if (isYamlBool(s, &v.boolean))
   {
     v.kind = RawParam::Kind::Bool;
   }
-  else if (std::regex_match(s, integer))
+  else if (isIntegerLiteral(s))
   {
     v.kind = RawParam::Kind::Int;
     errno = 0;
     v.integer = std::strtoll(s.c_str(), nullptr, 10);
     v.integer_fits = errno != ERANGE;
   }
-  else if (isYamlSpecialDouble(s, &v.real) || std::regex_match(s, real))
+  else if (isRealLiteral(s))
   {
     v.kind = RawParam::Kind::Double;
-    if (std::regex_match(s, real))
-      v.real = std::strtod(s.c_str(), nullptr);
+    v.real = std::strtod(s.c_str(), nullptr);  // beyond double: +-inf, refused as not finite
+  }
+  else if (isYamlSpecialDouble(s, &v.real))
+  {
+    v.kind = RawParam::Kind::Double;
   }
   else
   {

@@ -780,6 +780,7 @@ TEST(ParameterFile, NanAndInfinityAreRejectedForEveryDoubleParameter)
     }
   }
   EXPECT_GE(checked, 5 * 30);
+  expectRejected("sigma: 1e999\n", {"sigma = 1e999 must be a finite number"});  // beyond double
   for (const char* name : {"torso_top", "torso_bottom", "torso_half_width", "head_band", "run_weight", "run_quantile"})
     expectRejected(std::string(name) + ": .nan\n", {name});
 }
