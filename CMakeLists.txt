@@ -59,13 +59,21 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc.tm
   "static const char* const kDefaultConfidenceModelYaml = R\"torso_model(${TORSO_TRACKER_CONFIDENCE_MODEL})torso_model\";\n")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc.tmp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.inc COPYONLY)
-# The parameter table of cfg/TorsoTracker.cfg as an X-macro header (mapping, ranges, reset levels).
-set(TORSO_TRACKER_TABLE_H ${CMAKE_CURRENT_BINARY_DIR}/param_tables/torso_tracker/TorsoTrackerParams.h)
-add_custom_command(OUTPUT ${TORSO_TRACKER_TABLE_H}
-  COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_param_table.py
-          ${CMAKE_CURRENT_SOURCE_DIR}/cfg/TorsoTracker.cfg ${TORSO_TRACKER_TABLE_H} TORSO_TRACKER_PARAMS
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cfg/TorsoTracker.cfg ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_param_table.py)
-add_custom_target(torso_tracker_param_tables DEPENDS ${TORSO_TRACKER_TABLE_H})
+# The parameter tables (PARAMS of cfg/<Name>.cfg) as X-macro headers torso_tracker/<Name>Params.h: mapping,
+# ranges and reset levels for the C++ side.
+set(TORSO_TRACKER_TABLE_HEADERS)
+foreach(table TorsoTracker:TORSO_TRACKER_PARAMS Silhouette:TORSO_TRACKER_SILHOUETTE_PARAMS)
+  string(REPLACE ":" ";" table ${table})
+  list(GET table 0 name)
+  list(GET table 1 macro)
+  set(header ${CMAKE_CURRENT_BINARY_DIR}/param_tables/torso_tracker/${name}Params.h)
+  add_custom_command(OUTPUT ${header}
+    COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_param_table.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/cfg/${name}.cfg ${header} ${macro}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cfg/${name}.cfg ${CMAKE_CURRENT_SOURCE_DIR}/scripts/gen_param_table.py)
+  list(APPEND TORSO_TRACKER_TABLE_HEADERS ${header})
+endforeach()
+add_custom_target(torso_tracker_param_tables DEPENDS ${TORSO_TRACKER_TABLE_HEADERS})
 add_dependencies(torso_tracker_core torso_tracker_param_tables)
 target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS}
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/param_tables> PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

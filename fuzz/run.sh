@@ -17,10 +17,12 @@ mkdir -p "$OUT/generated"
   printf ')torso_model";\n'; } > "$OUT/generated/confidence_model_default.inc.tmp"
 cmp -s "$OUT/generated/confidence_model_default.inc.tmp" "$OUT/generated/confidence_model_default.inc" ||
   mv "$OUT/generated/confidence_model_default.inc.tmp" "$OUT/generated/confidence_model_default.inc"
-# The parameter table of cfg/TorsoTracker.cfg as src/core/pipeline.cpp includes it (CMake does the same).
+# The parameter tables of cfg/*.cfg as pipeline.cpp and parameters.cpp include them (CMake does the same).
 mkdir -p "$OUT/generated/torso_tracker"
 /usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/TorsoTracker.cfg" \
   "$OUT/generated/torso_tracker/TorsoTrackerParams.h" TORSO_TRACKER_PARAMS
+/usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/Silhouette.cfg" \
+  "$OUT/generated/torso_tracker/SilhouetteParams.h" TORSO_TRACKER_SILHOUETTE_PARAMS
 FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -frounding-math -I$ROOT/include -I$OUT/generated -I/usr/include/opencv4"
 CORE=$(cd "$ROOT/src/core" && ls *.cpp | sed "s/\.cpp$//")  # every core stage
 objs=()

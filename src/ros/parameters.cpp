@@ -1,5 +1,6 @@
 #include <torso_tracker/ros/parameters.hpp>
 
+#include <torso_tracker/SilhouetteParams.h>
 #include <torso_tracker/TorsoTrackerParams.h>
 
 #include <dynamic_reconfigure/Config.h>
@@ -566,24 +567,16 @@ std::vector<std::string> acceptChanges(const SilhouetteConfig& current, Silhouet
   return acceptIn(current, requested);
 }
 
-BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& c)
+BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& config)
 {
-  BackgroundSubtractionParams p;
-  p.method = c.method == 1 ? BackgroundMethod::KNN : BackgroundMethod::MOG2;
-  p.history = c.history;
-  p.var_threshold = c.var_threshold;
-  p.dist2_threshold = c.dist2_threshold;
-  p.remove_shadows = c.remove_shadows;
-  p.shadow_threshold = c.shadow_threshold;
-  // The slider is continuous; anything below 0 means "automatic".
-  p.learning_rate = c.learning_rate < 0.0 ? -1.0 : c.learning_rate;
-  p.open_size = c.open_size;
-  p.close_size = c.close_size;
-  p.init_frames = c.init_frames;
-  p.init_stride = c.init_stride;
-  p.model_width = c.model_width;
-  p.hold_still_frames = c.hold_still_frames;
-  return p;
+  BackgroundSubtractionParams params;
+#define TT_SILHOUETTE_TO_CORE(name, type, level, def, lo, hi, field) assign(config.name, &params.field);
+  TORSO_TRACKER_SILHOUETTE_PARAMS(TT_SILHOUETTE_TO_CORE)
+#undef TT_SILHOUETTE_TO_CORE
+  // The slider is continuous; anything below 0 means "automatic" (-1 for the core).
+  if (params.learning_rate < 0.0)
+    params.learning_rate = -1.0;
+  return params;
 }
 
 }  // namespace torso_tracker

@@ -13,7 +13,11 @@
 #include <fstream>
 #include <limits>
 
+#include <torso_tracker/SilhouetteParams.h>
+
 #include <boost/any.hpp>
+
+#include <type_traits>
 
 using namespace torso_tracker;
 using torso_tracker::test::drawFigure;
@@ -859,6 +863,45 @@ TEST(ParameterFile, SilhouetteFileFollowsTheSameRules)
   EXPECT_NE(error.find("learning_rate = .nan must be a finite number"), std::string::npos) << error;
   EXPECT_NE(error.find("model_width = 8 must be 0 or at least 16"), std::string::npos) << error;
   EXPECT_EQ(config.history, SilhouetteConfig::__getDefault__().history);
+}
+
+// ---- the silhouette table (cfg/Silhouette.cfg) -------------------------------------------------------
+
+namespace
+{
+template <typename T>
+double asNumber(T v)
+{
+  if constexpr (std::is_enum_v<T>)
+    return static_cast<int>(v);
+  else
+    return static_cast<double>(v);
+}
+}  // namespace
+
+TEST(SilhouetteParameters, EveryRowReachesItsCoreFieldAtMinAndMax)
+{
+  for (const SilhouetteConfig& config : {SilhouetteConfig::__getMin__(), SilhouetteConfig::__getMax__()})
+  {
+    const BackgroundSubtractionParams core = toBackgroundParams(config);
+#define TT_SILHOUETTE_ROW(name, type, level, def, lo, hi, field) \
+  EXPECT_DOUBLE_EQ(asNumber(core.field), asNumber(config.name)) << #name;
+    TORSO_TRACKER_SILHOUETTE_PARAMS(TT_SILHOUETTE_ROW)
+#undef TT_SILHOUETTE_ROW
+  }
+  SilhouetteConfig automatic = SilhouetteConfig::__getDefault__();
+  automatic.learning_rate = -0.4;  // the slider's "automatic" half is the core's -1
+  EXPECT_DOUBLE_EQ(toBackgroundParams(automatic).learning_rate, -1.0);
+}
+
+TEST(SilhouetteParameters, SilhouetteYamlFileEqualsTheCfgDefaults)
+{
+  SilhouetteConfig config = SilhouetteConfig::__getMin__();
+  ASSERT_EQ(loadSilhouetteConfigFile(std::string(TORSO_TRACKER_SOURCE_DIR) + "/config/silhouette.yaml", &config), "");
+  dynamic_reconfigure::Config a, b;
+  config.__toMessage__(a);
+  SilhouetteConfig::__getDefault__().__toMessage__(b);
+  EXPECT_EQ(a, b);
 }
 
 // ---- dynamic_reconfigure: what the server reports is what runs ---------------------------------------
