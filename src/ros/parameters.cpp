@@ -96,18 +96,25 @@ std::string quoted(const RawParam& v)
 // The checked number of a double row, or the reason it is none.
 std::string checkedDouble(const std::string& key, const RawParam& v, double lo, double hi, double* out)
 {
-  if (v.kind == RawParam::Kind::Int && v.integer_fits)
+  const std::string range = "[" + fmt(lo) + ", " + fmt(hi) + "]";
+  if (v.kind == RawParam::Kind::Int)
+  {
+    if (!v.integer_fits)
+      return key + " = " + v.text + " is outside " + range;
     *out = static_cast<double>(v.integer);
+  }
   else if (v.kind == RawParam::Kind::Double)
+  {
     *out = v.real;
-  else if (v.kind != RawParam::Kind::Int)
+  }
+  else
+  {
     return key + " = " + quoted(v) + " must be a number";
-  if (v.kind == RawParam::Kind::Int && !v.integer_fits)
-    return key + " = " + v.text + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]";
+  }
   if (!std::isfinite(*out))
-    return key + " = " + v.text + " must be a finite number in [" + fmt(lo) + ", " + fmt(hi) + "]";
+    return key + " = " + v.text + " must be a finite number in " + range;
   if (*out < lo || *out > hi)
-    return key + " = " + v.text + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]";
+    return key + " = " + v.text + " is outside " + range;
   return {};
 }
 
@@ -164,14 +171,14 @@ std::string setCheckedIn(const std::string& key, const RawParam& v, Config* conf
   return error;
 }
 
-// ---- cross-field rules ----------------------------------------------------------------------------
+// ---- rules a range cannot express (torso_top < torso_bottom, model_width 0 or >= 16) ----------------
 
-std::string crossField(const TorsoTrackerConfig& config, std::vector<std::string>* involved)
+std::string ruleError(const TorsoTrackerConfig& config, std::vector<std::string>* involved)
 {
   return crossFieldError(toPipelineParams(config), involved);
 }
 
-std::string crossField(const SilhouetteConfig& config, std::vector<std::string>* involved)
+std::string ruleError(const SilhouetteConfig& config, std::vector<std::string>* involved)
 {
   if (config.model_width == 0 || config.model_width >= 16)
     return {};
@@ -385,7 +392,7 @@ std::string loadYaml(const std::string& path, Config* config)
   std::vector<std::string> errors;
   readEntries(root, &candidate, &errors);
   std::vector<std::string> involved;
-  const std::string cross = crossField(candidate, &involved);
+  const std::string cross = ruleError(candidate, &involved);
   if (!cross.empty())
     errors.push_back(cross);
   if (!errors.empty())
@@ -474,7 +481,7 @@ std::vector<std::string> readServer(const ros::NodeHandle& nh, Config* config)
       errors.push_back("unknown parameter ~" + key + " (ignored)");
   }
   std::vector<std::string> involved;
-  const std::string cross = crossField(*config, &involved);
+  const std::string cross = ruleError(*config, &involved);
   if (!cross.empty())
   {
     restore(involved, before, config);
@@ -517,7 +524,7 @@ std::vector<std::string> acceptIn(const Config& current, Config* requested)
     errors.push_back(error + ": rejected, keeping " + desc->name + " = " + describeDefault(desc->name, current));
   }
   std::vector<std::string> involved;
-  const std::string cross = crossField(*requested, &involved);
+  const std::string cross = ruleError(*requested, &involved);
   if (!cross.empty())
   {
     restore(involved, current, requested);
