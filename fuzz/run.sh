@@ -1,5 +1,6 @@
 #!/bin/bash
-# Builds the libFuzzer harnesses (clang, ASan + UBSan) against the core sources and runs each for
+# Builds the libFuzzer harnesses (clang, ASan + UBSan) against the core sources (fuzz_params also against
+# the parameter reader, src/ros/parameters.cpp) and runs each for
 # FUZZ_SECONDS (default 30). Crashing inputs are written to fuzz/crashes/ and kept as regression cases:
 # every file in fuzz/regressions/<harness>/ is replayed first.
 # Writes a JUnit file to $1 (optional) so `make test` counts the runs.
@@ -16,22 +17,52 @@ mkdir -p "$OUT/generated"
   printf ')torso_model";\n'; } > "$OUT/generated/confidence_model_default.inc.tmp"
 cmp -s "$OUT/generated/confidence_model_default.inc.tmp" "$OUT/generated/confidence_model_default.inc" ||
   mv "$OUT/generated/confidence_model_default.inc.tmp" "$OUT/generated/confidence_model_default.inc"
+# The parameter tables of cfg/*.cfg as pipeline.cpp and parameters.cpp include them (CMake does the same).
+mkdir -p "$OUT/generated/torso_tracker"
+/usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/TorsoTracker.cfg" \
+  "$OUT/generated/torso_tracker/TorsoTrackerParams.h" TORSO_TRACKER_PARAMS
+/usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/Silhouette.cfg" \
+  "$OUT/generated/torso_tracker/SilhouetteParams.h" TORSO_TRACKER_SILHOUETTE_PARAMS
 FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -frounding-math -I$ROOT/include -I$OUT/generated -I/usr/include/opencv4"
 CORE=$(cd "$ROOT/src/core" && ls *.cpp | sed "s/\.cpp$//")  # every core stage
 objs=()
 for f in $CORE; do
   o="$OUT/$f.o"
-  if [ ! -f "$o" ] || [ "$ROOT/src/core/$f.cpp" -nt "$o" ] || { [ "$f" = confidence ] && [ "$OUT/generated/confidence_model_default.inc" -nt "$o" ]; } || [ -n "$(find "$ROOT/include" "$ROOT/src/core" -name '*.hpp' -newer "$o")" ]; then
+  if [ ! -f "$o" ] || [ "$ROOT/src/core/$f.cpp" -nt "$o" ] || { [ "$f" = confidence ] && [ "$OUT/generated/confidence_model_default.inc" -nt "$o" ]; } || { [ "$f" = pipeline ] && [ "$OUT/generated/torso_tracker/TorsoTrackerParams.h" -nt "$o" ]; } || [ -n "$(find "$ROOT/include" "$ROOT/src/core" -name '*.hpp' -newer "$o")" ]; then
     clang++ $FLAGS -fsanitize=fuzzer-no-link -c "$ROOT/src/core/$f.cpp" -o "$o" &
   fi
   objs+=("$o")
 done
 wait
 LIBS="-lopencv_core -lopencv_imgproc -lopencv_video -lgmp -lmpfr"
+# The parameter reader (src/ros/parameters.cpp) needs the dynamic_reconfigure headers of a catkin build.
+DEVEL=${FUZZ_DEVEL:-$ROOT/.devel}
+ROS_LIBS="-ldynamic_reconfigure_config_init_mutex -lroscpp -lrosconsole -lroscpp_serialization -lrostime -lxmlrpcpp \
+  -lcpp_common -lyaml-cpp -lboost_system"
+harnesses=(fuzz_pipeline fuzz_segmentation)
+if [ -f "$DEVEL/include/torso_tracker/TorsoTrackerConfig.h" ]; then
+  o="$OUT/parameters.o"
+  if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/parameters.cpp" "$ROOT/include" "$DEVEL/include/torso_tracker" \
+       "$OUT/generated/torso_tracker" -newer "$o" -name '*.*' | head -1)" ]; then
+    clang++ $FLAGS -I"$DEVEL/include" -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/parameters.cpp" -o "$o"
+  fi
+  harnesses+=(fuzz_params)
+else
+  echo "fuzz_params: skipped (no $DEVEL/include/torso_tracker/TorsoTrackerConfig.h: build the package first)"
+fi
 results=()
-for h in fuzz_pipeline fuzz_segmentation; do
-  clang++ $FLAGS "$ROOT/fuzz/$h.cpp" "${objs[@]}" $LIBS -o "$OUT/$h"
+for h in "${harnesses[@]}"; do
+  [ -n "${FUZZ_ONLY:-}" ] && [ "$h" != "$FUZZ_ONLY" ] && continue  # FUZZ_ONLY=fuzz_params: that harness alone
+  extra=()
+  extra_libs=
+  if [ "$h" = fuzz_params ]; then
+    extra=("$OUT/parameters.o")
+    extra_libs=$ROS_LIBS
+  fi
+  clang++ $FLAGS -I"$DEVEL/include" "$ROOT/fuzz/$h.cpp" "${objs[@]}" "${extra[@]}" $LIBS $extra_libs -o "$OUT/$h"
   mkdir -p "$OUT/corpus_$h" "$ROOT/fuzz/regressions/$h"
+  # Seeds: the committed parameter files.
+  [ "$h" = fuzz_params ] && cp -n "$ROOT"/config/*.yaml "$ROOT"/test/ros/params/*.yaml "$OUT/corpus_$h/" 2>/dev/null
   status=passed
   mapfile -t cases < <(find "$ROOT/fuzz/regressions/$h" -type f ! -name .keep)
   if [ ${#cases[@]} -gt 0 ]; then
