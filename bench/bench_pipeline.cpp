@@ -1,5 +1,6 @@
 // Per-stage and end-to-end timings of the core, against the floor (one threshold + findContours pass).
 // Run: make bench   (numbers printed, not asserted)
+#include <torso_tracker/debug_drawing.hpp>
 #include <torso_tracker/pipeline.hpp>
 
 #include "stick_figure.hpp"
@@ -162,6 +163,23 @@ void BM_SeveralPeople(benchmark::State& state)
   }
 }
 
+// The debug image of one tracked frame (what the nodelet draws while /debug_image is subscribed).
+void BM_DebugImage(benchmark::State& state)
+{
+  const auto frames = sequence(kSizes[state.range(0)]);
+  Pipeline pipeline;
+  std::vector<FrameResult> results;
+  for (size_t i = 0; i < frames.size(); ++i)
+    results.push_back(pipeline.process(frames[i], i / 30.0));
+  DebugDrawer drawer;
+  size_t i = 0;
+  for (auto _ : state)
+  {
+    const size_t k = i++ % frames.size();
+    benchmark::DoNotOptimize(drawer.draw(frames[k], results[k]).data);
+  }
+}
+
 void sizes(benchmark::internal::Benchmark* b)
 {
   for (int i = 0; i < 4; ++i)
@@ -180,6 +198,7 @@ BENCHMARK(BM_PreprocessPlusSegmentation)->Apply(sizes);
 BENCHMARK(BM_TrackingUpdateAndMatching)->Apply(sizes);
 BENCHMARK(BM_EndToEnd)->Apply(sizes);
 BENCHMARK(BM_Confidence)->Apply(sizes);
+BENCHMARK(BM_DebugImage)->Apply(sizes);
 BENCHMARK(BM_SeveralPeople)
     ->Arg(1)->Arg(2)->Arg(4)->Arg(8)
     ->ArgName("max_figures")

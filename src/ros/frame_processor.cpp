@@ -81,7 +81,7 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
       // A drawing failure must not cost the frame its TorsoStamped.
       try
       {
-        frame.debug = drawDebugImage(mask, result);
+        frame.debug = debug_drawer_.draw(mask, result);
       }
       catch (const std::exception& e)
       {

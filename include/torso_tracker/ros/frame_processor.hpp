@@ -1,6 +1,7 @@
 // One input image -> one TorsoStamped and one TorsoArray, shared by the nodelet and track_bag so both run the same code.
 #pragma once
 
+#include <torso_tracker/debug_drawing.hpp>
 #include <torso_tracker/pipeline.hpp>
 #include <torso_tracker/ros/image_input.hpp>
 #include <torso_tracker/ros/msgs.hpp>
@@ -67,6 +68,7 @@ public:
 
 private:
   Pipeline pipeline_;
+  DebugDrawer debug_drawer_;  ///< keeps the debug image's buffer and legend from frame to frame
   FrameCounters counters_;
   bool has_stamp_ = false;
   bool record_features_ = false;
