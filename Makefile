@@ -22,7 +22,7 @@ help:
 	@echo "make build   build into build/ (then: source build/devel/setup.bash)"
 	@echo "make test    deps + build + every test; last line 'N passed, N failed'"
 	@echo "make demo    deps + build + play rosbag/demo.bag through the nodelet (RVIZ=1 opens rviz)"
-	@echo "make bench   build and run bench_pipeline"
+	@echo "make bench   build and run bench_pipeline, then print its table (make bench-readme: into README.md)"
 
 deps:
 	@$(REPO)/scripts/install_deps.sh
@@ -57,7 +57,9 @@ demo: build
 
 bench: build
 	@if grep -q '^bench_pipeline:' $(BUILD)/Makefile 2>/dev/null; then \
-	  $(MAKE) -C $(BUILD) -j$(JOBS) bench_pipeline && $(DEVEL)/lib/torso_tracker/bench_pipeline; \
+	  $(MAKE) -C $(BUILD) -j$(JOBS) bench_pipeline && \
+	  $(DEVEL)/lib/torso_tracker/bench_pipeline --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json && \
+	  echo && /usr/bin/python3 $(REPO)/scripts/perf/bench_table.py $(BUILD)/bench.json; \
 	else echo "bench: no bench_pipeline target (bench/bench_pipeline.cpp or libbenchmark-dev missing)"; exit 1; fi
 
 clean:

@@ -95,6 +95,8 @@ void BM_TrackingUpdateAndMatching(benchmark::State& state)
 void BM_EndToEnd(benchmark::State& state)
 {
   const auto frames = sequence(kSizes[state.range(0)]);
+  // The figure's size, for the cost per 1,000 figure pixels (the scaling row of the table).
+  state.counters["figure_px"] = cv::countNonZero(frames[0]);
   Pipeline pipeline;
   double t = 0.0;
   size_t i = 0;

@@ -10,6 +10,7 @@ preprocess_mode: 0     # 0 Contour, 1 ThesisDoG
 dog_delta: 0.5
 min_figure_area: 60.0
 sample_spacing: 3.0
+sample_reference_height: 240.0
 contour_smoothing: 1.0
 num_segments: 6
 merge_rule: 2          # 0 BallDistance (the thesis), 1 Persistence, 2 Narrowing (not the thesis)

@@ -7,7 +7,11 @@ PERF_SOAK_FRAMES ?= 100000
 PERF_SECONDS ?= 10
 PERF_RATES ?= 30 100 300 1000 3000
 PERF_LIB := $(DEVEL)/lib/torso_tracker
-.PHONY: perf perf-build perf-bench perf-latency perf-track-bag
+.PHONY: perf perf-build perf-bench perf-latency perf-track-bag bench-readme
+
+# The README's performance table (between <!-- perf:begin/end -->) from a fresh make bench.
+bench-readme: bench
+	/usr/bin/python3 $(REPO)/scripts/perf/bench_table.py $(BUILD)/bench.json --readme $(REPO)/README.md
 
 perf-build: build
 	$(MAKE) -C $(BUILD) -j$(JOBS) bench_pipeline latency_probe track_bag torso_tracker_nodelet

@@ -42,6 +42,7 @@ struct Segmentation
   cv::Rect figure_box;          ///< bounding box of the figure (empty when no figure)
   int raw_segments = 0;         ///< number of stable manifolds before merging
   int missing_delaunay_edges = 0;  ///< contour edges that were not Delaunay edges after resampling
+  double sample_scale = 1.0;    ///< the contour's spacing / sample_spacing (> 1: a figure above reference_height)
   bool has_figure() const { return !segments.empty(); }
 };
 

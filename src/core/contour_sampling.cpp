@@ -69,6 +69,13 @@ std::vector<cv::Point2f> resampleLoop(const std::vector<cv::Point2f>& loop, doub
   return out;
 }
 
+double figureSpacing(const SamplingParams& params, double figure_height)
+{
+  if (!(params.reference_height > 0.0) || !(figure_height > params.reference_height))
+    return params.spacing;
+  return params.spacing * (figure_height / params.reference_height);
+}
+
 std::vector<cv::Point2f> sampleContour(const std::vector<cv::Point>& contour, const SamplingParams& params)
 {
   std::vector<cv::Point2f> pts;
@@ -77,7 +84,10 @@ std::vector<cv::Point2f> sampleContour(const std::vector<cv::Point>& contour, co
     pts.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
   if (pts.size() < 3)
     return pts;
-  return resampleLoop(smoothLoop(pts, params.smoothing_sigma), params.spacing, params.max_samples);
+  const auto [lo, hi] = std::minmax_element(contour.begin(), contour.end(),
+                                            [](const cv::Point& a, const cv::Point& b) { return a.y < b.y; });
+  const double height = static_cast<double>(hi->y - lo->y + 1);
+  return resampleLoop(smoothLoop(pts, params.smoothing_sigma), figureSpacing(params, height), params.max_samples);
 }
 
 }  // namespace torso_tracker

@@ -21,7 +21,8 @@ bool segmentationChanged(const PipelineParams& a, const PipelineParams& b)
   const auto& sb = b.segmentation;
   return pa.mode != pb.mode || pa.sigma != pb.sigma || pa.morph_size != pb.morph_size ||
          pa.threshold != pb.threshold || pa.dog_delta != pb.dog_delta || pa.min_figure_area != pb.min_figure_area ||
-         a.sampling.spacing != b.sampling.spacing || a.sampling.smoothing_sigma != b.sampling.smoothing_sigma ||
+         a.sampling.spacing != b.sampling.spacing || a.sampling.reference_height != b.sampling.reference_height ||
+         a.sampling.smoothing_sigma != b.sampling.smoothing_sigma ||
          sa.num_segments != sb.num_segments || sa.merge_rule != sb.merge_rule || sa.merge_ratio != sb.merge_ratio ||
          sa.persistence_ratio != sb.persistence_ratio || sa.min_area_fraction != sb.min_area_fraction ||
          sa.narrowing.neck_ratio != sb.narrowing.neck_ratio || sa.narrowing.limb_width != sb.narrowing.limb_width ||
@@ -60,6 +61,7 @@ std::vector<std::vector<cv::Point2f>> boundaryCurves(const PreprocessResult& pre
   {
     SamplingParams s = p.sampling;
     s.spacing = spacing;
+    s.reference_height = 0.0;  // `spacing` is already the figure's
     auto loop = sampleContour(pre.outer_contour, s);
     if (loop.size() >= 3)
       curves.push_back(std::move(loop));
@@ -98,6 +100,8 @@ std::string validateParams(const PipelineParams& p)
     err << "min_figure_area must be >= 0; ";
   if (bad(p.sampling.spacing, 0.5, 1000.0))
     err << "sample_spacing must be in [0.5, 1000]; ";
+  if (bad(p.sampling.reference_height, 0.0, 100000.0))
+    err << "sample_reference_height must be in [0, 100000]; ";
   if (bad(p.sampling.smoothing_sigma, 0.0, 100.0))
     err << "contour_smoothing must be in [0, 100]; ";
   if (p.sampling.max_samples < 3)
@@ -189,7 +193,9 @@ Segmentation Pipeline::segmentFigure(const PreprocessResult& pre) const
   Segmentation seg;
   if (pre.has_figure())
   {
-    double spacing = params_.sampling.spacing;
+    // A figure taller than reference_height is sampled as if it were that tall (its shape, not its pixels).
+    double spacing = figureSpacing(params_.sampling, pre.figure_box.height);
+    const double scale = spacing / params_.sampling.spacing;
     auto curves = boundaryCurves(pre, params_, spacing);
     seg = segmentCurves(curves, params_.segmentation);
     // A boundary edge that is not a Delaunay edge means the sample is too sparse there. The triangulation
@@ -201,6 +207,7 @@ Segmentation Pipeline::segmentFigure(const PreprocessResult& pre) const
       seg = segmentCurves(curves, params_.segmentation);
     }
     seg.figure_box = pre.figure_box;
+    seg.sample_scale = scale;
   }
   return seg;
 }

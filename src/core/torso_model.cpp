@@ -104,6 +104,99 @@ cv::Rect matchRoi(const std::vector<cv::Point2f>& model, cv::Point predicted, in
   figure.height += 2 * reach;
   return templ & figure;
 }
+// The silhouette's run through column cx at each row y0..y1: the nearest contour crossings left and right of
+// cx, for the rows with an odd count of crossings left of it. Each edge visits only the rows it crosses
+// (O(edges + rows), not their product); the same crossings, so the same runs, as testing every edge per row.
+void rowRuns(const std::vector<std::vector<cv::Point2f>>& contours, int y0, int y1, float cx, std::vector<float>& lefts,
+             std::vector<float>& rights)
+{
+  if (y1 < y0)
+    return;
+  const size_t rows = static_cast<size_t>(y1 - y0) + 1;
+  std::vector<float> l(rows, std::numeric_limits<float>::lowest()), rt(rows, std::numeric_limits<float>::max());
+  std::vector<int> crossings_left(rows, 0);
+  for (const auto& c : contours)
+    for (size_t i = 0, n = c.size(); n >= 3 && i < n; ++i)
+    {
+      const cv::Point2f& a = c[i];
+      const cv::Point2f& b = c[(i + 1) % n];
+      if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(b.x) || !std::isfinite(b.y))
+        continue;  // its crossing would not be finite
+      // Rows yc with lo <= yc < hi (half-open: a vertex on the row counts once).
+      const float lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
+      const double first = std::max(static_cast<double>(y0), std::ceil(static_cast<double>(lo)));
+      const double last = std::min(static_cast<double>(y1), std::ceil(static_cast<double>(hi)) - 1.0);
+      if (first > last)
+        continue;
+      for (int y = static_cast<int>(first); y <= static_cast<int>(last); ++y)
+      {
+        const float yc = static_cast<float>(y);
+        if ((a.y > yc) == (b.y > yc))
+          continue;
+        const float x = a.x + (yc - a.y) / (b.y - a.y) * (b.x - a.x);
+        if (!std::isfinite(x))
+          continue;
+        const size_t r = static_cast<size_t>(y - y0);
+        if (x < cx)
+        {
+          ++crossings_left[r];
+          l[r] = std::max(l[r], x);
+        }
+        else
+          rt[r] = std::min(rt[r], x);
+      }
+    }
+  for (size_t r = 0; r < rows; ++r)
+    if (crossings_left[r] % 2 == 1 && rt[r] < std::numeric_limits<float>::max())
+    {
+      lefts.push_back(l[r]);
+      rights.push_back(rt[r]);
+    }
+}
+
+struct Matched
+{
+  MatchResult result;
+  cv::Point shift;  ///< in image px
+};
+
+Matched match(DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point predicted, int radius,
+              const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect& figure_box, const TrackerParams& p)
+{
+  map.build(contours, matchRoi(model, predicted, radius, contours, figure_box));
+  Matched out;
+  out.result = searchTranslation(map, model, predicted, radius, p.hausdorff_fraction, p.accept_distance, true);
+  out.shift = out.result.shift;
+  return out;
+}
+
+// The same on the image scaled by 1 / k: model, contours and prediction in grid px, the shift back in image px.
+Matched matchCoarse(DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point predicted, int radius,
+                    const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect& figure_box,
+                    const TrackerParams& p, double k)
+{
+  const float f = static_cast<float>(1.0 / k);
+  thread_local std::vector<cv::Point2f> model_buf;
+  thread_local std::vector<std::vector<cv::Point2f>> contours_buf;
+  std::vector<cv::Point2f>& coarse_model = model_buf;  // one TLS lookup, not one per point
+  std::vector<std::vector<cv::Point2f>>& coarse_contours = contours_buf;
+  coarse_model.clear();
+  for (const auto& q : model)
+    coarse_model.push_back(q * f);
+  coarse_contours.resize(contours.size());
+  for (size_t i = 0; i < contours.size(); ++i)
+  {
+    coarse_contours[i].clear();
+    for (const auto& q : contours[i])
+      coarse_contours[i].push_back(q * f);
+  }
+  const cv::Rect box(cvFloor(figure_box.x / k), cvFloor(figure_box.y / k), cvCeil(figure_box.width / k) + 1,
+                     cvCeil(figure_box.height / k) + 1);
+  const cv::Point at(cvRound(predicted.x / k), cvRound(predicted.y / k));
+  Matched out = match(map, coarse_model, at, radius, coarse_contours, figure_box.area() > 0 ? box : cv::Rect(), p);
+  out.shift = cv::Point(cvRound(out.result.shift.x * k), cvRound(out.result.shift.y * k));
+  return out;
+}
 }  // namespace
 
 double standardErrorOfMean(const std::vector<double>& areas)
@@ -328,35 +421,7 @@ cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& param
     // The torso's own width at each row: the segment's moments carry arms merged into it and the ball only
     // the narrowest part; the silhouette's run through the centre column is the body at that height.
     std::vector<float> lefts, rights;
-    for (int y = static_cast<int>(std::ceil(y0)); y <= static_cast<int>(std::floor(y1)); ++y)
-    {
-      const float yc = static_cast<float>(y);
-      float l = std::numeric_limits<float>::lowest(), rt = std::numeric_limits<float>::max();
-      int crossings_left = 0;
-      for (const auto& c : contours)
-        for (size_t i = 0, n = c.size(); n >= 3 && i < n; ++i)
-        {
-          const cv::Point2f& a = c[i];
-          const cv::Point2f& b = c[(i + 1) % n];
-          if ((a.y > yc) == (b.y > yc))
-            continue;  // the edge does not cross the row (half-open: a vertex on the row counts once)
-          const float x = a.x + (yc - a.y) / (b.y - a.y) * (b.x - a.x);
-          if (!std::isfinite(x))
-            continue;
-          if (x < cx)
-          {
-            ++crossings_left;
-            l = std::max(l, x);
-          }
-          else
-            rt = std::min(rt, x);
-        }
-      if (crossings_left % 2 == 1 && rt < std::numeric_limits<float>::max())
-      {
-        lefts.push_back(l);
-        rights.push_back(rt);
-      }
-    }
+    rowRuns(contours, static_cast<int>(std::ceil(y0)), static_cast<int>(std::floor(y1)), cx, lefts, rights);
     if (lefts.size() >= 3)
     {
       const double q = std::clamp(params.run_quantile, 0.0, 1.0);
@@ -499,14 +564,19 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
   bool good_match = false;
   if (params_.use_matching && !model_vertices_.empty())
   {
-    const cv::Point predicted = last_shift_;  // constant velocity
     const int radius = std::max(0, params_.search_radius);
-    map_.build(contours, matchRoi(model_vertices_, predicted, radius, contours, segmentation.figure_box));
-    const MatchResult m = searchTranslation(map_, model_vertices_, predicted, radius, params_.hausdorff_fraction,
-                                            params_.accept_distance, true);
+    const double k = segmentation.sample_scale > 1.0 ? segmentation.sample_scale : 1.0;
+    // A figure sampled k times sparser (taller than the sampling's reference height) is matched on a grid k
+    // times coarser: the same search as at the reference height. Distances stay in grid px.
+    const Matched matched = k == 1.0 ? match(map_, model_vertices_, last_shift_, radius, contours, segmentation.figure_box, params_)
+                                     : matchCoarse(map_, model_vertices_, last_shift_, radius, contours,
+                                                   segmentation.figure_box, params_, k);
+    const MatchResult& m = matched.result;
+    const cv::Point predicted = last_shift_;  // constant velocity
     // The image region the model box swept over the searched translations.
-    est.search_window = cv::Rect(cvFloor(model_box_.x) + predicted.x - radius, cvFloor(model_box_.y) + predicted.y - radius,
-                                 cvCeil(model_box_.width) + 2 * radius + 1, cvCeil(model_box_.height) + 2 * radius + 1);
+    const int reach = cvRound(radius * k);
+    est.search_window = cv::Rect(cvFloor(model_box_.x) + predicted.x - reach, cvFloor(model_box_.y) + predicted.y - reach,
+                                 cvCeil(model_box_.width) + 2 * reach + 1, cvCeil(model_box_.height) + 2 * reach + 1);
     if (m.distance >= 0.0)
     {
       factor = matchFactor(m.distance, params_.max_match_distance);
@@ -516,8 +586,8 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
       est.match_distance = m.distance;
     // A bad match says nothing about the motion: extrapolate this frame at constant velocity, but predict
     // no motion for the next, so that a run of bad matches does not carry the window away.
-    shift = good_match ? m.shift : predicted;
-    last_shift_ = good_match ? m.shift : cv::Point();
+    shift = good_match ? matched.shift : predicted;
+    last_shift_ = good_match ? matched.shift : cv::Point();
   }
   motion_ += cv::Point2f(static_cast<float>(shift.x), static_cast<float>(shift.y));
 

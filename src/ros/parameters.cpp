@@ -27,6 +27,7 @@ PipelineParams toPipelineParams(const TorsoTrackerConfig& config)
   pre.min_figure_area = config.min_figure_area;
 
   params.sampling.spacing = config.sample_spacing;
+  params.sampling.reference_height = config.sample_reference_height;
   params.sampling.smoothing_sigma = config.contour_smoothing;
 
   SegmentationParams& seg = params.segmentation;
@@ -88,6 +89,7 @@ void toConfig(const PipelineParams& params, TorsoTrackerConfig* config)
   config->min_figure_area = pre.min_figure_area;
 
   config->sample_spacing = params.sampling.spacing;
+  config->sample_reference_height = params.sampling.reference_height;
   config->contour_smoothing = params.sampling.smoothing_sigma;
 
   const SegmentationParams& seg = params.segmentation;
