@@ -59,7 +59,8 @@ bench: build
 	@if grep -q '^bench_pipeline:' $(BUILD)/Makefile 2>/dev/null; then \
 	  $(MAKE) -C $(BUILD) -j$(JOBS) bench_pipeline && \
 	  $(DEVEL)/lib/torso_tracker/bench_pipeline --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json && \
-	  echo && /usr/bin/python3 $(REPO)/scripts/perf/bench_table.py $(BUILD)/bench.json; \
+	  cut -d' ' -f1-3 /proc/loadavg | tr ' ' ',' | sed 's/,/, /g' > $(BUILD)/bench.load && \
+	  echo && /usr/bin/python3 $(REPO)/scripts/perf/bench_table.py $(BUILD)/bench.json --load-after "$$(cat $(BUILD)/bench.load)"; \
 	else echo "bench: no bench_pipeline target (bench/bench_pipeline.cpp or libbenchmark-dev missing)"; exit 1; fi
 
 clean:

@@ -11,7 +11,8 @@ PERF_LIB := $(DEVEL)/lib/torso_tracker
 
 # The README's performance table (between <!-- perf:begin/end -->) from a fresh make bench.
 bench-readme: bench
-	/usr/bin/python3 $(REPO)/scripts/perf/bench_table.py $(BUILD)/bench.json --readme $(REPO)/README.md
+	/usr/bin/python3 $(REPO)/scripts/perf/bench_table.py $(BUILD)/bench.json --load-after "$$(cat $(BUILD)/bench.load)" \
+	  --readme $(REPO)/README.md
 
 perf-build: build
 	$(MAKE) -C $(BUILD) -j$(JOBS) bench_pipeline latency_probe track_bag torso_tracker_nodelet

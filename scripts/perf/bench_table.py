@@ -84,15 +84,17 @@ def people_table(med):
     return '\n'.join([head, '|---|' + '---:|' * (len(pts) + 1), row])
 
 
-def section(data, med):
+def section(data, med, load_after=None):
     ctx = data.get('context', {})
     load = ctx.get('load_avg') or []
     when = ctx.get('date', '')[:10]
+    loads = ', '.join('%.1f' % v for v in load) if load else 'unknown'
+    if load_after:
+        loads += ' at the start and %s at the end' % load_after
     text = ['Made by `make bench` (`bench_pipeline`, Google Benchmark, CPU time, median of the repetitions, '
-            '`cv::setNumThreads(1)`) on %s at load average %s, on the benchmark\'s stick figure walking 1 px a frame '
-            '(drawn at the scale of each frame). In brackets: the ratio to the floor at that size.'
-            % (when or 'an unknown date', ', '.join('%.1f' % v for v in load) if load else 'unknown'), '',
-            stage_table(med), '']
+            '`cv::setNumThreads(1)`) on %s at load average %s (2 cores), on the benchmark\'s stick figure walking '
+            '1 px a frame (drawn at the scale of each frame). In brackets: the ratio to the floor at that size.'
+            % (when or 'an unknown date', loads), '', stage_table(med), '']
     people = people_table(med)
     if people:
         text += [people, '']
@@ -115,9 +117,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('json')
     ap.add_argument('--readme', help='README to rewrite between the perf markers')
+    ap.add_argument('--load-after', help='load average when the run ended (the JSON has the one at its start)')
     a = ap.parse_args()
     data, med = medians(a.json)
-    body = section(data, med)
+    body = section(data, med, a.load_after)
     print(body)
     if a.readme:
         rewrite_readme(a.readme, body)
