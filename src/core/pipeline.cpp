@@ -77,6 +77,7 @@ std::vector<std::vector<cv::Point2f>> boundaryCurves(const PreprocessResult& pre
   {
     SamplingParams s = p.sampling;
     s.spacing = spacing;
+    s.reference_height = 0.0;  // `spacing` is already the figure's
     auto loop = sampleContour(pre.outer_contour, s);
     if (loop.size() >= 3)
       curves.push_back(std::move(loop));
@@ -173,7 +174,9 @@ Segmentation Pipeline::segmentFigure(const PreprocessResult& pre) const
   Segmentation seg;
   if (pre.has_figure())
   {
-    double spacing = params_.sampling.spacing;
+    // A figure taller than reference_height is sampled as if it were that tall (its shape, not its pixels).
+    double spacing = figureSpacing(params_.sampling, pre.figure_box.height);
+    const double scale = spacing / params_.sampling.spacing;
     auto curves = boundaryCurves(pre, params_, spacing);
     seg = segmentCurves(curves, params_.segmentation);
     // A boundary edge that is not a Delaunay edge means the sample is too sparse there. The triangulation
@@ -185,6 +188,7 @@ Segmentation Pipeline::segmentFigure(const PreprocessResult& pre) const
       seg = segmentCurves(curves, params_.segmentation);
     }
     seg.figure_box = pre.figure_box;
+    seg.sample_scale = scale;
   }
   return seg;
 }
