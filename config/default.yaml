@@ -44,7 +44,7 @@ part_tolerance: 2.0
 # thesis 6.3.1: several people, one track per connected component
 max_figures: 12          # a crowd (was 4)
 min_figure_fraction: 0.0 # was 0.25 of the largest blob: dropped far people beside near ones
-min_image_fraction: 0.002 # of the image's pixels: 885 px at 768x576
+min_image_fraction: 0.001 # of the image's pixels: 442 px at 768x576 (a person 60 px tall seen from the side; 0.002 dropped them)
 max_bridge: 0.2
 gate_distance: 0.5
 gate_area_ratio: 3.0

@@ -20,15 +20,16 @@ evaluate-camera: build
 	  /usr/bin/python3 $(REPO)/scripts/make_camera_images.py --out $(REPO)/docs/images && \
 	  echo "evaluate-camera: docs/evaluation/camera.md"
 
-# make perf: the camera pipeline at 768x576 on one core. track_bag --camera over the whole of vtest.avi pinned to
-# CPU 0 (taskset); only the time is kept (the output bag is deleted unread: frames 300+ are held out).
+# make perf: the camera pipeline at 768x576 on one core. track_bag --camera over vtest.avi frames 0-299 pinned to
+# CPU 0 (taskset); only the time is kept. Frames 300+ are held out and not decoded here (the whole video's time is
+# about 795/300 of this one).
 .PHONY: perf-camera
 perf: perf-camera
 VTEST_AVI ?= /usr/share/doc/opencv-doc/examples/data/vtest.avi
 perf-camera: perf-build
 	@mkdir -p $(PERF_OUT) && source $(DEVEL)/setup.bash && \
 	  /usr/bin/time -f '%e %U %S' -o $(PERF_OUT)/camera.time taskset -c 0 $(PERF_LIB)/track_bag --camera \
-	    --input $(VTEST_AVI) --output $(PERF_OUT)/camera_timing.bag --fps 10 --quiet > $(PERF_OUT)/camera.log && \
+	    --input $(VTEST_AVI) --max-frames 300 --output $(PERF_OUT)/camera_timing.bag --fps 10 --quiet > $(PERF_OUT)/camera.log && \
 	  rm -f $(PERF_OUT)/camera_timing.bag && \
 	  frames=$$(sed -n 's/^  frames in: *//p' $(PERF_OUT)/camera.log) && read wall user sys < $(PERF_OUT)/camera.time && \
 	  awk -v n=$$frames -v w=$$wall -v u=$$user -v s=$$sys 'BEGIN { \

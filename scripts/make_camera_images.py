@@ -54,6 +54,8 @@ def main(argv=None):
     p.add_argument('--gif-first', type=int, default=150)
     p.add_argument('--gif-frames', type=int, default=60)
     a = p.parse_args(argv)
+    if os.path.basename(a.video) == 'vtest.avi' and a.frames > 300:
+        p.error('--frames %d: vtest.avi frames 300 and later are held out (use at most 300)' % a.frames)
     rosio.require()
     os.makedirs(a.out, exist_ok=True)
     cmd = ['rosrun', 'torso_tracker', 'track_bag'] if a.track_bag == 'track_bag' else [a.track_bag]

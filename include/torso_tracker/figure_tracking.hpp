@@ -16,7 +16,7 @@ struct FigureTrackingParams
 {
   int max_figures = 12;              ///< connected components tracked at most, largest first (1: the thesis)
   double min_figure_fraction = 0.0;  ///< a component below this fraction of the largest one's area is no figure
-  double min_image_fraction = 0.002; ///< nor one below this fraction of the image's pixels
+  double min_image_fraction = 0.001; ///< nor one below this fraction of the image's pixels
   double max_bridge = 0.2;           ///< two tracks in one component: cut it where it is this thin (x its height)
   double gate_distance = 0.5;        ///< gate: centroid within this many figure heights of the prediction
   double gate_area_ratio = 3.0;      ///< gate: area within this factor of the track's (either way)

@@ -10,6 +10,15 @@ namespace
 {
 // A held track's confidence (<= 1) times this is below 0.1 (see FigureTracker::unseen).
 constexpr float kHeldConfidenceFactor = 0.099f;
+// People who overlap in a blob are each about as tall as it (perspective changes that little within a group);
+// a track of a figure under half the blob's height was a fragment (a foot, a leg cut off by the background),
+// and makes no merge: the person's track continues from the blob.
+constexpr float kMergeMinHeight = 0.5f;
+
+bool personSized(const TrackPrediction& track, const FigureObservation& blob)
+{
+  return track.box.height >= kMergeMinHeight * blob.box.height;
+}
 }  // namespace
 
 const char* toString(TrackState state)
@@ -95,7 +104,8 @@ Association associate(const std::vector<TrackPrediction>& tracks, const std::vec
     bool was_merged = false, elsewhere = false;
     for (size_t t = 0; t < tracks.size(); ++t)
     {
-      if (a.merge_of_track[t] >= 0 || !figures[f].box.contains(tracks[t].centroid))
+      if (a.merge_of_track[t] >= 0 || !figures[f].box.contains(tracks[t].centroid) ||
+          !personSized(tracks[t], figures[f]))
         continue;
       inside.push_back(t);
       largest = std::max(largest, tracks[t].area);

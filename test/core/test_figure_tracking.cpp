@@ -77,6 +77,19 @@ TEST(FigureSeparation, ComponentsBelowTheFractionOfTheLargestAreNotFigures)
   EXPECT_EQ(preprocessFigures(m, PreprocessParams(), 1, 0.0, {}, 0.0).size(), 1u);  // max_figures caps the count
 }
 
+// vtest.avi: walkers 65-75 px tall seen from the side cover 450-700 px (0.002 of the image dropped them).
+TEST(FigureSeparation, ASidewaysWalkerSixtyPixelsTallIsAFigureAtTheDefaultSize)
+{
+  cv::Mat m = cv::Mat::zeros(576, 768, CV_8UC1);
+  cv::rectangle(m, cv::Rect(300, 200, 11, 62), 255, cv::FILLED);  // ~600 px, 0.14 % of the image
+  cv::rectangle(m, cv::Rect(600, 300, 8, 8), 255, cv::FILLED);    // speckle
+  const FigureTrackingParams fp;
+  const auto figures =
+      preprocessFigures(m, PreprocessParams(), fp.max_figures, fp.min_figure_fraction, {}, 0.0, fp.min_image_fraction);
+  ASSERT_EQ(figures.size(), 1u);
+  EXPECT_NEAR(figures[0].figure_box.x, 300, 3);  // the walker, not the speckle
+}
+
 TEST(FigureSeparation, PreprocessIsTheLargestFigure)
 {
   const cv::Mat m = twoFigures(150, 480);
@@ -133,6 +146,21 @@ TEST(FigureAssociation, BlobOverTwoPredictionsAndLargerThanEitherIsAMerge)
   // A merge ends when one of its tracks has a figure of its own within the gate again.
   a = associate(merged, {figure(100, 100, 1000, blob_box), figure(175, 100, 1000, cv::Rect2f(140, 40, 70, 120))}, p);
   EXPECT_EQ(a.figure_of_track, (std::vector<int>{0, 1}));
+}
+
+// A foot or leg the background cut off becomes a short track of its own; when it joins the person again, the
+// person's track continues from the blob instead of both being held as a merge (generated camera scene seed 1002).
+TEST(FigureAssociation, AFragmentTrackInsideAPersonsBlobMakesNoMerge)
+{
+  FigureTrackingParams p;
+  const std::vector<TrackPrediction> tracks{track(100, 100, 1000, 100), track(110, 140, 150, 30)};
+  const cv::Rect2f blob_box(70, 50, 60, 110);  // holds both predictions, 1.4x the person's area
+  const Association a = associate(tracks, {figure(102, 102, 1400, blob_box)}, p);
+  EXPECT_EQ(a.merge_of_track, (std::vector<int>{-1, -1}));
+  EXPECT_EQ(a.figure_of_track, (std::vector<int>{0, -1}));  // the person continues; the fragment is unseen
+  // Two people of the blob's height in the same blob are still a merge.
+  const std::vector<TrackPrediction> people{track(90, 100, 1000, 100), track(115, 100, 1000, 100)};
+  EXPECT_EQ(associate(people, {figure(102, 102, 1400, blob_box)}, p).merge_of_track, (std::vector<int>{0, 0}));
 }
 
 TEST(FigureAssociation, OutOfAMergeSizeAndFeetDecideNotPosition)
