@@ -36,3 +36,25 @@ perf-camera: perf-build
 	    printf "{\"frames\": %d, \"wall_s\": %.2f, \"cpu_s\": %.2f, \"ms_per_frame_cpu\": %.2f, \"fps_one_core\": %.1f}\n", \
 	      n, w, u + s, 1000 * (u + s) / n, n / w }' | tee $(PERF_OUT)/camera.json && \
 	  echo "perf-camera: 768x576 camera pipeline on one core (track_bag --camera, decode and bag writing included)"
+
+# In make test (test-camera-video): the camera path on vtest.avi frames 0-299 against the by-eye labels
+# (track_bag --camera and the scoring, about 10 s), with floors below what was measured (docs/evaluation/camera.md:
+# mean IoU 0.625, IoU >= 0.5 on 85 %, 0 held entries >= 0.1); the code before the issue-15 figure selection
+# (0.2 % of the image, fragments merging with people) measures 0.587 / 78 % and fails.
+TEST_HOOKS += test-camera-video
+CAMERA_VIDEO_IOU_FLOOR ?= 0.60
+CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.80
+CAMERA_VIDEO_XML := $(BUILD)/test_results/torso_tracker/camera_video.xml
+.PHONY: test-camera-video
+test-camera-video:
+	@rm -f $(CAMERA_VIDEO_XML); mkdir -p $(dir $(CAMERA_VIDEO_XML))
+	@source $(DEVEL)/setup.bash && \
+	  if $(REPO)/scripts/evaluate_camera video --camera-only --out $(BUILD)/camera_video_quick \
+	      --min-mean-iou $(CAMERA_VIDEO_IOU_FLOOR) --min-success $(CAMERA_VIDEO_SUCCESS_FLOOR) --max-held-ghosts 0 \
+	      > $(BUILD)/camera_video_quick.log 2>&1; then \
+	    printf '<?xml version="1.0"?>\n<testsuite name="camera_video" tests="1">\n  <testcase classname="camera_video" name="vtest_0_299_mean_iou_at_least_$(CAMERA_VIDEO_IOU_FLOOR)_success_$(CAMERA_VIDEO_SUCCESS_FLOOR)_no_held_ghosts"/>\n</testsuite>\n' > $(CAMERA_VIDEO_XML); \
+	    echo "test-camera-video: passed; $$(grep '^floors:' $(BUILD)/camera_video_quick.log)"; \
+	  else \
+	    tail -8 $(BUILD)/camera_video_quick.log; \
+	    $(REPO)/scripts/junit_fail.sh $(CAMERA_VIDEO_XML) camera_video "vtest.avi 0-299 camera path below mean IoU $(CAMERA_VIDEO_IOU_FLOOR) or IoU >= 0.5 share $(CAMERA_VIDEO_SUCCESS_FLOOR), held entries >= 0.1, or the run failed: $(BUILD)/camera_video_quick.log"; \
+	  fi
