@@ -66,7 +66,7 @@ const char* const kUsage =
     "(launch/camera_pipeline.launch) with its parameters (--silhouette-params, default config/silhouette.yaml\n"
     "of the package), and its silhouette through the tracker. Video frames keep their colour. Offline, the\n"
     "first background is the per-pixel median of --prime N frames spread over the whole input (default: the\n"
-    "file's init_frames), so people in view from the first frame are found at once; --prime 0 starts the\n"
+    "file's init_frames, at least 60), so people in view from the first frame are found at once; --prime 0 starts the\n"
     "model as the nodelet does (from the first frames, online). Without --camera a video is read as grey and\n"
     "thresholded, which only suits silhouette videos.\n"
     "\n"
@@ -81,7 +81,8 @@ const char* const kUsage =
     "  --debug           also write /debug_image (bgr8); with --camera also /silhouette (mono8)\n"
     "  --camera          camera images: background subtraction before the tracker (see above)\n"
     "  --silhouette-params F.yaml  front end parameters (keys of config/silhouette.yaml)\n"
-    "  --prime N         frames of the offline initial background (0..200; default init_frames of the file)\n"
+    "  --prime N         frames of the offline initial background (0..200; default init_frames of the file, at least 60;\n"
+    "                    init_frames 0: none)\n"
     "  --max-frames N    stop after N frames (and prime from those only)\n"
     "  --fps F           frame rate of a folder or video (default 30; > 0); ignored for a bag. With --start,\n"
     "                    the last frame's stamp must stay within ROS time (< 4294967295 s), else exit 2\n"
@@ -742,6 +743,17 @@ std::string configureFrontEnd(const Options& opt, torso_tracker::CameraFrontEnd*
   return front_end->configure(path);
 }
 
+// Offline, more samples than the nodelet's live init_frames cost little and keep people who stand for a while out
+// of the first background (vtest.avi 0-299: 20 samples left the ghost of a group at the lamp post; 60 do not).
+constexpr int kOfflinePrimeFrames = 60;
+
+int defaultPrime(const torso_tracker::CameraFrontEnd* front_end)
+{
+  if (!front_end || front_end->params().init_frames <= 0)
+    return 0;  // init_frames 0: the model learns from the first frame, offline as live
+  return std::max(front_end->params().init_frames, kOfflinePrimeFrames);
+}
+
 // Offline robust start: the per-pixel median of n frames spread evenly over the input (the first
 // --max-frames of it), then back to the first frame. Returns an error or an empty string.
 std::string primeFrontEnd(const Options& opt, Source* source, torso_tracker::CameraFrontEnd* front_end, int n)
@@ -1115,7 +1127,7 @@ int run(const Options& opt)
   RunState st;
   st.features = features.isOpen() ? &features : nullptr;
   st.t0 = st.last_progress = std::chrono::steady_clock::now();
-  const int prime = opt.prime >= 0 ? opt.prime : (front_end ? front_end->params().init_frames : 0);
+  const int prime = opt.prime >= 0 ? opt.prime : defaultPrime(front_end.get());
   if (front_end && prime > 0)
   {
     const std::string error = primeFrontEnd(opt, source.get(), front_end.get(), prime);
