@@ -1,7 +1,8 @@
 # Camera pipeline on real video (issue 15). Part of make evaluate:
 #   make evaluate-camera   scores vtest.avi frames 0-299 (opencv-doc) against test/data/vtest_labels.json through
 #                          the camera path (track_bag --camera) and the silhouette path, and the generated camera
-#                          scenes (walk_across, seeds 1-5); publishes docs/evaluation/camera.md and remakes the
+#                          scenes (walk_across, seeds 1-5 as tuned on, 1000-1004 held out); publishes
+#                          docs/evaluation/camera.md and remakes the
 #                          README's camera pictures (docs/images/camera_strip.png, camera.gif).
 # Frames 300 and later of vtest.avi are held out: nothing here decodes them.
 CAMERA_EVAL := $(BUILD)/eval_camera
@@ -12,10 +13,13 @@ evaluate-camera: build
 	@source $(DEVEL)/setup.bash && rm -rf $(CAMERA_EVAL) && mkdir -p $(CAMERA_EVAL) && \
 	  $(REPO)/scripts/evaluate_camera video --out $(CAMERA_EVAL) && \
 	  $(REPO)/scripts/evaluate_camera scenes --out $(CAMERA_EVAL) --seeds 1 2 3 4 5 && \
+	  $(REPO)/scripts/evaluate_camera scenes --out $(CAMERA_EVAL)/held_out --seeds 1000 1001 1002 1003 1004 && \
 	  { printf '# Camera pipeline: measured by `make evaluate` (scripts/evaluate_camera), %s\n\n' "$$(date -u +%F)"; \
 	    printf '## Real video\n\n'; cat $(CAMERA_EVAL)/video.md; \
 	    printf '\n## Generated camera scenes (generate_camera_bag.py, 30 lead-in + 60 frames, 320x240)\n\n'; \
-	    cat $(CAMERA_EVAL)/scenes.md; } > $(REPO)/docs/evaluation/camera.md && \
+	    printf 'Seeds 1-5 (changes were checked on these):\n\n'; cat $(CAMERA_EVAL)/scenes.md; \
+	    printf '\nHeld-out seeds 1000-1004:\n\n'; cat $(CAMERA_EVAL)/held_out/scenes.md; } \
+	    > $(REPO)/docs/evaluation/camera.md && \
 	  cp $(CAMERA_EVAL)/video.json $(REPO)/docs/evaluation/camera_video.json && \
 	  /usr/bin/python3 $(REPO)/scripts/make_camera_images.py --out $(REPO)/docs/images && \
 	  echo "evaluate-camera: docs/evaluation/camera.md"
@@ -39,7 +43,7 @@ perf-camera: perf-build
 
 # In make test (test-camera-video): the camera path on vtest.avi frames 0-299 against the by-eye labels
 # (track_bag --camera and the scoring, about 10 s), with floors below what was measured (docs/evaluation/camera.md:
-# mean IoU 0.625, IoU >= 0.5 on 85 %, 0 held entries >= 0.1); the code before the issue-15 figure selection
+# mean IoU 0.631, IoU >= 0.5 on 86 %, 0 held entries >= 0.1); the code before the issue-15 figure selection
 # (0.2 % of the image, fragments merging with people) measures 0.587 / 78 % and fails.
 TEST_HOOKS += test-camera-video
 CAMERA_VIDEO_IOU_FLOOR ?= 0.60

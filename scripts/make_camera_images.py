@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """The README's pictures of the camera pipeline on the real video: track_bag --camera over the first
---frames frames of vtest.avi (never later ones), then, on the camera frames, every published /torsos box of
-confidence >= 0.1 with its track id (one colour per id):
+--frames frames of vtest.avi (never later ones), then, on the camera frames, every published /torsos box that is
+not held (tracked, or inside a merge) with its track id (one colour per id):
   docs/images/camera_strip.png   6 frames, 3 x 2, 384 px wide each, with the frame number and the ids
-  docs/images/camera.gif         --gif-first .. --gif-first + --gif-frames, every second frame, 320 px wide
+  docs/images/camera.gif         --gif-first .. --gif-first + --gif-frames, every second frame, 256 px wide
 Needs the workspace sourced (track_bag, torso_tracker messages) and python3-pil for the GIF.
 
 Example: scripts/make_camera_images.py --out docs/images
@@ -34,7 +34,10 @@ def draw(frame, torsos, index):
     img = frame.copy()
     for t in torsos.torsos if torsos is not None else []:
         x, y, w, h = rosio.box_tuple(t.box)
-        if w <= 0 or t.confidence < 0.1:
+        # Every seen track (tracked or inside a merge), whatever its confidence: the calibrated confidence,
+        # fitted on generated figures, is low on this video (median 0.04 for boxes with IoU >= 0.5). Held
+        # entries (nobody seen there) are not drawn.
+        if w <= 0 or t.state == 'held':
             continue
         c = colour(t.track_id)
         cv2.rectangle(img, (int(x), int(y)), (int(x + w), int(y + h)), c, 2)
@@ -77,7 +80,12 @@ def main(argv=None):
     tiles = [cv2.copyMakeBorder(drawn[k], 2, 2, 2, 2, cv2.BORDER_CONSTANT, value=(255, 255, 255)) for k in picks]
     strip = np.vstack([np.hstack(tiles[:3]), np.hstack(tiles[3:])])
     strip_path = os.path.join(a.out, 'camera_strip.png')
-    cv2.imwrite(strip_path, strip, [cv2.IMWRITE_PNG_COMPRESSION, 9])
+    try:  # a 128-colour palette keeps the committed picture small (~1 MB as true colour)
+        from PIL import Image
+        Image.fromarray(cv2.cvtColor(strip, cv2.COLOR_BGR2RGB)).quantize(colors=128, method=Image.MEDIANCUT).save(
+            strip_path, optimize=True)
+    except ImportError:
+        cv2.imwrite(strip_path, strip, [cv2.IMWRITE_PNG_COMPRESSION, 9])
     print('make_camera_images: %s (frames %s, %d KB)' % (strip_path, picks, os.path.getsize(strip_path) // 1024))
     try:
         from PIL import Image
@@ -85,7 +93,7 @@ def main(argv=None):
         print('make_camera_images: python3-pil missing: no GIF', file=sys.stderr)
         return 0
     last = min(len(drawn), a.gif_first + a.gif_frames)
-    images = [Image.fromarray(cv2.cvtColor(cv2.resize(drawn[i], (320, 240), interpolation=cv2.INTER_AREA),
+    images = [Image.fromarray(cv2.cvtColor(cv2.resize(drawn[i], (256, 192), interpolation=cv2.INTER_AREA),
                                            cv2.COLOR_BGR2RGB)) for i in range(a.gif_first, last, 2)]
     palette = images[len(images) // 2].quantize(colors=64, method=Image.MEDIANCUT)
     frames = [im.quantize(palette=palette, dither=Image.NONE) for im in images]
