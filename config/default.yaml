@@ -43,7 +43,7 @@ part_window: 7
 part_tolerance: 2.0
 max_figures: 12
 min_figure_fraction: 0.0
-min_image_fraction: 0.002
+min_image_fraction: 0.001
 max_bridge: 0.2
 gate_distance: 0.5
 gate_area_ratio: 3.0
