@@ -632,7 +632,9 @@ TEST_F(ReliabilityTest, ParameterStormWhileStreamingAndResubscribing)
               "%zu answers (lazy instance, last subscription), %zu answers (eager instance)\n",
               static_cast<unsigned long>(calls), elapsed, rate, static_cast<unsigned long>(sent), cycles,
               torso->size(), eager.size());
-  EXPECT_GE(rate, 50.0) << "the storm reached only " << rate << " Hz";
+  // A count, not a rate: one set_parameters round trip is ~28 ms on a loaded 2-core machine (the server writes
+  // every parameter back to the master), so a rate floor measured the machine, not the nodelet.
+  EXPECT_GE(calls, 200u) << "the storm made only " << calls << " parameter sets (" << rate << " Hz): too few to test";
   EXPECT_GE(cycles, 3);
   EXPECT_GT(eager.size(), 0u) << "the other nodelet stopped answering during the storm";
 
