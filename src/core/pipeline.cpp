@@ -2,6 +2,7 @@
 
 #include <torso_tracker/TorsoTrackerParams.h>
 #include <torso_tracker/curve_reconstruction.hpp>
+#include <torso_tracker/param_number.hpp>
 #include <torso_tracker/torso_carving.hpp>
 
 #include <opencv2/imgproc.hpp>
@@ -17,15 +18,6 @@ namespace torso_tracker
 {
 namespace
 {
-template <typename T>
-double asNumber(T v)
-{
-  if constexpr (std::is_enum_v<T>)
-    return static_cast<int>(v);
-  else
-    return static_cast<double>(v);
-}
-
 std::string fmt(double v)
 {
   char text[32];
@@ -112,7 +104,7 @@ std::string crossFieldError(const PipelineParams& p, std::vector<std::string>* i
 std::string validateParams(const PipelineParams& p)
 {
   std::ostringstream err;
-#define TT_RANGE_ROW(name, type, level, def, lo, hi, field) checkRange(#name, asNumber(p.field), lo, hi, err);
+#define TT_RANGE_ROW(name, type, level, def, lo, hi, field) checkRange(#name, paramNumber(p.field), lo, hi, err);
   TORSO_TRACKER_PARAMS(TT_RANGE_ROW)
 #undef TT_RANGE_ROW
   const std::string cross = crossFieldError(p, nullptr);

@@ -1,6 +1,7 @@
 // The core against the parameter table (cfg/TorsoTracker.cfg, generated as TorsoTrackerParams.h): its struct
 // defaults are the table's, and validateParams() checks exactly the table's ranges.
 #include <torso_tracker/TorsoTrackerParams.h>
+#include <torso_tracker/param_number.hpp>
 #include <torso_tracker/pipeline.hpp>
 
 #include "shapes.hpp"
@@ -16,15 +17,6 @@ using namespace torso_tracker;
 
 namespace
 {
-template <typename T>
-double asNumber(T v)
-{
-  if constexpr (std::is_enum_v<T>)
-    return static_cast<int>(v);
-  else
-    return static_cast<double>(v);
-}
-
 template <typename T>
 void setNumber(T* field, double v)
 {
@@ -60,7 +52,7 @@ TEST(ParameterTable, CompiledCoreDefaultsAreTheTableDefaults)
   const PipelineParams p;
   int rows = 0;
 #define TT_DEFAULT_ROW(name, type, level, def, lo, hi, field) \
-  EXPECT_DOUBLE_EQ(asNumber(p.field), static_cast<double>(def)) << #name; \
+  EXPECT_DOUBLE_EQ(paramNumber(p.field), static_cast<double>(def)) << #name; \
   ++rows;
   TORSO_TRACKER_PARAMS(TT_DEFAULT_ROW)
 #undef TT_DEFAULT_ROW

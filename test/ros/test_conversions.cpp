@@ -2,6 +2,7 @@
 #include "test_images.hpp"
 
 #include <torso_tracker/ros/conversions.hpp>
+#include <torso_tracker/param_number.hpp>
 #include <torso_tracker/ros/frame_processor.hpp>
 #include <torso_tracker/ros/image_input.hpp>
 #include <torso_tracker/ros/parameters.hpp>
@@ -867,25 +868,13 @@ TEST(ParameterFile, SilhouetteFileFollowsTheSameRules)
 
 // ---- the silhouette table (cfg/Silhouette.cfg) -------------------------------------------------------
 
-namespace
-{
-template <typename T>
-double asNumber(T v)
-{
-  if constexpr (std::is_enum_v<T>)
-    return static_cast<int>(v);
-  else
-    return static_cast<double>(v);
-}
-}  // namespace
-
 TEST(SilhouetteParameters, EveryRowReachesItsCoreFieldAtMinAndMax)
 {
   for (const SilhouetteConfig& config : {SilhouetteConfig::__getMin__(), SilhouetteConfig::__getMax__()})
   {
     const BackgroundSubtractionParams core = toBackgroundParams(config);
 #define TT_SILHOUETTE_ROW(name, type, level, def, lo, hi, field) \
-  EXPECT_DOUBLE_EQ(asNumber(core.field), asNumber(config.name)) << #name;
+  EXPECT_DOUBLE_EQ(paramNumber(core.field), paramNumber(config.name)) << #name;
     TORSO_TRACKER_SILHOUETTE_PARAMS(TT_SILHOUETTE_ROW)
 #undef TT_SILHOUETTE_ROW
   }
