@@ -107,15 +107,22 @@ void BM_EndToEnd(benchmark::State& state)
   }
 }
 
+// The results of a whole sequence, for the benchmarks of what follows the pipeline.
+std::vector<FrameResult> processAll(Pipeline& pipeline, const std::vector<cv::Mat>& frames)
+{
+  std::vector<FrameResult> results;
+  for (size_t i = 0; i < frames.size(); ++i)
+    results.push_back(pipeline.process(frames[i], i / 30.0));
+  return results;
+}
+
 // The calibrated confidence alone (issue 14): features of every figure and the logistic model, on the results of
 // the end-to-end pipeline (part of BM_EndToEnd; here to show what it adds).
 void BM_Confidence(benchmark::State& state)
 {
   const auto frames = sequence(kSizes[state.range(0)]);
   Pipeline pipeline;
-  std::vector<FrameResult> results;
-  for (size_t i = 0; i < frames.size(); ++i)
-    results.push_back(pipeline.process(frames[i], i / 30.0));
+  std::vector<FrameResult> results = processAll(pipeline, frames);
   ConfidenceEstimator estimator;
   std::vector<ConfidenceFeatures> features;
   const PipelineParams& p = pipeline.params();
@@ -170,9 +177,7 @@ void BM_DebugImage(benchmark::State& state)
 {
   const auto frames = sequence(kSizes[state.range(0)]);
   Pipeline pipeline;
-  std::vector<FrameResult> results;
-  for (size_t i = 0; i < frames.size(); ++i)
-    results.push_back(pipeline.process(frames[i], i / 30.0));
+  std::vector<FrameResult> results = processAll(pipeline, frames);
   DebugDrawer drawer;
   size_t i = 0;
   for (auto _ : state)
