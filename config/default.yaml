@@ -37,6 +37,7 @@ torso_half_width: 1.05
 head_band: 0.5
 run_weight: 0.7
 run_quantile: 0.55
+lean_min_angle: 25.0
 label_parts: true
 carve_torso: true
 part_window: 7

@@ -34,6 +34,7 @@ struct TrackerParams
   double head_band = 0.5;           ///< Improved: the figure's top is read within +- this many radii of the ball
   double run_weight = 0.7;          ///< Improved: weight of the rows' silhouette runs in the box's sides (0: off)
   double run_quantile = 0.55;       ///< Improved: the sides are this outer quantile of the runs' ends
+  double lean_min_angle = 25.0;     ///< Improved: a body leaning more than this [deg] is boxed along its axis (90: never)
   BoxModel box_model = BoxModel::Equivalent;  ///< which box of a segment the model tracks
   int window_size = 7;            ///< W_s, frames in the back window (thesis 4.5)
   double tolerance = 1.0;         ///< t, in standard deviations (thesis 4.5)
@@ -91,6 +92,8 @@ cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::R
 /// Then, with run_weight > 0, each side moves towards the silhouette's run through the box's centre column over
 /// the box's rows (the figure's inside between the nearest contour crossings left and right): the left end's
 /// (1 - run_quantile) quantile and the right end's run_quantile quantile, weighted run_weight against the side.
+/// A figure whose thick part (Segmentation::body_axis) leans more than lean_min_angle gets that box in a frame
+/// turned upright about the ball, centred on the ball and as wide as the cap; the result is its bounding box.
 /// Returns an empty rect (and index -1) when no segment has a ball or the contours are empty.
 cv::Rect2f bodyProportionBox(const Segmentation& segmentation, const TrackerParams& params, int* index = nullptr);
 

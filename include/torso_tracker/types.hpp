@@ -43,6 +43,11 @@ struct Segmentation
   int raw_segments = 0;         ///< number of stable manifolds before merging
   int missing_delaunay_edges = 0;  ///< contour edges that were not Delaunay edges after resampling
   double sample_scale = 1.0;    ///< the contour's spacing / sample_spacing (> 1: a figure above reference_height)
+  /// The figure's thick part (triangles whose circumradius is at least kThickRadius of the largest: the torso,
+  /// not the limbs): its area's principal axis as a unit vector pointing up (y < 0), and the ratio of its
+  /// major to its minor variance (1: round, no direction).
+  cv::Point2f body_axis{0.f, -1.f};
+  float body_elongation = 1.f;
   bool has_figure() const { return !segments.empty(); }
 };
 

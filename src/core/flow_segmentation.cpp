@@ -622,6 +622,49 @@ Segmentation buildSegments(const FlowDiscretization& flow, GroupMerger& merger)
   }
   return seg;
 }
+// The thick part's principal axis (Segmentation::body_axis): second moments of the triangles whose circumradius
+// is at least kThickRadius of the largest. Limbs are thinner than that and leave it out; so does a head.
+void measureBodyAxis(const FlowDiscretization& flow, Segmentation& seg)
+{
+  constexpr double kThickRadius = 0.55;  // training seeds 1-3: 0.5-0.6 alike, 0.75 too few triangles
+  double r_max = 0.0;
+  for (const auto& t : flow.triangles)
+    if (std::isfinite(t.radius))
+      r_max = std::max(r_max, t.radius);
+  double a = 0.0, mx = 0.0, my = 0.0, sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (const auto& t : flow.triangles)
+  {
+    if (!(t.radius >= kThickRadius * r_max) || !(t.area > 0.0))
+      continue;
+    // Second moments of a triangle about the origin: A/6 (sum x_i^2 + sum_{i<j} x_i x_j), A/12 (... xy).
+    const cv::Point2d p0(t.p[0]), p1(t.p[1]), p2(t.p[2]);
+    a += t.area;
+    mx += t.area * (p0.x + p1.x + p2.x) / 3.0;
+    my += t.area * (p0.y + p1.y + p2.y) / 3.0;
+    const auto sq = [](double u, double v, double w) { return u * u + v * v + w * w + u * v + u * w + v * w; };
+    sxx += t.area / 6.0 * sq(p0.x, p1.x, p2.x);
+    syy += t.area / 6.0 * sq(p0.y, p1.y, p2.y);
+    sxy += t.area / 12.0 * (2.0 * (p0.x * p0.y + p1.x * p1.y + p2.x * p2.y) + p0.x * p1.y + p1.x * p0.y +
+                            p0.x * p2.y + p2.x * p0.y + p1.x * p2.y + p2.x * p1.y);
+  }
+  if (!(a > 0.0))
+    return;
+  mx /= a;
+  my /= a;
+  const double cxx = sxx / a - mx * mx, cyy = syy / a - my * my, cxy = sxy / a - mx * my;
+  const double mean = 0.5 * (cxx + cyy), d = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+  const double major = mean + d, minor = mean - d;
+  if (!(major > 0.0) || !std::isfinite(major))
+    return;
+  // Eigenvector of the major eigenvalue, turned to point up.
+  cv::Point2d v = std::abs(cxy) > 1e-12 ? cv::Point2d(cxy, major - cxx) : (cxx >= cyy ? cv::Point2d(1, 0) : cv::Point2d(0, 1));
+  v *= 1.0 / std::hypot(v.x, v.y);
+  if (v.y > 0.0 || (v.y == 0.0 && v.x < 0.0))
+    v = -v;
+  seg.body_axis = cv::Point2f(static_cast<float>(v.x), static_cast<float>(v.y));
+  seg.body_elongation = static_cast<float>(minor > 1e-12 ? std::min(major / minor, 1e6) : 1e6);
+}
+
 }  // namespace
 
 Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParams& params)
@@ -652,6 +695,7 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
   seg.missing_delaunay_edges = flow.missing_edges;
   seg.raw_segments = static_cast<int>(raw.area.size());
   seg.figure_area = total_area;
+  measureBodyAxis(flow, seg);
   return seg;
 }
 

@@ -370,25 +370,44 @@ cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::R
                     static_cast<float>(std::max(0.0, out[3] - out[1])));
 }
 
-cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& params, int* index)
+namespace
 {
-  if (index)
-    *index = -1;
-  // Measured on the standard evaluation set: the equivalent rectangle of the largest segment scores 0.50 mean
-  // IoU, the best of all segments' rectangles (an oracle) only 0.56, since the torso segment carries neck,
-  // pelvis and often a leg or an arm. The figure's proportions are steadier: the true torso spans 0.17-0.19
-  // to 0.48-0.52 of the figure's height, and is about 2.1 ball radii wide.
-  int best = -1;
-  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)
-    if (seg.segments[i].ball_radius > 0.f && std::isfinite(seg.segments[i].ball_radius) &&
-        (best < 0 || seg.segments[i].ball_radius > seg.segments[best].ball_radius))
-      best = i;
-  if (best < 0)
-    return cv::Rect2f();
-  const Segment& s = seg.segments[static_cast<size_t>(best)];
-  std::vector<std::vector<cv::Point2f>> fallback;
-  const auto& contours = figureContours(seg, fallback);
-  const float r = s.ball_radius, band = static_cast<float>(std::max(0.0, params.head_band)) * r;
+// The highest y reached from `from` going straight up inside the contours, over kColumns columns within
+// +- band of it; from.y when no column has `from` inside.
+float highestReached(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& from, float band)
+{
+  constexpr int kColumns = 7;
+  float best = from.y;
+  for (int k = 0; k < kColumns; ++k)
+  {
+    const float x = from.x + band * (2.f * static_cast<float>(k) / (kColumns - 1) - 1.f);
+    int above = 0;
+    float nearest = std::numeric_limits<float>::lowest();  // the crossing just above from.y
+    for (const auto& c : contours)
+      for (size_t i = 0, n = c.size(); n >= 3 && i < n; ++i)
+      {
+        const cv::Point2f& a = c[i];
+        const cv::Point2f& b = c[(i + 1) % n];
+        if ((a.x > x) == (b.x > x))
+          continue;  // half-open: a vertex on the column counts once
+        const float y = a.y + (x - a.x) / (b.x - a.x) * (b.y - a.y);
+        if (!std::isfinite(y) || !(y < from.y))
+          continue;
+        ++above;
+        nearest = std::max(nearest, y);
+      }
+    if (above % 2 == 1)
+      best = std::min(best, nearest);
+  }
+  return best;
+}
+
+// bodyProportionBox of an upright figure: the ball (center, r) of the torso segment, `core` its equivalent
+// rectangle (empty: centred on the ball, as wide as the cap).
+cv::Rect2f uprightProportionBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& center,
+                                float r, const cv::Rect2f& core, const TrackerParams& params)
+{
+  const float band = static_cast<float>(std::max(0.0, params.head_band)) * r;
   float top = std::numeric_limits<float>::max(), top_any = top, bottom = std::numeric_limits<float>::lowest();
   for (const auto& c : contours)
     for (const auto& p : c)
@@ -397,23 +416,25 @@ cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& param
         continue;
       top_any = std::min(top_any, p.y);
       bottom = std::max(bottom, p.y);
-      if (std::abs(p.x - s.ball_center.x) <= band)
+      if (std::abs(p.x - center.x) <= band)
         top = std::min(top, p.y);
     }
   if (top > bottom)
     top = top_any;  // no vertex in the ball's column: the figure's top
+  // Hands raised over the head are in the band too, but background lies between them and the head: the top is
+  // where the figure ends going up from the ball (training seeds: tharp 0.73 -> 0.80 on true silhouettes).
+  const float reached = highestReached(contours, center, band);
+  if (reached < center.y)
+    top = std::max(top, reached);
   if (!(bottom > top))
     return cv::Rect2f();
   const float h = bottom - top;
-  const cv::Rect2f& core = s.core_box.area() > 0.f ? s.core_box : s.box;
-  const float cx = core.area() > 0.f ? core.x + 0.5f * core.width : s.ball_center.x;
+  const float cx = core.area() > 0.f ? core.x + 0.5f * core.width : center.x;
   const float cap = 2.f * static_cast<float>(std::max(0.0, params.torso_half_width)) * r;
   const float w = core.area() > 0.f ? std::min(core.width, cap) : cap;
   const float y0 = top + static_cast<float>(params.torso_top) * h, y1 = top + static_cast<float>(params.torso_bottom) * h;
   if (!(w > 0.f) || !(y1 > y0))
     return cv::Rect2f();
-  if (index)
-    *index = best;
   float left = cx - 0.5f * w, right = cx + 0.5f * w;
   const double rw = std::clamp(params.run_weight, 0.0, 1.0);
   if (rw > 0.0)
@@ -442,6 +463,81 @@ cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& param
     }
   }
   return {left, y0, right - left, y1 - y0};
+}
+
+cv::Point2f rotated(const cv::Point2f& p, const cv::Point2f& c, float cos_a, float sin_a)
+{
+  const cv::Point2f d = p - c;
+  return {c.x + cos_a * d.x - sin_a * d.y, c.y + sin_a * d.x + cos_a * d.y};
+}
+
+// A leaning body (squats, bows, rolls): the upright box of the figure turned so that its thick part's axis is
+// vertical, turned back; its bounding box is the torso's, as the ground truth's is of the leaning torso.
+cv::Rect2f leaningProportionBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& center,
+                                float r, float lean, const TrackerParams& params)
+{
+  const float c = std::cos(lean), sn = std::sin(lean);
+  std::vector<std::vector<cv::Point2f>> upright(contours.size());
+  for (size_t i = 0; i < contours.size(); ++i)
+  {
+    upright[i].reserve(contours[i].size());
+    for (const auto& p : contours[i])
+      upright[i].push_back(rotated(p, center, c, -sn));
+  }
+  const cv::Rect2f b = uprightProportionBox(upright, center, r, cv::Rect2f(), params);
+  if (!(b.area() > 0.f))
+    return b;
+  const cv::Point2f corners[4] = {b.tl(), {b.x + b.width, b.y}, {b.x, b.y + b.height}, b.br()};
+  float x0 = std::numeric_limits<float>::max(), y0 = x0, x1 = std::numeric_limits<float>::lowest(), y1 = x1;
+  for (const auto& q : corners)
+  {
+    const cv::Point2f p = rotated(q, center, c, sn);
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+// How far the figure leans [rad, positive: its top towards +x]; 0 when it is upright within lean_min_angle or
+// its thick part has no clear direction.
+float leanOf(const Segmentation& seg, const TrackerParams& params)
+{
+  constexpr float kMinElongation = 1.5f;  // variance ratio; a rounder thick part gives no reliable axis
+  if (!(seg.body_elongation >= kMinElongation) || !(params.lean_min_angle < 90.0))
+    return 0.f;
+  const float lean = std::atan2(seg.body_axis.x, -seg.body_axis.y);
+  const float min_lean = static_cast<float>(std::max(0.0, params.lean_min_angle) * CV_PI / 180.0);
+  return std::isfinite(lean) && std::abs(lean) >= min_lean ? lean : 0.f;
+}
+}  // namespace
+
+cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& params, int* index)
+{
+  if (index)
+    *index = -1;
+  // Measured on the standard evaluation set: the equivalent rectangle of the largest segment scores 0.50 mean
+  // IoU, the best of all segments' rectangles (an oracle) only 0.56, since the torso segment carries neck,
+  // pelvis and often a leg or an arm. The figure's proportions are steadier: the true torso spans 0.17-0.19
+  // to 0.48-0.52 of the figure's height, and is about 2.1 ball radii wide.
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)
+    if (seg.segments[i].ball_radius > 0.f && std::isfinite(seg.segments[i].ball_radius) &&
+        (best < 0 || seg.segments[i].ball_radius > seg.segments[best].ball_radius))
+      best = i;
+  if (best < 0)
+    return cv::Rect2f();
+  const Segment& s = seg.segments[static_cast<size_t>(best)];
+  std::vector<std::vector<cv::Point2f>> fallback;
+  const auto& contours = figureContours(seg, fallback);
+  const float lean = leanOf(seg, params);
+  const cv::Rect2f box = lean == 0.f ? uprightProportionBox(contours, s.ball_center, s.ball_radius,
+                                                             s.core_box.area() > 0.f ? s.core_box : s.box, params)
+                                     : leaningProportionBox(contours, s.ball_center, s.ball_radius, lean, params);
+  if (index && box.area() > 0.f)
+    *index = best;
+  return box;
 }
 
 TorsoTracker::TorsoTracker(const TrackerParams& params) : params_(params) {}

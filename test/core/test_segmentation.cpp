@@ -315,3 +315,43 @@ TEST(FlowSegmentation, DensifyResamplesWhenBoundaryEdgesAreMissing)
   EXPECT_LT(b.missing_delaunay_edges, a.missing_delaunay_edges);
   EXPECT_GT(b.contours[0].size(), 1.8 * a.contours[0].size());
 }
+
+namespace
+{
+// The stick figure turned about its torso's centre; positive degrees lean its top towards +x.
+cv::Mat leaningStickFigure(double degrees)
+{
+  const cv::Mat upright = test::stickFigure();
+  const cv::Mat turn = cv::getRotationMatrix2D(cv::Point2f(160.f, 110.f), -degrees, 1.0);
+  cv::Mat out;
+  cv::warpAffine(upright, out, turn, upright.size(), cv::INTER_NEAREST);
+  return out;
+}
+
+double leanDegrees(const Segmentation& seg)
+{
+  return std::atan2(seg.body_axis.x, -seg.body_axis.y) * 180.0 / CV_PI;
+}
+}  // namespace
+
+TEST(BodyAxis, FollowsTheTorsoOfAFigureTurnedEitherWay)
+{
+  Pipeline pipeline;
+  for (double degrees : {-40.0, -20.0, 0.0, 30.0})
+  {
+    const Segmentation seg = pipeline.segment(leaningStickFigure(degrees));
+    ASSERT_TRUE(seg.has_figure()) << degrees;
+    EXPECT_NEAR(leanDegrees(seg), degrees, 4.0) << degrees;
+    EXPECT_LT(seg.body_axis.y, 0.f) << "points up";
+    EXPECT_GT(seg.body_elongation, 1.5f) << "the 56x90 torso is elongated";
+  }
+}
+
+TEST(BodyAxis, ADiscHasNoDirection)
+{
+  cv::Mat disc = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::circle(disc, {160, 120}, 50, 255, cv::FILLED);
+  const Segmentation seg = Pipeline().segment(disc);
+  ASSERT_TRUE(seg.has_figure());
+  EXPECT_LT(seg.body_elongation, 1.2f);
+}

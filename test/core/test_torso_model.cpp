@@ -310,6 +310,56 @@ TEST(TorsoModelProportion, SpansTheFigureHeightFractionsAndCapsTheWidthAtTheBall
   EXPECT_NEAR(b.x + 0.5f * b.width, 50.f, 1e-4);  // centred on the core box
 }
 
+namespace
+{
+// proportionFigure turned by `degrees` about its ball (50, 30), its top towards +x, with the body axis the
+// segmentation would measure.
+Segmentation leaningProportionFigure(float degrees)
+{
+  Segmentation seg = proportionFigure();
+  const float a = degrees * static_cast<float>(CV_PI) / 180.f, c = std::cos(a), s = std::sin(a);
+  for (auto& contour : seg.contours)
+    for (auto& p : contour)
+    {
+      const cv::Point2f d = p - cv::Point2f(50.f, 30.f);
+      p = cv::Point2f(50.f + c * d.x - s * d.y, 30.f + s * d.x + c * d.y);
+    }
+  seg.body_axis = cv::Point2f(s, -c);
+  seg.body_elongation = 3.f;
+  return seg;
+}
+}  // namespace
+
+TEST(TorsoModelProportion, ALeaningBodyIsBoxedAlongItsAxis)
+{
+  TrackerParams p;  // lean_min_angle 25
+  p.run_weight = 0.0;
+  // Upright frame: x 50 -+ 10.5 (centred on the ball, the cap), y 18..49; its corners turned by 40 degrees
+  // about (50, 30): (49.67, 14.06), (65.76, 27.56), (29.74, 37.81), (45.83, 51.30).
+  int index = -1;
+  const cv::Rect2f b = bodyProportionBox(leaningProportionFigure(40.f), p, &index);
+  EXPECT_EQ(index, 0);
+  EXPECT_NEAR(b.x, 29.74f, 0.02f);
+  EXPECT_NEAR(b.y, 14.06f, 0.02f);
+  EXPECT_NEAR(b.x + b.width, 65.76f, 0.02f);
+  EXPECT_NEAR(b.y + b.height, 51.30f, 0.02f);
+}
+
+TEST(TorsoModelProportion, ASlightLeanOrARoundThickPartKeepsTheUprightBox)
+{
+  TrackerParams p;
+  p.run_weight = 0.0;
+  TrackerParams never = p;
+  never.lean_min_angle = 90.0;
+  const Segmentation slight = leaningProportionFigure(20.f);  // under lean_min_angle
+  const cv::Rect2f upright = bodyProportionBox(slight, never);
+  const cv::Rect2f b = bodyProportionBox(slight, p);
+  EXPECT_EQ(b, upright);
+  Segmentation round = leaningProportionFigure(40.f);
+  round.body_elongation = 1.2f;
+  EXPECT_EQ(bodyProportionBox(round, p), bodyProportionBox(round, never));
+}
+
 TEST(TorsoModelProportion, NarrowCoreBoxKeepsItsOwnWidth)
 {
   Segmentation seg = proportionFigure();
@@ -342,10 +392,24 @@ TEST(TorsoModelProportion, RaisedArmsBesideTheHeadDoNotMoveTheTop)
   seg.contours.push_back(rectangleContour(66, -30, 70, 0, 1.f)[0]);
   const cv::Rect2f after = bodyProportionBox(seg, TrackerParams());
   EXPECT_EQ(before, after);
-  // Whereas a band wide enough to take them in moves the top up.
+  // A band wide enough to take them in does not either: background lies between them and the head.
   TrackerParams wide;
   wide.head_band = 2.0;
-  EXPECT_LT(bodyProportionBox(seg, wide).y, before.y - 1.f);
+  EXPECT_EQ(bodyProportionBox(seg, wide), bodyProportionBox(proportionFigure(), wide));
+}
+
+TEST(TorsoModelProportion, HandsRaisedRightAboveTheHeadDoNotMoveTheTopAHatDoes)
+{
+  const cv::Rect2f before = bodyProportionBox(proportionFigure(), TrackerParams());
+  // Hands 5 px above the head, in the ball's column: the figure ends at the head going up from the ball.
+  Segmentation hands = proportionFigure();
+  hands.contours.push_back(rectangleContour(44, -30, 56, -5, 1.f)[0]);
+  EXPECT_EQ(bodyProportionBox(hands, TrackerParams()), before);
+  // A hat on the head (its contour joined to the head's) is part of the figure above the ball: the top moves up.
+  Segmentation hat;
+  hat.contours = polygonContour({{40, -20}, {60, -20}, {60, 10}, {70, 10}, {70, 100}, {30, 100}, {30, 10}, {40, 10}}, 1.f);
+  hat.segments = proportionFigure().segments;
+  EXPECT_LT(bodyProportionBox(hat, TrackerParams()).y, before.y - 1.f);
 }
 
 TEST(TorsoModelProportion, NoBallOrNoContourGivesAnEmptyBox)
