@@ -50,6 +50,7 @@ gate_area_ratio: 3.0
 merge_area_ratio: 1.4
 hold_frames: 30
 confirm_frames: 3
+publish_unconfirmed: false
 # ROS layer (read once at start):
 queue_size: 1
 lazy: true

@@ -7,6 +7,10 @@
        doc="YAML file with the silhouette nodelet's parameters (cfg/Silhouette.cfg)"/>
   <arg name="tracker_params" default="$(find torso_tracker)/config/default.yaml"
        doc="YAML file with the torso tracker's parameters"/>
+  <arg name="camera_params" default="$(find torso_tracker)/config/camera.yaml"
+       doc="tracker parameters of the camera path, loaded over tracker_params (empty = none)"/>
+  <arg name="confidence_model" default="$(find torso_tracker)/config/camera_confidence_model.yaml"
+       doc="the camera path's calibrated confidence (scripts/fit_camera_confidence); empty = the silhouette path's"/>
   <arg name="queue_size" default="" doc="input queue of both nodelets; empty = the values in the params files"/>
   <arg name="respawn" default="false" doc="restart the nodelets (and the own manager) when they die"/>
 
@@ -32,6 +36,8 @@
     <arg name="image" value="$(arg silhouette)"/>
     <arg name="manager" value="$(arg manager_name)"/>
     <arg name="params" value="$(arg tracker_params)"/>
+    <arg name="overlay_params" value="$(arg camera_params)"/>
+    <arg name="confidence_model" value="$(arg confidence_model)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="queue_size" value="$(arg queue_size)"/>
   </include>

@@ -6,6 +6,8 @@
   <arg name="node_name" default="torso_tracker" doc="name of the nodelet (its private namespace holds the params)"/>
   <arg name="respawn" default="false" doc="restart the nodelet (and its own manager) when it dies"/>
   <arg name="queue_size" default="" doc="input queue; empty = the value in params (1: always the newest frame)"/>
+  <arg name="overlay_params" default="" doc="a second YAML file loaded after params (its keys win); empty = none"/>
+  <arg name="confidence_model" default="" doc="calibrated-confidence model (~confidence_model); empty = the built-in one"/>
 
   <arg name="own_manager" value="$(eval arg('manager') == '')"/>
   <arg name="manager_name" value="$(arg node_name)_manager" if="$(arg own_manager)"/>
@@ -21,6 +23,8 @@
         respawn="$(arg respawn)">
     <remap from="image" to="$(arg image)"/>
     <rosparam command="load" file="$(arg params)"/>
+    <rosparam if="$(eval arg('overlay_params') != '')" command="load" file="$(arg overlay_params)"/>
+    <param if="$(eval arg('confidence_model') != '')" name="confidence_model" value="$(arg confidence_model)"/>
     <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)" type="int"/>
   </node>
 </launch>

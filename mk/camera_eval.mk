@@ -42,12 +42,12 @@ perf-camera: perf-build
 	  echo "perf-camera: 768x576 camera pipeline on one core (track_bag --camera, decode and bag writing included)"
 
 # In make test (test-camera-video): the camera path on vtest.avi frames 0-299 against the by-eye labels
-# (track_bag --camera and the scoring, about 10 s), with floors below what was measured (docs/evaluation/camera.md:
-# mean IoU 0.634, IoU >= 0.5 on 89 %, 0 held entries >= 0.1); the code before the issue-15 figure selection
-# (0.2 % of the image, fragments merging with people) measures 0.592 / 82 % and fails both floors.
+# (track_bag --camera with config/camera.yaml and the scoring, about 10 s), with floors below what was measured
+# (docs/camera_front_end.md: mean IoU 0.675, IoU >= 0.5 on 92 %, 0 held entries >= 0.1); the silhouette defaults
+# without config/camera.yaml (no early publishing, the anatomical box) measure 0.628 / 89 % and fail both floors.
 TEST_HOOKS += test-camera-video
-CAMERA_VIDEO_IOU_FLOOR ?= 0.60
-CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.85
+CAMERA_VIDEO_IOU_FLOOR ?= 0.65
+CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.90
 CAMERA_VIDEO_XML := $(BUILD)/test_results/torso_tracker/camera_video.xml
 .PHONY: test-camera-video
 test-camera-video:

@@ -25,6 +25,8 @@ struct FigureTrackingParams
   int occlusion_frames = 300;        ///< frames a track is kept inside a merge (its blob is still in view)
   int confirm_frames = 3;            ///< a track is published once it was seen this many frames in a row; before,
                                      ///< its confidence is scaled by frames seen / confirm_frames
+  bool publish_unconfirmed = false;  ///< also publish a track before it is confirmed, while it is seen (from its
+                                     ///< first frame; unconfirmed, it is still dropped at its first miss)
   double held_confidence_decay = 0.9;///< confidence factor per unseen frame
   double merge_velocity_decay = 0.95;///< speed factor per frame inside a merge
 };
@@ -86,6 +88,7 @@ struct FigureResult
   int track_id = 0;
   TrackState state = TrackState::Tracked;
   bool confirmed = false;     ///< seen confirm_frames in a row at least once
+  bool published = false;     ///< on torsos: confirmed, or seen this frame with publish_unconfirmed
   int age = 0;                ///< frames since creation
   int missed = 0;             ///< consecutive unseen frames
   cv::Rect2f figure_box;      ///< seen or predicted

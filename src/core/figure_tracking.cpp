@@ -342,6 +342,8 @@ FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stam
     FigureResult& r = results[t];
     r.track_id = track.id;
     r.confirmed = track.confirmed;
+    // Early: a person's first frames. An unconfirmed track is dropped at its first miss, so no ghost is held.
+    r.published = track.confirmed || (params_.publish_unconfirmed && r.state == TrackState::Tracked);
     r.age = track.age;
     r.missed = track.missed;
     const int index = static_cast<int>(frame.figures.size());

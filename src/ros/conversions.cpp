@@ -133,8 +133,8 @@ TorsoArray toArrayMsg(const FrameResult& result, const std_msgs::Header& header,
   {
     const FigureResult& figure = result.figures[i];
     const bool primary = static_cast<int>(i) == result.primary;
-    if (!figure.confirmed && !primary)
-      continue;  // a blob seen once or twice is noise until it persists
+    if (!figure.published && !primary)
+      continue;  // a blob seen once or twice is noise until it persists (unless publish_unconfirmed)
     if (primary)
       msg.primary = static_cast<int32_t>(msg.torsos.size());
     msg.torsos.push_back(toMsg(figure, image_width, image_height));

@@ -77,7 +77,8 @@ const char* const kUsage =
     "                    not one of the inputs (exit 2).\n"
     "  --keep-partial    after a failed run, keep what was written in OUT.bag\n"
     "  --topic T         image topic in IN.bag (default /silhouette; with --camera /camera/image_raw)\n"
-    "  --params F.yaml   parameter file with the keys of config/default.yaml (default: the cfg defaults)\n"
+    "  --params F.yaml   parameter file with the keys of config/default.yaml (default: the cfg defaults;\n"
+    "                    with --camera config/camera.yaml, as camera_pipeline.launch)\n"
     "  --debug           also write /debug_image (bgr8); with --camera also /silhouette (mono8)\n"
     "  --camera          camera images: background subtraction before the tracker (see above)\n"
     "  --silhouette-params F.yaml  front end parameters (keys of config/silhouette.yaml)\n"
@@ -90,7 +91,8 @@ const char* const kUsage =
     "  --frame-id ID     header.frame_id of a folder's or video's frames (default camera)\n"
     "  --features F.csv  also write one CSV row per frame and figure: seq, stamp, track id, box, confidence,\n"
     "                    the thesis's area confidence and the confidence features (scripts/fit_confidence)\n"
-    "  --confidence-model M.yaml  the calibrated-confidence model (default: config/confidence_model.yaml as built)\n"
+    "  --confidence-model M.yaml  the calibrated-confidence model (default: config/confidence_model.yaml as built;\n"
+    "                    with --camera config/camera_confidence_model.yaml, as camera_pipeline.launch)\n"
     "  --quiet           no progress on stderr\n"
     "  --help            this text\n"
     "\n"
@@ -1072,26 +1074,38 @@ void loop(const Options& opt, Source* source, torso_tracker::CameraFrontEnd* fro
   }
 }
 
+// With --camera, what camera_pipeline.launch loads: the package's config/camera.yaml (tracker parameters) and
+// config/camera_confidence_model.yaml, unless given; empty when not found.
+std::string cameraDefault(const Options& opt, const std::string& given, const std::string& file)
+{
+  if (!opt.camera || !given.empty())
+    return given;
+  const std::string pkg = ros::package::getPath("torso_tracker");
+  return !pkg.empty() && fileReadable(pkg + "/config/" + file) ? pkg + "/config/" + file : std::string();
+}
+
 int run(const Options& opt)
 {
   const InputKind kind = inputKind(opt.input);
   if (kind == InputKind::Missing)
     return fail("cannot read input '" + opt.input + "': no such file or folder");
   torso_tracker::TorsoTrackerConfig config = torso_tracker::defaultConfig();
-  if (!opt.params.empty())
+  const std::string params = cameraDefault(opt, opt.params, "camera.yaml");
+  const std::string confidence_model = cameraDefault(opt, opt.confidence_model, "camera_confidence_model.yaml");
+  if (!params.empty())
   {
-    const std::string error = torso_tracker::loadConfigFile(opt.params, &config);
+    const std::string error = torso_tracker::loadConfigFile(params, &config);
     if (!error.empty())
       return usageFail(error);  // a bad --params file is a bad argument: exit 2 before any output
   }
   torso_tracker::FrameProcessor processor;
   torso_tracker::PipelineParams pipeline_params = torso_tracker::toPipelineParams(config);
-  if (opt.confidence_model.empty() && !torso_tracker::defaultConfidenceModelError().empty())
+  if (confidence_model.empty() && !torso_tracker::defaultConfidenceModelError().empty())
     std::cerr << "track_bag: warning: " << torso_tracker::defaultConfidenceModelError()
               << "; publishing the thesis's area confidence" << std::endl;
-  if (!opt.confidence_model.empty())
+  if (!confidence_model.empty())
   {
-    const std::string error = torso_tracker::loadConfidenceModel(opt.confidence_model, &pipeline_params.confidence_model);
+    const std::string error = torso_tracker::loadConfidenceModel(confidence_model, &pipeline_params.confidence_model);
     if (!error.empty())
       return fail(error);
   }

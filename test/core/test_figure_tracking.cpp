@@ -294,6 +294,29 @@ TEST(FigureTracking, ABlobSeenOnceIsNeitherConfirmedNorKept)
   EXPECT_EQ(r.figures.size(), 1u);  // an unconfirmed track is dropped at its first miss
 }
 
+TEST(FigureTracking, WithPublishUnconfirmedANewTrackIsPublishedFromItsFirstFrame)
+{
+  for (bool early : {false, true})
+  {
+    PipelineParams params;
+    params.figures.publish_unconfirmed = early;
+    Pipeline pipeline(params);
+    int i = 0;
+    for (; i < 5; ++i)
+      pipeline.process(test::stickFigure(150, 110, cv::Size(640, 240)), i * kDt);
+    FrameResult r;
+    for (int seen = 1; seen <= 3; ++seen, ++i)
+    {
+      r = pipeline.process(twoFigures(150, 480), i * kDt);
+      ASSERT_EQ(r.figures.size(), 2u);
+      const FigureResult& newcomer = r.figures[1];
+      EXPECT_EQ(newcomer.confirmed, seen == 3);
+      EXPECT_EQ(newcomer.published, early || seen == 3) << "frame " << seen << " of the newcomer";
+      EXPECT_TRUE(r.figures[0].published);
+    }
+  }
+}
+
 TEST(FigureTracking, StampGoingBackwardsDropsEveryTrack)
 {
   Pipeline pipeline;

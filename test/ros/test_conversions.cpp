@@ -400,6 +400,7 @@ FigureResult figureResult(int id, TrackState state, bool confirmed, float x)
   f.track_id = id;
   f.state = state;
   f.confirmed = confirmed;
+  f.published = confirmed;
   f.age = 7;
   f.missed = state == TrackState::Tracked ? 0 : 2;
   f.figure_box = cv::Rect2f(x, 5, 30, 60);
@@ -443,6 +444,21 @@ TEST(Conversions, TorsoArrayHoldsConfirmedTracksInIdOrderAndIndexesThePrimary)
   const TorsoArray start = toArrayMsg(result, someHeader(), 100, 80);
   ASSERT_EQ(start.torsos.size(), 3u);
   EXPECT_EQ(start.torsos[start.primary].track_id, 9);
+}
+
+TEST(Conversions, TorsoArrayHoldsAnUnconfirmedTrackTheTrackerMarksPublished)
+{
+  FrameResult result;
+  result.ok = true;
+  result.figures = {figureResult(1, TrackState::Tracked, true, 10), figureResult(4, TrackState::Tracked, false, 50),
+                    figureResult(9, TrackState::Tracked, false, 80)};
+  result.figures[1].published = true;  // publish_unconfirmed: a person's first frames
+  result.figures[1].torso.confidence = 0.2f;
+  result.primary = 0;
+  const TorsoArray msg = toArrayMsg(result, someHeader(), 100, 80);
+  ASSERT_EQ(msg.torsos.size(), 2u);  // 9 is neither published nor primary
+  EXPECT_EQ(msg.torsos[1].track_id, 4);
+  EXPECT_FLOAT_EQ(msg.torsos[1].confidence, 0.2f);
 }
 
 TEST(Conversions, RefusedFrameGivesAnEmptyTorsoArrayWithTheHeader)
