@@ -147,3 +147,38 @@ def read_topics(path, topics):
         for topic, msg, _ in bag.read_messages(topics=list(topics)):
             out[topic].append(msg)
     return out
+
+
+DEPTH_TOPIC = '/camera/depth/image_raw'
+DEPTH_INFO_TOPIC = '/camera/depth/camera_info'
+DEPTH_FRAME_ID = 'camera_depth_optical_frame'
+
+
+def depth_msg(depth_mm, hdr):
+    """uint16 millimetres as a 16UC1 sensor_msgs/Image (little-endian)."""
+    h, w = depth_mm.shape
+    return Image(header=hdr, height=h, width=w, encoding='16UC1', is_bigendian=0, step=2 * w,
+                 data=np.ascontiguousarray(depth_mm, dtype='<u2').tobytes())
+
+
+def camera_info_msg(info, hdr):
+    from sensor_msgs.msg import CameraInfo
+    return CameraInfo(header=hdr, width=info['width'], height=info['height'], K=info['K'], P=info['P'],
+                      D=info['D'], R=[1, 0, 0, 0, 1, 0, 0, 0, 1], distortion_model=info['distortion_model'])
+
+
+def write_depth_bag(path, items, info, camera_info, compression='bz2'):
+    """items: (index, depth mm, perfect silhouette, truth) as depth.frames() yields them. Writes the depth
+    image and camera_info (frame DEPTH_FRAME_ID), the perfect silhouette on /silhouette, the torso ground
+    truth on /torso_ground_truth and /sequence_info (info as JSON, first stamp)."""
+    require()
+    with rosbag.Bag(path, 'w', compression=compression) as bag:
+        for index, depth_mm, sil, truth in items:
+            hdr = header(index, truth['stamp_ns'])
+            hdr.frame_id = DEPTH_FRAME_ID
+            if index == 0:
+                bag.write(INFO_TOPIC, String(data=json.dumps(info, sort_keys=True)), hdr.stamp)
+            bag.write(DEPTH_TOPIC, depth_msg(depth_mm, hdr), hdr.stamp)
+            bag.write(DEPTH_INFO_TOPIC, camera_info_msg(camera_info, hdr), hdr.stamp)
+            bag.write(IMAGE_TOPIC, image_msg(sil, hdr), hdr.stamp)
+            bag.write(TRUTH_TOPIC, truth_msg(truth, hdr), hdr.stamp)
