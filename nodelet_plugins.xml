@@ -10,4 +10,10 @@
       images into silhouettes (image -> silhouette, debug_image).
     </description>
   </class>
+  <class name="torso_tracker/depth_silhouette" type="torso_tracker::DepthSilhouetteNodelet" base_class_type="nodelet::Nodelet">
+    <description>
+      Depth front end: a learnt background depth, a depth-growing margin, range limits and speckle
+      removal turn depth images (16UC1 mm or 32FC1 m) into silhouettes (image -> silhouette).
+    </description>
+  </class>
 </library>

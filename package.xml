@@ -23,6 +23,9 @@
   <depend>dynamic_reconfigure</depend>
   <depend>rosbag</depend>
   <depend>roslib</depend>
+  <depend>image_geometry</depend>
+  <depend>visualization_msgs</depend>
+  <depend>message_filters</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <build_depend>libopencv-dev</build_depend>

@@ -1,6 +1,7 @@
 // Per-stage and end-to-end timings of the core, against the floor (one threshold + findContours pass).
 // Run: make bench   (numbers printed, not asserted)
 #include <torso_tracker/debug_drawing.hpp>
+#include <torso_tracker/depth_silhouette.hpp>
 #include <torso_tracker/pipeline.hpp>
 
 #include "stick_figure.hpp"
@@ -187,6 +188,36 @@ void BM_DebugImage(benchmark::State& state)
   }
 }
 
+// The depth front end on 16UC1 depth (a wall at 4 m with noise and holes, the stick figure at 2.5 m), after
+// the background is learnt: one frame per iteration.
+void BM_DepthSilhouette(benchmark::State& state)
+{
+  const cv::Size size = kSizes[state.range(0)];
+  cv::RNG rng(7);
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < 16; ++i)
+  {
+    cv::Mat noise(size, CV_16SC1), depth(size, CV_16UC1, cv::Scalar(4000));
+    rng.fill(noise, cv::RNG::NORMAL, cv::Scalar(0), cv::Scalar(20));
+    depth += noise;
+    depth.setTo(cv::Scalar(2500), bench::stickFigure(size, i - 8));
+    cv::Mat holes(size, CV_8UC1);
+    rng.fill(holes, cv::RNG::UNIFORM, 0, 100);
+    depth.setTo(cv::Scalar(0), holes < 2);
+    frames.push_back(depth);
+  }
+  DepthSilhouette model;
+  cv::Mat silhouette;
+  for (int i = 0; !model.initialised(); ++i)
+    model.apply(frames[i % frames.size()], silhouette);
+  size_t i = 0;
+  for (auto _ : state)
+  {
+    model.apply(frames[i++ % frames.size()], silhouette);
+    benchmark::DoNotOptimize(silhouette.data);
+  }
+}
+
 void sizes(benchmark::internal::Benchmark* b)
 {
   for (int i = 0; i < 4; ++i)
@@ -206,6 +237,7 @@ BENCHMARK(BM_TrackingUpdateAndMatching)->Apply(sizes);
 BENCHMARK(BM_EndToEnd)->Apply(sizes);
 BENCHMARK(BM_Confidence)->Apply(sizes);
 BENCHMARK(BM_DebugImage)->Apply(sizes);
+BENCHMARK(BM_DepthSilhouette)->Apply(sizes);
 BENCHMARK(BM_SeveralPeople)
     ->Arg(1)->Arg(2)->Arg(4)->Arg(8)
     ->ArgName("max_figures")

@@ -9,3 +9,6 @@ Segment[] segments                        # the figure's segments, largest area 
 int32 torso_segment                       # index in segments of the torso's segment, -1 if none
 uint32 age                                # frames since the track was created
 uint32 missed                             # consecutive frames it was not seen (0 when tracked)
+bool has_position                         # true when position and size come from a depth image (issue 18)
+geometry_msgs/Point position              # torso centre [m] in the depth image's optical frame
+geometry_msgs/Vector3 size                # torso box at that depth [m]: x width, y height, z 0

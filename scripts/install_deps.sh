@@ -19,6 +19,8 @@ PACKAGES=(
   python3-rostopic python3-rosnode python3-rosmsg
   python3-opencv python3-numpy libbenchmark-dev
   opencv-doc python3-pil libroslib-dev  # vtest.avi for make evaluate, its GIF; track_bag finds config/ via roslib
+  libimage-geometry-dev libvisualization-msgs-dev ros-visualization-msgs python3-visualization-msgs
+  libmessage-filters-dev  # depth front end and the torso in 3-D (issue 18)
   cmake make g++
   "$@"
 )

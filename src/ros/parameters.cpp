@@ -1,5 +1,6 @@
 #include <torso_tracker/ros/parameters.hpp>
 
+#include <torso_tracker/DepthSilhouetteParams.h>
 #include <torso_tracker/SilhouetteParams.h>
 #include <torso_tracker/TorsoTrackerParams.h>
 
@@ -184,6 +185,14 @@ std::string ruleError(const SilhouetteConfig& config, std::vector<std::string>* 
     return {};
   *involved = {"model_width"};
   return "model_width = " + std::to_string(config.model_width) + " must be 0 or at least 16";
+}
+
+std::string ruleError(const DepthSilhouetteConfig& config, std::vector<std::string>* involved)
+{
+  if (config.min_range < config.max_range)
+    return {};
+  *involved = {"min_range", "max_range"};
+  return "min_range = " + fmt(config.min_range) + " must be less than max_range = " + fmt(config.max_range);
 }
 
 // Sets the named fields of `config` back to their values in `from`.
@@ -583,6 +592,32 @@ BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& config)
   // The slider is continuous; anything below 0 means "automatic" (-1 for the core).
   if (params.learning_rate < 0.0)
     params.learning_rate = -1.0;
+  return params;
+}
+
+// ---- the depth front end's table (cfg/DepthSilhouette.cfg) ------------------------------------------
+
+std::string setChecked(const std::string& key, const RawParam& value, DepthSilhouetteConfig* config)
+{
+  return setCheckedIn(key, value, config);
+}
+
+std::vector<std::string> readParamServer(const ros::NodeHandle& nh, DepthSilhouetteConfig* config)
+{
+  return readServer(nh, config);
+}
+
+std::vector<std::string> acceptChanges(const DepthSilhouetteConfig& current, DepthSilhouetteConfig* requested)
+{
+  return acceptIn(current, requested);
+}
+
+DepthSilhouetteParams toDepthSilhouetteParams(const DepthSilhouetteConfig& config)
+{
+  DepthSilhouetteParams params;
+#define TT_DEPTH_TO_CORE(name, type, level, def, lo, hi, field) assign(config.name, &params.field);
+  TORSO_TRACKER_DEPTH_PARAMS(TT_DEPTH_TO_CORE)
+#undef TT_DEPTH_TO_CORE
   return params;
 }
 

@@ -1,6 +1,8 @@
 // track_bag: runs the tracker over every image of a bag, a folder of PNGs or a video file, offline (no roscore),
 // as fast as possible, and writes the results to a bag.
 #include <torso_tracker/ros/camera_front_end.hpp>
+#include <torso_tracker/ros/depth_positions.hpp>
+#include <torso_tracker/depth_silhouette.hpp>
 #include <torso_tracker/ros/feature_csv.hpp>
 #include <torso_tracker/ros/frame_processor.hpp>
 #include <torso_tracker/ros/parameters.hpp>
@@ -10,6 +12,7 @@
 #include <ros/time.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 
@@ -46,6 +49,7 @@ const char* const kUsage =
     "                                      [--params F.yaml] [--debug] [--quiet]\n"
     "                                      [--fps 30] [--start 0] [--frame-id camera] [--max-frames N]\n"
     "                                      [--camera [--silhouette-params F.yaml] [--prime N]] [--keep-partial]\n"
+    "                                      [--depth-topic T --camera-info-topic C]\n"
     "\n"
     "Runs the torso tracker (the same code as the nodelet) over every image of IN and writes /torso\n"
     "(torso_tracker/TorsoStamped, the primary figure) and /torsos (torso_tracker/TorsoArray, every tracked\n"
@@ -91,6 +95,13 @@ const char* const kUsage =
     "  --features F.csv  also write one CSV row per frame and figure: seq, stamp, track id, box, confidence,\n"
     "                    the thesis's area confidence and the confidence features (scripts/fit_confidence)\n"
     "  --confidence-model M.yaml  the calibrated-confidence model (default: config/confidence_model.yaml as built)\n"
+    "  --depth-topic T   depth images (16UC1 mm or 32FC1 m) on T of a bag: the depth front end (the\n"
+    "                    torso_tracker/depth_silhouette nodelet's stage, cfg/DepthSilhouette.cfg defaults) makes\n"
+    "                    the silhouettes, no other image topic is needed; /torso and /torsos then carry the torso\n"
+    "                    centre in 3-D (position, size, has_position; metres, the depth image's optical frame),\n"
+    "                    and /torso_markers the rviz boxes (visualization_msgs/MarkerArray)\n"
+    "  --camera-info-topic C  the depth camera's sensor_msgs/CameraInfo in the same bag (nearest stamp, within\n"
+    "                    50 ms); needed with --depth-topic\n"
     "  --quiet           no progress on stderr\n"
     "  --help            this text\n"
     "\n"
@@ -111,6 +122,7 @@ struct Options
 {
   std::string input, output, topic = "/silhouette", params, frame_id = "camera", silhouette_params;
   std::string features, confidence_model;  // issue 14
+  std::string depth_topic, camera_info_topic;  // issue 18
   double fps = 30.0, start = 0.0;
   bool fps_given = false, start_given = false, topic_given = false;
   bool debug = false, quiet = false, help = false, camera = false, keep_partial = false;
@@ -199,6 +211,11 @@ std::string parseArgs(int argc, char** argv, Options* opt)
       opt->camera = true;
     else if (arg == "--keep-partial")
       opt->keep_partial = true;
+    else if (arg == "--depth-topic" || arg == "--camera-info-topic")
+    {
+      if (!value(arg == "--depth-topic" ? &opt->depth_topic : &opt->camera_info_topic))
+        return arg + " needs a value";
+    }
     else if (arg == "--features" || arg == "--confidence-model")
     {
       if (!value(arg == "--features" ? &opt->features : &opt->confidence_model))
@@ -240,6 +257,14 @@ std::string parseArgs(int argc, char** argv, Options* opt)
     return "--silhouette-params and --prime need --camera";
   if (opt->camera && !opt->topic_given)
     opt->topic = "/camera/image_raw";
+  if (opt->depth_topic.empty() != opt->camera_info_topic.empty())
+    return "--depth-topic and --camera-info-topic go together";
+  if (!opt->depth_topic.empty())
+  {
+    if (opt->camera || opt->topic_given)
+      return "--depth-topic replaces --camera and --topic";
+    opt->topic = opt->depth_topic;
+  }
   return std::string();
 }
 
@@ -948,6 +973,50 @@ std::string stampsOutOfRange(const Options& opt, InputKind kind, const Source* s
   return text;
 }
 
+// --depth-topic: the depth front end and the bag's camera_info messages (matched by nearest stamp).
+struct DepthInput
+{
+  torso_tracker::DepthSilhouette model;
+  std::vector<sensor_msgs::CameraInfoConstPtr> infos;  ///< in stamp order
+  cv::Mat silhouette;
+  uint64_t without_info = 0;
+
+  // Reads every CameraInfo on `topic`; empty or the error.
+  std::string load(const std::string& path, const std::string& topic)
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Read);
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    for (const rosbag::MessageInstance& m : view)
+      if (sensor_msgs::CameraInfoConstPtr info = m.instantiate<sensor_msgs::CameraInfo>())
+        infos.push_back(info);
+    if (infos.empty())
+      return "no sensor_msgs/CameraInfo on '" + topic + "' in '" + path + "' (--camera-info-topic)";
+    std::stable_sort(infos.begin(), infos.end(),
+                     [](const auto& a, const auto& b) { return a->header.stamp < b->header.stamp; });
+    return std::string();
+  }
+
+  // The camera_info nearest to `stamp` within 50 ms (approximate time), or null.
+  const sensor_msgs::CameraInfo* nearest(const ros::Time& stamp) const
+  {
+    auto it = std::lower_bound(infos.begin(), infos.end(), stamp,
+                               [](const auto& info, const ros::Time& t) { return info->header.stamp < t; });
+    const sensor_msgs::CameraInfo* best = nullptr;
+    double best_dt = 0.05;
+    for (auto c : {it, it == infos.begin() ? infos.end() : it - 1})
+      if (c != infos.end())
+      {
+        const double dt = std::fabs(((*c)->header.stamp - stamp).toSec());
+        if (dt <= best_dt)
+        {
+          best_dt = dt;
+          best = c->get();
+        }
+      }
+    return best;
+  }
+};
+
 struct RunState
 {
   uint64_t time_resets = 0, unreadable = 0, entries = 0, front_end_dropped = 0;
@@ -955,6 +1024,7 @@ struct RunState
   bool progress_shown = false;
   std::chrono::steady_clock::time_point t0, last_progress;
   torso_tracker::FeatureCsv* features = nullptr;  // --features
+  DepthInput* depth = nullptr;                    // --depth-topic
 };
 
 void showProgress(const Options& opt, int64_t total, RunState* st)
@@ -978,13 +1048,60 @@ void showProgress(const Options& opt, int64_t total, RunState* st)
   st->progress_shown = true;
 }
 
+// --depth-topic: the torso in 3-D on /torso and /torsos, and /torso_markers.
+void writePositions(const Frame& frame, const cv::Mat& depth, RunState* st, torso_tracker::ProcessedFrame* result,
+                    rosbag::Bag* out)
+{
+  const sensor_msgs::CameraInfo* info = st->depth->nearest(frame.image->header.stamp);
+  torso_tracker::PinholeIntrinsics k;
+  const std::string error = info ? torso_tracker::intrinsicsFromCameraInfo(*info, &k) : "no camera_info within 50 ms";
+  if (!error.empty())
+  {
+    if (st->depth->without_info++ == 0)
+      std::cerr << (st->progress_shown ? "\n" : "") << "track_bag: warning: frame " << frame.image->header.seq
+                << ": " << error << "; no 3-D position" << std::endl;
+    return;
+  }
+  torso_tracker::fillPositions(depth, st->depth->silhouette, k, &result->torso, &result->torsos);
+  out->write("/torso_markers", frame.receive_time,
+             torso_tracker::torsoMarkers(result->torsos, frame.image->header.frame_id));
+}
+
 // One frame: (camera: the front end, then) the tracker, and the outputs.
 void processFrame(const Options& opt, const Frame& frame, torso_tracker::CameraFrontEnd* front_end,
                   torso_tracker::FrameProcessor* processor, rosbag::Bag* out, RunState* st)
 {
   const sensor_msgs::Image* image = frame.image.get();
   sensor_msgs::Image silhouette;
-  if (front_end)
+  cv::Mat depth;
+  if (st->depth)
+  {
+    std::string error = torso_tracker::depthImage(frame.image, &depth);
+    if (error.empty())
+    {
+      try
+      {
+        st->depth->model.apply(depth, st->depth->silhouette);
+      }
+      catch (const std::exception& e)
+      {
+        error = e.what();
+      }
+    }
+    if (!error.empty())
+    {
+      ++st->front_end_dropped;
+      std::cerr << (st->progress_shown ? "\n" : "") << "track_bag: error: frame " << frame.image->header.seq
+                << " dropped: " << error << std::endl;
+      if (st->first_error.empty())
+        st->first_error = error;
+      return;
+    }
+    cv_bridge::CvImage(frame.image->header, sensor_msgs::image_encodings::MONO8, st->depth->silhouette)
+        .toImageMsg(silhouette);
+    image = &silhouette;
+  }
+  else if (front_end)
   {
     const std::string error = front_end->apply(*frame.image, &silhouette);
     if (!error.empty())
@@ -1011,11 +1128,13 @@ void processFrame(const Options& opt, const Frame& frame, torso_tracker::CameraF
       st->first_error = result.error;
     return;
   }
+  if (st->depth)
+    writePositions(frame, depth, st, &result, out);
   out->write("/torso", frame.receive_time, result.torso);
   if (st->features)
     st->features->write(image->header.seq, image->header.stamp.toSec(), result);
   out->write("/torsos", frame.receive_time, result.torsos);
-  if (opt.debug && front_end)
+  if (opt.debug && (front_end || st->depth))
     out->write("/silhouette", frame.receive_time, silhouette);
   if (opt.debug && !result.debug.empty())
     out->write("/debug_image", frame.receive_time,
@@ -1029,7 +1148,7 @@ int summarise(const Options& opt, InputKind kind, Source* source, const torso_tr
   const torso_tracker::FrameCounters& c = processor.counters();
   const uint64_t in = c.in + st.front_end_dropped, dropped = c.dropped + st.front_end_dropped;
   std::printf("track_bag: %s -> %s (%s%s)\n", opt.input.c_str(), opt.output.c_str(), source->describe().c_str(),
-              opt.camera ? ", camera front end" : "");
+              opt.camera ? ", camera front end" : !opt.depth_topic.empty() ? ", depth front end" : "");
   std::printf("  frames in:       %lu\n", static_cast<unsigned long>(in));
   std::printf("  frames out:      %lu (%lu with a torso)\n", static_cast<unsigned long>(c.out),
               static_cast<unsigned long>(c.with_torso));
@@ -1134,6 +1253,16 @@ int run(const Options& opt)
     return fail(out_error);
   RunState st;
   st.features = features.isOpen() ? &features : nullptr;
+  DepthInput depth_input;
+  if (!opt.depth_topic.empty())
+  {
+    if (kind != InputKind::Bag)
+      return usageFail("--depth-topic needs a bag as --input");
+    const std::string error = depth_input.load(opt.input, opt.camera_info_topic);
+    if (!error.empty())
+      return fail(error);
+    st.depth = &depth_input;
+  }
   st.t0 = st.last_progress = std::chrono::steady_clock::now();
   const int prime = opt.prime >= 0 ? opt.prime : defaultPrime(front_end.get());
   if (front_end && prime > 0)

@@ -3,9 +3,11 @@
 // What a parameter is (type, range, default, level, core field) is written once, in cfg/TorsoTracker.cfg.
 #pragma once
 
+#include <torso_tracker/DepthSilhouetteConfig.h>
 #include <torso_tracker/SilhouetteConfig.h>
 #include <torso_tracker/TorsoTrackerConfig.h>
 #include <torso_tracker/background_subtraction.hpp>
+#include <torso_tracker/depth_silhouette.hpp>
 #include <torso_tracker/pipeline.hpp>
 
 #include <ros/node_handle.h>
@@ -75,5 +77,11 @@ std::vector<std::string> acceptChanges(const SilhouetteConfig& current, Silhouet
 
 /// The camera front end's parameters (cfg/Silhouette.cfg) as the core's.
 BackgroundSubtractionParams toBackgroundParams(const SilhouetteConfig& config);
+
+/// The depth front end's table (cfg/DepthSilhouette.cfg): the same checks as the silhouette table's.
+std::string setChecked(const std::string& key, const RawParam& value, DepthSilhouetteConfig* config);
+std::vector<std::string> readParamServer(const ros::NodeHandle& nh, DepthSilhouetteConfig* config);
+std::vector<std::string> acceptChanges(const DepthSilhouetteConfig& current, DepthSilhouetteConfig* requested);
+DepthSilhouetteParams toDepthSilhouetteParams(const DepthSilhouetteConfig& config);
 
 }  // namespace torso_tracker

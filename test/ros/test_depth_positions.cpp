@@ -1,0 +1,77 @@
+// The torso in 3-D on the messages: camera_info intrinsics, positions filled from a depth image, markers.
+#include <torso_tracker/ros/depth_positions.hpp>
+
+#include <gtest/gtest.h>
+
+namespace torso_tracker
+{
+namespace
+{
+sensor_msgs::CameraInfo cameraInfo(double f, double cx, double cy)
+{
+  sensor_msgs::CameraInfo info;
+  info.width = 320;
+  info.height = 240;
+  info.K = {f, 0, cx, 0, f, cy, 0, 0, 1};
+  info.P = {f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0};
+  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info.D = {0, 0, 0, 0, 0};
+  info.distortion_model = "plumb_bob";
+  return info;
+}
+
+TEST(DepthPositions, IntrinsicsComeFromTheProjectionMatrixAndAZeroOneIsRejected)
+{
+  PinholeIntrinsics k;
+  ASSERT_EQ(intrinsicsFromCameraInfo(cameraInfo(200, 159.5, 119.5), &k), "");
+  EXPECT_DOUBLE_EQ(k.fx, 200.0);
+  EXPECT_DOUBLE_EQ(k.cy, 119.5);
+  EXPECT_NE(intrinsicsFromCameraInfo(sensor_msgs::CameraInfo(), &k), "");
+}
+
+TEST(DepthPositions, EveryTorsoWithABoxGetsAPositionAndAMarker)
+{
+  cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(6000));
+  depth(cv::Rect(100, 80, 40, 60)).setTo(cv::Scalar(2500));
+  cv::Mat silhouette = cv::Mat::zeros(depth.size(), CV_8UC1);
+  silhouette(cv::Rect(100, 80, 40, 60)).setTo(255);
+  TorsoStamped torso;
+  torso.box.x_offset = 100;
+  torso.box.y_offset = 80;
+  torso.box.width = 40;
+  torso.box.height = 60;
+  torso.torso_segment = -1;
+  TorsoArray torsos;
+  TrackedTorso t;
+  t.track_id = 7;
+  t.state = "tracked";
+  t.box = torso.box;
+  t.torso_segment = -1;
+  torsos.torsos.push_back(t);
+  TrackedTorso held = t;
+  held.track_id = 8;
+  held.box.width = 0;  // no box: no position
+  torsos.torsos.push_back(held);
+  PinholeIntrinsics k;
+  ASSERT_EQ(intrinsicsFromCameraInfo(cameraInfo(200, 159.5, 119.5), &k), "");
+  fillPositions(depth, silhouette, k, &torso, &torsos);
+  ASSERT_TRUE(torso.has_position);
+  EXPECT_NEAR(torso.position.z, 2.5 + kTorsoSurfaceToCentre, 1e-6);
+  EXPECT_LT(torso.position.x, 0.0);  // left of the principal point
+  EXPECT_TRUE(torsos.torsos[0].has_position);
+  EXPECT_FALSE(torsos.torsos[1].has_position);
+  const visualization_msgs::MarkerArray markers = torsoMarkers(torsos, "camera_depth_optical_frame");
+  ASSERT_EQ(markers.markers.size(), 3u);  // DELETEALL, box and text of track 7
+  EXPECT_EQ(markers.markers[0].action, visualization_msgs::Marker::DELETEALL);
+  EXPECT_EQ(markers.markers[1].header.frame_id, "camera_depth_optical_frame");
+  EXPECT_EQ(markers.markers[1].id, 7);
+  EXPECT_EQ(markers.markers[2].text, "7");
+}
+}  // namespace
+}  // namespace torso_tracker
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
