@@ -26,3 +26,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_depth_positions test/ros/test_depth_positions.cpp)
   target_link_libraries(test_depth_positions torso_tracker_ros)
 endif()
+if(CATKIN_ENABLE_TESTING)
+  # Encodings, malformed images, header copy: the depth nodelet on its own.
+  add_rostest(test/ros/depth_silhouette_nodelet.test)
+endif()

@@ -32,16 +32,21 @@ struct TorsoPosition
   double height = 0.0;    ///< [m]
 };
 
-/// [m] the camera sees the front of the torso; its centre lies about this far behind the median of the
-/// front's depth (tuned on the generator's training seeds, scripts/evaluate_depth).
-constexpr double kTorsoSurfaceToCentre = 0.08;
+/// [m] the camera sees the front of the torso; its centre lies about this far behind the median depth of
+/// the front (0.15: tuned on the generator's training seeds 1-10 with scripts/evaluate_depth; the torso is
+/// 0.2 m deep facing the camera, 0.35 m wide in profile).
+constexpr double kTorsoSurfaceToCentre = 0.15;
+/// The torso centre's row in the tracker's torso box, from its top (0.42: tuned on the training seeds; the
+/// box reaches a little below the hip line, so its middle is ~4 cm low).
+constexpr double kTorsoCentreRow = 0.42;
 
-/// The torso centre: the box centre deprojected at the median depth of the valid pixels of the torso's
+/// The torso centre: the box's point (centre column, centre_row of its height) deprojected at the median depth of the valid pixels of the torso's
 /// segment (`polygon`, input pixels; the box when it has fewer than 3 points) that are also foreground in
 /// `silhouette` (CV_8UC1, same size as depth; empty = every pixel), plus `surface_to_centre`.
 /// Invalid when there is no such pixel or the intrinsics are degenerate.
 TorsoPosition torsoPosition(const cv::Mat& depth, const cv::Mat& silhouette, const std::vector<cv::Point2f>& polygon,
                             const cv::Rect& box, const PinholeIntrinsics& k,
-                            double surface_to_centre = kTorsoSurfaceToCentre);
+                            double surface_to_centre = kTorsoSurfaceToCentre,
+                            double centre_row = kTorsoCentreRow);
 
 }  // namespace torso_tracker

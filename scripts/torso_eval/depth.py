@@ -44,6 +44,7 @@ class DepthSpec:
     height: int = 240
     near: float = 1.5        # m: the pelvis distance range of the sequence (start and end drawn in it)
     far: float = 5.0
+    lead_in: int = 45        # frames of the empty room first (1.5 s: the background is learnt in 40)
 
 
 def intrinsics(width, height):
@@ -114,6 +115,15 @@ def torso_centre(fig, pose, z, person_height, width, height):
     return [float((px[0] - cx) * zc / fx), float((px[1] - cy) * zc / fy), float(zc)], [float(px[0]), float(px[1])]
 
 
+def torso_half_thickness(fig):
+    """How far the torso's front lies before its axis along the view [units of H]: the support of its
+    middle cross-section (half-width 0.1, half-depth 0.06) in the camera direction after the yaw."""
+    pose = fig.pose
+    r_torso = body._rz(-pose.torso_lean) @ body._rx(pose.torso_pitch)
+    lat_z, dep_z = fig._z(r_torso @ np.array([1.0, 0, 0])), fig._z(r_torso @ body.FORWARD)
+    return math.hypot(0.1 * lat_z, 0.06 * dep_z)
+
+
 def figure_depth(fig, z, person_height, width, height):
     """True depth [m] of the figure (inf where it is not) and its head's top-third mask."""
     fx = intrinsics(width, height)[0]
@@ -123,7 +133,7 @@ def figure_depth(fig, z, person_height, width, height):
         name, group, poly = fig.parts[k]
         front = z - fig.fronts[k] * person_height
         if group == 'torso':
-            half = 0.06 * person_height
+            half = torso_half_thickness(fig) * person_height
         elif group == 'head':
             half = body.HEAD_HALF_D * person_height
         else:
@@ -165,10 +175,17 @@ def sensor(true_depth, hair, window, rng):
     return np.clip(out, 0, 65535).astype(np.uint16)
 
 
+def _empty_truth():
+    return {'figure_present': False, 'torso_present': False, 'torso_box': [0, 0, 0, 0], 'torso_polygon': [],
+            'torso_area': 0, 'visible_fraction': 0.0, 'parts': {}, 'dropped': False, 'torso_centre_3d': None,
+            'torso_centre_px': None, 'distance': None}
+
+
 def frames(spec):
-    """Yield (index, depth uint16 mm, perfect silhouette uint8, truth dict) per frame. truth: as
-    body.render() makes it plus 'torso_centre_3d' [m], 'torso_centre_px', 'distance' (pelvis z [m]),
-    'stamp_ns' and 'index'."""
+    """Yield (index, depth uint16 mm, perfect silhouette uint8, truth dict) per frame: spec.lead_in frames of
+    the empty room (the camera sees the room before the person comes), then spec.frames of the motion.
+    truth: as body.render() makes it plus 'torso_centre_3d' [m], 'torso_centre_px', 'distance' (pelvis z
+    [m]), 'stamp_ns' and 'index'."""
     func, v = MOTIONS[spec.motion][0], variation(spec.seed)
     dv = sequence_variation(spec)
     room = room_depth(spec.width, spec.height, dv['wall'])
@@ -176,9 +193,16 @@ def frames(spec):
     wx = int(dv['window_x'] * spec.width)
     window[int(0.05 * spec.height):int(0.3 * spec.height), wx:wx + int(0.25 * spec.width)] = True
     rng = np.random.default_rng([spec.seed, 90210])
-    for i in range(spec.frames):
-        z = dv['z0'] + (dv['z1'] - dv['z0']) * i / max(1, spec.frames - 1)
-        pose = place(func(i, spec.frames, v), z, dv['person_height'], spec.width, spec.height)
+    for i in range(spec.lead_in + spec.frames):
+        k = i - spec.lead_in
+        if k < 0:
+            depth = sensor(room, np.zeros(room.shape, bool), window, rng)
+            truth = _empty_truth()
+            truth.update(index=i, stamp_ns=stamp_ns(i))
+            yield i, depth, np.zeros(room.shape, np.uint8), truth
+            continue
+        z = dv['z0'] + (dv['z1'] - dv['z0']) * k / max(1, spec.frames - 1)
+        pose = place(func(k, spec.frames, v), z, dv['person_height'], spec.width, spec.height)
         sil, truth = body.render(pose, spec.width, spec.height)
         fig = body.Figure(pose, spec.width, spec.height)
         fdepth, hair = figure_depth(fig, z, dv['person_height'], spec.width, spec.height)

@@ -44,7 +44,8 @@ double medianDepth(const cv::Mat& depth, const cv::Mat& mask, const cv::Rect& ro
 }
 
 TorsoPosition torsoPosition(const cv::Mat& depth, const cv::Mat& silhouette, const std::vector<cv::Point2f>& polygon,
-                            const cv::Rect& box, const PinholeIntrinsics& k, double surface_to_centre)
+                            const cv::Rect& box, const PinholeIntrinsics& k, double surface_to_centre,
+                            double centre_row)
 {
   TorsoPosition out;
   if (depth.empty() || box.area() <= 0 || !(k.fx > 0) || !(k.fy > 0) ||
@@ -72,7 +73,7 @@ TorsoPosition torsoPosition(const cv::Mat& depth, const cv::Mat& silhouette, con
     return out;
   const double z = surface + surface_to_centre;
   out.valid = true;
-  out.centre = deprojectPixel(cv::Point2d(box.x + box.width / 2.0, box.y + box.height / 2.0), z, k);
+  out.centre = deprojectPixel(cv::Point2d(box.x + box.width / 2.0, box.y + centre_row * box.height), z, k);
   out.width = box.width * z / k.fx;
   out.height = box.height * z / k.fy;
   return out;

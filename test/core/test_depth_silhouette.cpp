@@ -258,7 +258,7 @@ TEST(TorsoPosition, CentreIsTheBoxCentreAtTheSegmentsMedianDepthPlusTheOffset)
   cv::Mat silhouette = cv::Mat::zeros(depth.size(), CV_8UC1);
   silhouette(box).setTo(255);
   const std::vector<cv::Point2f> polygon{{139, 79}, {180, 79}, {180, 140}, {139, 140}};
-  const TorsoPosition p = torsoPosition(depth, silhouette, polygon, box, k, 0.1);
+  const TorsoPosition p = torsoPosition(depth, silhouette, polygon, box, k, 0.1, 0.5);
   ASSERT_TRUE(p.valid);
   EXPECT_NEAR(p.centre.z, 3.1, 1e-6);
   EXPECT_NEAR(p.centre.x, 0.0, 1e-9);
@@ -274,6 +274,23 @@ TEST(TorsoPosition, InvalidWithoutValidDepthOrWithDegenerateIntrinsics)
   depth.setTo(2.0f);
   EXPECT_TRUE(torsoPosition(depth, cv::Mat(), {}, box, PinholeIntrinsics{200, 200, 160, 120}).valid);
   EXPECT_FALSE(torsoPosition(depth, cv::Mat(), {}, box, PinholeIntrinsics{0, 200, 160, 120}).valid);
+}
+}  // namespace
+}  // namespace torso_tracker
+
+namespace torso_tracker
+{
+namespace
+{
+TEST(TorsoPosition, CentreRowMovesTheDeprojectedPointDownTheBox)
+{
+  const PinholeIntrinsics k{200.0, 200.0, 159.5, 119.5};
+  cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(2.0f));
+  const cv::Rect box(140, 80, 40, 100);
+  const TorsoPosition top = torsoPosition(depth, cv::Mat(), {}, box, k, 0.0, 0.0);
+  const TorsoPosition low = torsoPosition(depth, cv::Mat(), {}, box, k, 0.0, 1.0);
+  ASSERT_TRUE(top.valid && low.valid);
+  EXPECT_NEAR(low.centre.y - top.centre.y, 100 * 2.0 / 200.0, 1e-9);
 }
 }  // namespace
 }  // namespace torso_tracker

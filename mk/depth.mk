@@ -1,0 +1,31 @@
+# Depth front end and the torso in 3-D (issue 18; scripts/evaluate_depth, scripts/torso_eval/depth.py).
+#   make evaluate-depth   held-out seeds 1000-1013 (and, with DEPTH_SET=training, the tuning seeds 1-10):
+#                         median / 95th percentile 3-D torso-centre error at 1.5-5 m, torso box IoU from
+#                         depth-made beside perfect silhouettes.
+# In make test: three held-out seeds, 60 frames each, with floors far from the recorded figures (a
+# regression guard, not the targets): see DEPTH_* below and the README's depth section.
+TEST_HOOKS += test-depth-accuracy
+DEPTH_SET ?= held-out
+DEPTH_MAX_MEDIAN_CM ?= 10
+DEPTH_MAX_P95_CM ?= 30
+DEPTH_MAX_IOU_GAP ?= 0.15
+DEPTH_XML := $(BUILD)/test_results/torso_tracker/depth_accuracy.xml
+.PHONY: evaluate-depth test-depth-accuracy
+
+evaluate-depth: build
+	@source $(DEVEL)/setup.bash && rm -rf $(BUILD)/eval_depth && \
+	  $(REPO)/scripts/evaluate_depth --set $(DEPTH_SET) --out $(BUILD)/eval_depth \
+	    --track-bag $(DEVEL)/lib/torso_tracker/track_bag
+
+test-depth-accuracy:
+	@rm -f $(DEPTH_XML); mkdir -p $(dir $(DEPTH_XML))
+	@source $(DEVEL)/setup.bash && \
+	  if $(REPO)/scripts/evaluate_depth --seeds 1000 1001 1002 --frames 60 --out $(BUILD)/eval_depth_quick \
+	      --track-bag $(DEVEL)/lib/torso_tracker/track_bag --max-median-cm $(DEPTH_MAX_MEDIAN_CM) \
+	      --max-p95-cm $(DEPTH_MAX_P95_CM) --max-iou-gap $(DEPTH_MAX_IOU_GAP) > $(BUILD)/eval_depth_quick.log 2>&1; then \
+	    printf '<?xml version="1.0"?>\n<testsuite name="depth_accuracy" tests="1">\n  <testcase classname="depth_accuracy" name="held_out_3d_median_at_most_$(DEPTH_MAX_MEDIAN_CM)_cm_p95_at_most_$(DEPTH_MAX_P95_CM)_cm_iou_gap_at_most_$(DEPTH_MAX_IOU_GAP)"/>\n</testsuite>\n' > $(DEPTH_XML); \
+	    echo "test-depth-accuracy: passed; $$(grep -E 'median|IoU' $(BUILD)/eval_depth_quick.log | tr '\n' ' ')"; \
+	  else \
+	    tail -8 $(BUILD)/eval_depth_quick.log; \
+	    $(REPO)/scripts/junit_fail.sh $(DEPTH_XML) depth_accuracy "3-D torso error or depth IoU gap beyond the floors (median $(DEPTH_MAX_MEDIAN_CM) cm, p95 $(DEPTH_MAX_P95_CM) cm, gap $(DEPTH_MAX_IOU_GAP)), or evaluate_depth failed: $(BUILD)/eval_depth_quick.log"; \
+	  fi
