@@ -30,7 +30,7 @@ struct DepthSilhouetteParams
   double learning_rate = 0.01;
   /// Pixels never valid while learning (no return from the background): foreground when valid and in range.
   bool unknown_is_foreground = true;
-  int open_size = 3;   ///< opening (square) against speckle [px]; 0 or 1 = none
+  int open_size = 3;   ///< opening against speckle [px]; 0 or 1 = none
   int close_size = 5;  ///< closing after the opening, fills missing returns on the figure [px]; 0 or 1 = none
 };
 

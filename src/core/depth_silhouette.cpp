@@ -16,8 +16,7 @@ bool finite(double v) { return std::isfinite(v); }
 
 cv::Mat kernelOf(int size)
 {
-  // Rectangular: separable, so OpenCV runs it as two 1-D passes (an ellipse costs ~4x at 640x480).
-  return size > 1 ? cv::getStructuringElement(cv::MORPH_RECT, cv::Size(size, size)) : cv::Mat();
+  return size > 1 ? cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size)) : cv::Mat();
 }
 
 // The raw value of one pixel in metres; 0 when invalid. uint16: 0 is the drivers' "no return".
@@ -191,13 +190,14 @@ void DepthSilhouette::classify(const cv::Mat& depth, float scale)
 
 void DepthSilhouette::clean(cv::Mat& silhouette)
 {
-  // OpenCV's default border (no erosion or dilation from outside the image) keeps its fast path.
+  const cv::Point anchor(-1, -1);
   if (!open_kernel_.empty())
-    cv::morphologyEx(mask_, morph_, cv::MORPH_OPEN, open_kernel_);
+    cv::morphologyEx(mask_, morph_, cv::MORPH_OPEN, open_kernel_, anchor, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   else
     mask_.copyTo(morph_);
   if (!close_kernel_.empty())
-    cv::morphologyEx(morph_, silhouette, cv::MORPH_CLOSE, close_kernel_);
+    cv::morphologyEx(morph_, silhouette, cv::MORPH_CLOSE, close_kernel_, anchor, 1, cv::BORDER_CONSTANT,
+                     cv::Scalar(0));
   else
     morph_.copyTo(silhouette);
 }
