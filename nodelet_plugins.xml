@@ -16,4 +16,10 @@
       removal turn depth images (16UC1 mm or 32FC1 m) into silhouettes (image -> silhouette).
     </description>
   </class>
+  <class name="torso_tracker/torso_position" type="torso_tracker::TorsoPositionNodelet" base_class_type="nodelet::Nodelet">
+    <description>
+      The torso in 3-D: torso, torsos, depth and camera_info in (approximate time), torso_3d, torsos_3d
+      (position, size, has_position) and torso_markers (visualization_msgs/MarkerArray) out.
+    </description>
+  </class>
 </library>

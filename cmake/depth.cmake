@@ -12,7 +12,8 @@ add_custom_target(torso_tracker_depth_param_table DEPENDS ${TORSO_TRACKER_DEPTH_
 add_dependencies(torso_tracker_core torso_tracker_depth_param_table)
 
 # The nodelet torso_tracker/depth_silhouette: a class of the plugin library (nodelet_plugins.xml).
-target_sources(torso_tracker_nodelet PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src/ros/depth_silhouette_nodelet.cpp)
+target_sources(torso_tracker_nodelet PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src/ros/depth_silhouette_nodelet.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../src/ros/torso_position_nodelet.cpp)
 install(PROGRAMS scripts/generate_depth_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The torso in 3-D on the messages (camera_info through image_geometry, rviz markers): in the ROS layer.

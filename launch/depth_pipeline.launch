@@ -1,8 +1,10 @@
 <launch>
-  <!-- Depth front end + tracker in one manager: depth image -> depth_silhouette -> torso_tracker -> torso. -->
+  <!-- Depth front end + tracker + torso in 3-D in one manager: depth image -> depth_silhouette -> torso_tracker
+       -> torso, torsos; torso_position (with depth and camera_info, approximate time) -> torso_3d, torsos_3d,
+       torso_markers. -->
   <arg name="depth" default="/camera/depth/image_raw" doc="input topic: depth images (16UC1 mm or 32FC1 m)"/>
   <arg name="camera_info" default="/camera/depth/camera_info"
-       doc="the depth image's camera_info (for the torso in 3-D; see README, issue 18)"/>
+       doc="the depth image's camera_info (for the torso in 3-D)"/>
   <arg name="manager" default="" doc="globally qualified name of a running nodelet manager; empty = start one"/>
   <arg name="silhouette" default="/depth_silhouette" doc="topic between the two nodelets (mono8 silhouettes)"/>
   <arg name="tracker_params" default="$(find torso_tracker)/config/default.yaml"
@@ -32,4 +34,16 @@
     <arg name="params" value="$(arg tracker_params)"/>
     <arg name="respawn" value="$(arg respawn)"/>
   </include>
+
+  <node pkg="nodelet" type="nodelet" name="torso_position"
+        args="load torso_tracker/torso_position $(arg manager_name) $(arg bond)" output="screen"
+        respawn="$(arg respawn)">
+    <remap from="torso" to="/torso"/>
+    <remap from="torsos" to="/torsos"/>
+    <remap from="depth" to="$(arg depth)"/>
+    <remap from="camera_info" to="$(arg camera_info)"/>
+    <remap from="torso_3d" to="/torso_3d"/>
+    <remap from="torsos_3d" to="/torsos_3d"/>
+    <remap from="torso_markers" to="/torso_markers"/>
+  </node>
 </launch>
