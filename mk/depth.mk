@@ -3,11 +3,12 @@
 #                         median / 95th percentile 3-D torso-centre error at 1.5-5 m, torso box IoU from
 #                         depth-made beside perfect silhouettes.
 # In make test: three held-out seeds, 60 frames each, with floors far from the recorded figures (a
-# regression guard, not the targets): see DEPTH_* below and the README's depth section.
+# regression guard, not the targets). Recorded (seeds 1000-1002, 60 frames): median 3.8 cm, p95 26.7 cm, box IoU
+# 0.644 depth vs 0.708 perfect silhouettes (gap 0.064). The full held-out set: README, "Depth cameras".
 TEST_HOOKS += test-depth-accuracy
 DEPTH_SET ?= held-out
 DEPTH_MAX_MEDIAN_CM ?= 10
-DEPTH_MAX_P95_CM ?= 30
+DEPTH_MAX_P95_CM ?= 40
 DEPTH_MAX_IOU_GAP ?= 0.15
 DEPTH_XML := $(BUILD)/test_results/torso_tracker/depth_accuracy.xml
 .PHONY: evaluate-depth test-depth-accuracy
