@@ -2,6 +2,8 @@
 // of the current contour, over a translation search with early rejection and early acceptance.
 #pragma once
 
+#include <torso_tracker/work_buffers.hpp>
+
 #include <opencv2/core.hpp>
 
 #include <cstddef>
@@ -23,13 +25,19 @@ public:
   bool empty() const { return dist_.empty(); }
   /// The CV_32F distances over roi() (row r, column c = image pixel (roi.x + c, roi.y + r)).
   const cv::Mat& distances() const { return dist_; }
+  /// Bytes of the buffers kept from frame to frame.
+  std::size_t bufferBytes() const
+  {
+    return edges_buf_.total() * edges_buf_.elemSize() + dist_buf_.total() * dist_buf_.elemSize();
+  }
 
 private:
   cv::Mat edges_;
   cv::Mat dist_;
   cv::Rect roi_;
-  cv::Mat edges_buf_;                 ///< backing storage reused across frames (grows, never shrinks)
+  cv::Mat edges_buf_;                 ///< backing storage reused across frames (released when frames stay small)
   cv::Mat dist_buf_;
+  BufferShrinkPolicy shrink_;
   std::vector<cv::Point> scratch_;    ///< one contour in ROI pixel coordinates
 };
 

@@ -3,6 +3,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstddef>
 #include <vector>
 
 namespace torso_tracker
@@ -50,5 +51,9 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
                                                int max_figures, double min_fraction,
                                                const std::vector<cv::Point2f>& people, double max_bridge,
                                                double min_image_fraction = 0.0);
+
+/// Bytes held by the calling thread's preprocessing work buffers (kept from frame to frame, released after a
+/// run of much smaller frames: work_buffers.hpp).
+std::size_t preprocessWorkBufferBytes();
 
 }  // namespace torso_tracker

@@ -83,7 +83,13 @@ void DistanceMap::build(const std::vector<std::vector<cv::Point2f>>& contours, c
     dist_ = cv::Mat();
     return;
   }
-  // Views into buffers that only grow: no allocation once the largest ROI has been seen.
+  // Views into kept buffers: no allocation once the largest ROI has been seen, released after a run of much
+  // smaller ROIs (work_buffers.hpp).
+  if (shrink_.release(bufferBytes(), 5 * static_cast<std::size_t>(roi.area())))
+  {
+    edges_buf_.release();
+    dist_buf_.release();
+  }
   if (edges_buf_.rows < roi.height || edges_buf_.cols < roi.width)
   {
     const int rows = std::max(edges_buf_.rows, roi.height), cols = std::max(edges_buf_.cols, roi.width);

@@ -1,5 +1,7 @@
 #include <torso_tracker/preprocessing.hpp>
 
+#include <torso_tracker/work_buffers.hpp>
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -14,13 +16,31 @@ cv::Rect grow(const cv::Rect& r, int margin, const cv::Size& bounds)
   return g & cv::Rect(0, 0, bounds.width, bounds.height);
 }
 
-// Per-thread work buffers that only grow: the ROI changes size every frame, views into these keep the hot
-// path free of image allocations once the largest ROI has been seen.
+// Per-thread work buffers: the ROI changes size every frame, views into these keep the hot path free of
+// image allocations once the largest ROI has been seen; after a run of much smaller ROIs they are released.
 struct WorkBuffers
 {
   cv::Mat a, b;
   cv::Mat element;
   int element_size = -1;
+  BufferShrinkPolicy shrink;
+  std::size_t bytes() const { return a.total() * a.elemSize() + b.total() * b.elemSize(); }
+  void fit(const cv::Size& size)
+  {
+    if (shrink.release(bytes(), 2 * static_cast<std::size_t>(size.area())))
+      release();
+  }
+  // After the frame: buffers of a huge frame are not kept at all.
+  void capAfterFrame()
+  {
+    if (bytes() > BufferShrinkPolicy::kMaxKeptBytes)
+      release();
+  }
+  void release()
+  {
+    a.release();
+    b.release();
+  }
   cv::Mat view(cv::Mat& buf, const cv::Size& size)
   {
     if (buf.rows < size.height || buf.cols < size.width)
@@ -33,9 +53,12 @@ struct WorkBuffers
 // Then threshold at t. Works in `roi` only; returns the binary ROI (a view into a per-thread buffer, valid
 // until the next call on this thread). BORDER_ISOLATED: the ROI's surroundings are not read, exactly as if
 // the ROI had been copied out first.
+thread_local WorkBuffers work_buffers;
+
 cv::Mat cleanRoi(const cv::Mat& silhouette, const cv::Rect& roi, const PreprocessParams& p)
 {
-  thread_local WorkBuffers buf;
+  WorkBuffers& buf = work_buffers;
+  buf.fit(roi.size());
   const cv::Mat src = silhouette(roi);
   cv::Mat a = buf.view(buf.a, roi.size()), b = buf.view(buf.b, roi.size());
   cv::Mat work = src;  // read-only until the first filter writes into a or b
@@ -170,6 +193,8 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
 
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+  binary.release();
+  work_buffers.capAfterFrame();
   if (people.size() >= 2 && max_bridge > 0.0)
     cutBridges(contours, people, max_bridge);
   std::vector<std::pair<double, size_t>> by_area;
@@ -205,6 +230,11 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
     figures.push_back(std::move(result));
   }
   return figures;
+}
+
+std::size_t preprocessWorkBufferBytes()
+{
+  return work_buffers.bytes();
 }
 
 PreprocessResult preprocess(const cv::Mat& silhouette, const PreprocessParams& p)

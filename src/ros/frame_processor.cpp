@@ -2,12 +2,19 @@
 
 #include <torso_tracker/debug_drawing.hpp>
 #include <torso_tracker/ros/conversions.hpp>
+#include <torso_tracker/work_buffers.hpp>
+
+#include <malloc.h>
 
 #include <algorithm>
 #include <exception>
 
 namespace torso_tracker
 {
+namespace
+{
+constexpr size_t kLargeFrameBytes = size_t(8) << 20;
+}  // namespace
 
 FrameProcessor::FrameProcessor(const PipelineParams& params) : pipeline_(params)
 {
@@ -24,10 +31,27 @@ void FrameProcessor::reset()
   has_stamp_ = false;
 }
 
+// glibc keeps what a huge frame freed: freeing a block it had mmapped raises its mmap threshold to that block's
+// size (up to 32 MB) and its trim threshold to twice that, so the next frames' blocks come from heaps that are
+// never given back. Once the frame is gone (next frame), and again once the core has released its kept buffers
+// (BufferShrinkPolicy), the free pages go back to the system.
+void FrameProcessor::trimAfterLargeFrame(size_t image_bytes)
+{
+  if (frames_since_large_ >= 0)
+    ++frames_since_large_;
+  if (frames_since_large_ == 1 || frames_since_large_ == BufferShrinkPolicy::kSmallFrames + 2)
+    malloc_trim(0);
+  if (frames_since_large_ > BufferShrinkPolicy::kSmallFrames + 2)
+    frames_since_large_ = -1;
+  if (image_bytes > kLargeFrameBytes)
+    frames_since_large_ = 0;
+}
+
 ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool want_debug)
 {
   ProcessedFrame frame;
   ++counters_.in;
+  trimAfterLargeFrame(image.data.size());
   try
   {
     cv::Mat mask;

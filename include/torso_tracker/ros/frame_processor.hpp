@@ -67,12 +67,15 @@ public:
   void setRecordFeatures(bool on) { record_features_ = on; }
 
 private:
+  void trimAfterLargeFrame(size_t image_bytes);
+
   Pipeline pipeline_;
   DebugDrawer debug_drawer_;  ///< keeps the debug image's buffer and legend from frame to frame
   FrameCounters counters_;
   bool has_stamp_ = false;
   bool record_features_ = false;
   ros::Time last_stamp_;
+  int frames_since_large_ = -1;  ///< frames since one of more than kLargeFrameBytes, -1: none yet
 };
 
 }  // namespace torso_tracker
