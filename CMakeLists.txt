@@ -94,7 +94,7 @@ target_link_libraries(torso_tracker_nodelet torso_tracker_ros ${catkin_LIBRARIES
 add_executable(torso_tracker_node src/ros/torso_tracker_node.cpp)
 target_link_libraries(torso_tracker_node ${catkin_LIBRARIES})
 
-add_executable(track_bag src/ros/track_bag.cpp)
+add_executable(track_bag src/ros/track_bag.cpp src/ros/track_bag_input.cpp)
 target_link_libraries(track_bag torso_tracker_ros ${catkin_LIBRARIES})
 
 install(TARGETS torso_tracker_core torso_tracker_ros torso_tracker_nodelet

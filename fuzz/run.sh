@@ -40,6 +40,22 @@ DEVEL=${FUZZ_DEVEL:-$ROOT/.devel}
 ROS_LIBS="-ldynamic_reconfigure_config_init_mutex -lroscpp -lrosconsole -lroscpp_serialization -lrostime -lxmlrpcpp \
   -lcpp_common -lyaml-cpp -lboost_system"
 harnesses=(fuzz_pipeline fuzz_segmentation)
+# track_bag's input readers (src/ros/track_bag_input.cpp, through include/torso_tracker/ros/track_bag_input.hpp)
+# and the tracker's image conversion (src/ros/image_input.cpp) behind them.
+INPUT_LIBS="-lopencv_imgcodecs -lopencv_videoio -lcv_bridge -lrosbag -lrosbag_storage -lroscpp_serialization \
+  -lrostime -lcpp_common -lroslz4 -lboost_system -lboost_filesystem"
+ROS_INC="-I/usr/include/xmlrpcpp -I/usr/include/pluginlib -I/usr/include/class_loader -I/usr/include/ament_index_cpp \
+  -I/usr/include/rcpputils -I/usr/include/rcutils"  # rosbag's headers need these (as CMake's catkin_INCLUDE_DIRS)
+input_objs=()
+for f in track_bag_input image_input; do
+  o="$OUT/$f.o"
+  if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/$f.cpp" "$ROOT/include" -newer "$o" -name '*.*' | head -1)" ]; then
+    clang++ $FLAGS $ROS_INC -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/$f.cpp" -o "$o" &
+  fi
+  input_objs+=("$o")
+done
+wait
+harnesses+=(fuzz_track_bag_png fuzz_track_bag_video fuzz_track_bag_bag)
 if [ -f "$DEVEL/include/torso_tracker/TorsoTrackerConfig.h" ]; then
   o="$OUT/parameters.o"
   if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/parameters.cpp" "$ROOT/include" "$DEVEL/include/torso_tracker" \
@@ -50,32 +66,69 @@ if [ -f "$DEVEL/include/torso_tracker/TorsoTrackerConfig.h" ]; then
 else
   echo "fuzz_params: skipped (no $DEVEL/include/torso_tracker/TorsoTrackerConfig.h: build the package first)"
 fi
-results=()
-for h in "${harnesses[@]}"; do
-  [ -n "${FUZZ_ONLY:-}" ] && [ "$h" != "$FUZZ_ONLY" ] && continue  # FUZZ_ONLY=fuzz_params: that harness alone
-  extra=()
-  extra_libs=
+# Builds one harness and seeds its corpus.
+build_harness() {
+  local h=$1 extra=() extra_libs=
   if [ "$h" = fuzz_params ]; then
     extra=("$OUT/parameters.o")
     extra_libs=$ROS_LIBS
+  elif [[ $h == fuzz_track_bag_* ]]; then
+    extra=("${input_objs[@]}")
+    extra_libs=$INPUT_LIBS
   fi
-  clang++ $FLAGS -I"$DEVEL/include" "$ROOT/fuzz/$h.cpp" "${objs[@]}" "${extra[@]}" $LIBS $extra_libs -o "$OUT/$h"
+  clang++ $FLAGS $ROS_INC -I"$DEVEL/include" "$ROOT/fuzz/$h.cpp" "${objs[@]}" "${extra[@]}" $LIBS $extra_libs -o "$OUT/$h"
   mkdir -p "$OUT/corpus_$h" "$ROOT/fuzz/regressions/$h"
-  # Seeds: the committed parameter files.
+  # Seeds: the committed parameter files,
   [ "$h" = fuzz_params ] && cp -n "$ROOT"/config/*.yaml "$ROOT"/test/ros/params/*.yaml "$OUT/corpus_$h/" 2>/dev/null
-  status=passed
+  # and the regression inputs (for the input harnesses: small valid PNGs, a video, bags among them).
+  find "$ROOT/fuzz/regressions/$h" -type f ! -name .keep -exec cp -n {} "$OUT/corpus_$h/" \;
+}
+# Replays the regression inputs, then fuzzes for SECONDS_EACH; writes "status runs" to $OUT/$h.result.
+run_harness() {
+  local h=$1 status=passed max_len=4096
   mapfile -t cases < <(find "$ROOT/fuzz/regressions/$h" -type f ! -name .keep)
   if [ ${#cases[@]} -gt 0 ]; then
     "$OUT/$h" "${cases[@]}" > "$OUT/$h.replay.log" 2>&1 || status=failed
   fi
+  local leaks=1
+  if [[ $h == fuzz_track_bag_bag || $h == fuzz_track_bag_video ]]; then
+    max_len=16384  # the seed bag is 9 KB
+    # The leak check after each input was a third of their time, and what it found was in system libraries
+    # (libusb through OpenCV's camera backends).
+    leaks=0
+  fi
   if [ $status = passed ]; then
-    "$OUT/$h" -max_total_time="$SECONDS_EACH" -rss_limit_mb=4096 -max_len=4096 -timeout=10 \
+    "$OUT/$h" -max_total_time="$SECONDS_EACH" -rss_limit_mb=4096 -max_len=$max_len -timeout=10 -detect_leaks=$leaks \
       -artifact_prefix="$ROOT/fuzz/crashes/$h-" "$OUT/corpus_$h" > "$OUT/$h.log" 2>&1 || status=failed
   fi
+  local runs
   runs=$( (grep -oE '^#[0-9]+' "$OUT/$h.log" 2>/dev/null || true) | tail -1 | tr -d '#')
-  echo "$h: $status, ${runs:-0} inputs in ${SECONDS_EACH}s (log: $OUT/$h.log)"
-  results+=("$h:$status:${runs:-0}")
+  echo "$status ${runs:-0}" > "$OUT/$h.result"
+}
+selected=()
+for h in "${harnesses[@]}"; do
+  # FUZZ_ONLY="fuzz_params ...": those harnesses alone
+  [ -n "${FUZZ_ONLY:-}" ] && [[ " $FUZZ_ONLY " != *" $h "* ]] && continue
+  build_harness "$h"
+  selected+=("$h")
 done
+# FUZZ_PARALLEL harnesses at a time (default 1; `make fuzz` runs 2, one a core).
+PARALLEL=${FUZZ_PARALLEL:-1}
+for h in "${selected[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$PARALLEL" ]; do sleep 0.5; done
+  rm -f "$OUT/$h.result"
+  run_harness "$h" &
+done
+wait
+results=()
+total=0
+for h in "${selected[@]}"; do
+  read -r status runs < "$OUT/$h.result" || { status=failed; runs=0; }
+  echo "$h: $status, $runs inputs in ${SECONDS_EACH}s ($((runs / SECONDS_EACH))/s; log: $OUT/$h.log)"
+  results+=("$h:$status:$runs")
+  total=$((total + runs))
+done
+echo "fuzz: $total inputs in total, ${#selected[@]} harnesses of ${SECONDS_EACH}s, $PARALLEL at a time"
 if [ -n "$JUNIT" ]; then
   mkdir -p "$(dirname "$JUNIT")"
   {

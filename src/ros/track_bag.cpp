@@ -4,6 +4,7 @@
 #include <torso_tracker/ros/feature_csv.hpp>
 #include <torso_tracker/ros/frame_processor.hpp>
 #include <torso_tracker/ros/parameters.hpp>
+#include <torso_tracker/ros/track_bag_input.hpp>
 
 #include <cv_bridge/cv_bridge.h>
 #include <ros/package.h>
@@ -107,13 +108,15 @@ const char* const kUsage =
     "  track_bag --input walk.mp4 --output /tmp/out.bag\n"
     "  track_bag --camera --input /usr/share/doc/opencv-doc/examples/data/vtest.avi --output /tmp/vtest.bag\n";
 
-struct Options
+using namespace torso_tracker::track_bag;  // the inputs: Source, Frame, openBag / openFolder / openVideo
+
+// fps, start, frame_id and camera: InputOptions.
+struct Options : InputOptions
 {
-  std::string input, output, topic = "/silhouette", params, frame_id = "camera", silhouette_params;
+  std::string input, output, topic = "/silhouette", params, silhouette_params;
   std::string features, confidence_model;  // issue 14
-  double fps = 30.0, start = 0.0;
   bool fps_given = false, start_given = false, topic_given = false;
-  bool debug = false, quiet = false, help = false, camera = false, keep_partial = false;
+  bool debug = false, quiet = false, help = false, keep_partial = false;
   int prime = -1;         ///< -1: init_frames of the front end's parameters
   int64_t max_frames = -1;
 };
@@ -243,12 +246,6 @@ std::string parseArgs(int argc, char** argv, Options* opt)
   return std::string();
 }
 
-bool fileReadable(const std::string& path)
-{
-  std::ifstream f(path);
-  return f.good();
-}
-
 int fail(const std::string& message)
 {
   std::cerr << "track_bag: error: " << message << std::endl;
@@ -262,426 +259,11 @@ int usageFail(const std::string& message)
   return 2;
 }
 
-std::string lower(std::string s)
-{
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
 bool endsWith(const std::string& s, const std::string& suffix)
 {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// One frame from a source: an image, or why a file of a folder could not be read.
-struct Frame
-{
-  sensor_msgs::ImageConstPtr image;
-  ros::Time receive_time;
-  std::string skipped;  ///< non-empty: this entry could not be read (image is null)
-};
-
-// A bag topic, a folder of PNGs or a video, read in order.
-class Source
-{
-public:
-  virtual ~Source() = default;
-  /// false at the end.
-  virtual bool next(Frame* frame) = 0;
-  /// Frames expected, -1 when unknown.
-  virtual int64_t total() const = 0;
-  /// For the summary, e.g. "topic /silhouette".
-  virtual std::string describe() const = 0;
-  /// Back to the first frame (for a second pass after priming the background); false if that failed.
-  virtual bool rewind() = 0;
-  /// Passes over one frame; false at the end. A video only decodes it (no colour conversion).
-  virtual bool skip()
-  {
-    Frame frame;
-    return next(&frame);
-  }
-};
-
-class BagSource : public Source
-{
-public:
-  // Returns an empty string or the error; checks the topic and its type.
-  std::string open(const std::string& path, const std::string& topic)
-  {
-    path_ = path;
-    topic_ = topic;
-    if (!fileReadable(path))
-      return "cannot read input bag '" + path + "': no such file or not readable";
-    try
-    {
-      bag_.open(path, rosbag::bagmode::Read);
-    }
-    catch (const rosbag::BagException& e)
-    {
-      return "cannot open input bag '" + path + "': " + e.what();
-    }
-    std::set<std::string> topics;
-    std::string datatype;
-    {
-      rosbag::View all(bag_);
-      for (const rosbag::ConnectionInfo* c : all.getConnections())
-      {
-        topics.insert(c->topic);
-        if (c->topic == topic)
-          datatype = c->datatype;
-      }
-    }
-    if (topics.count(topic) == 0)
-    {
-      std::string list;
-      for (const std::string& t : topics)
-        list += (list.empty() ? "" : ", ") + t;
-      return "topic '" + topic + "' is not in '" + path + "' (topics: " + (list.empty() ? "none" : list) +
-             "); choose one with --topic";
-    }
-    if (datatype != "sensor_msgs/Image")
-      return "topic '" + topic + "' has type " + datatype + ", expected sensor_msgs/Image";
-    view_ = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(topic));
-    it_ = view_->begin();
-    return std::string();
-  }
-
-  bool next(Frame* frame) override
-  {
-    if (it_ == view_->end())
-      return false;
-    const uint64_t index = index_++;
-    try
-    {
-      const rosbag::MessageInstance& m = *it_;
-      frame->receive_time = m.getTime();
-      frame->image = m.instantiate<sensor_msgs::Image>();
-      if (!frame->image)
-        throw std::runtime_error("not a sensor_msgs/Image");
-      frame->skipped.clear();
-      ++it_;
-    }
-    catch (const std::exception& e)
-    {
-      // A corrupted bag: name the message (a StreamOverrunException says only "Buffer Overrun").
-      char when[48];
-      std::snprintf(when, sizeof when, "%u.%09u", frame->receive_time.sec, frame->receive_time.nsec);
-      throw std::runtime_error("cannot read message " + std::to_string(index) + " (counting from 0) on '" + topic_ +
-                               "' of '" + path_ + "', received at " + when + " s: " + e.what());
-    }
-    return true;
-  }
-
-  int64_t total() const override { return view_ ? static_cast<int64_t>(view_->size()) : 0; }
-  bool rewind() override
-  {
-    index_ = 0;
-    view_ = std::make_unique<rosbag::View>(bag_, rosbag::TopicQuery(topic_));
-    it_ = view_->begin();
-    return true;
-  }
-  std::string describe() const override { return "topic " + topic_; }
-  std::string emptyError() const { return "topic '" + topic_ + "' has no messages"; }
-
-private:
-  std::string path_, topic_;
-  rosbag::Bag bag_;
-  std::unique_ptr<rosbag::View> view_;
-  rosbag::View::iterator it_;
-  uint64_t index_ = 0;
-};
-
-// Largest stamp a folder's or video's frame may get (ros::Time holds 32-bit seconds).
-constexpr double kMaxStamp = 4294967294.0;
-
-// Stamp of frame i of a folder or video.
-double frameStamp(const Options& opt, uint64_t i)
-{
-  return opt.start + static_cast<double>(i) / opt.fps;
-}
-
-// Header of frame i of a folder or video.
-std_msgs::Header syntheticHeader(const Options& opt, uint64_t i, ros::Time* receive)
-{
-  std_msgs::Header h;
-  h.seq = static_cast<uint32_t>(i);
-  const double stamp = frameStamp(opt, i);
-  if (!(stamp <= kMaxStamp))  // a video of unknown length (a known length is checked before the run)
-    throw std::runtime_error("frame " + std::to_string(i) + " would get the stamp " + std::to_string(stamp) +
-                             " s, beyond ROS time (--fps / --start)");
-  h.stamp.fromSec(stamp);
-  h.frame_id = opt.frame_id;
-  // rosbag refuses a receive time of 0.
-  *receive = std::max(h.stamp, ros::TIME_MIN);
-  return h;
-}
-
-// Width and height from a PNG's IHDR chunk (bytes 16..23 of the file); false if it does not start like a PNG.
-bool pngHeaderSize(const std::string& file, uint32_t* width, uint32_t* height)
-{
-  std::ifstream f(file, std::ios::binary);
-  unsigned char b[24] = {0};
-  f.read(reinterpret_cast<char*>(b), sizeof b);
-  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (f.gcount() != static_cast<std::streamsize>(sizeof b) || std::memcmp(b, kSignature, 8) != 0 ||
-      std::memcmp(b + 12, "IHDR", 4) != 0)
-    return false;
-  auto be32 = [](const unsigned char* p) {
-    return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | uint32_t(p[3]);
-  };
-  *width = be32(b + 16);
-  *height = be32(b + 20);
-  return true;
-}
-
-// Why a PNG must not be decoded (larger than the tracker's size limit, read from its header), or "".
-std::string pngTooLarge(const std::string& file)
-{
-  uint32_t w = 0, h = 0;
-  if (!pngHeaderSize(file, &w, &h))
-    return std::string();  // not a PNG header: imread reports it
-  const torso_tracker::PipelineParams limits;
-  if (w <= static_cast<uint32_t>(limits.max_image_side) && h <= static_cast<uint32_t>(limits.max_image_side) &&
-      static_cast<uint64_t>(w) * h <= static_cast<uint64_t>(limits.max_image_pixels))
-    return std::string();
-  return "'" + file + "' is " + std::to_string(w) + "x" + std::to_string(h) + " by its header, beyond the size limit (" +
-         std::to_string(limits.max_image_side) + " px a side, " + std::to_string(limits.max_image_pixels) +
-         " px); not decoded";
-}
-
-class FolderSource : public Source
-{
-public:
-  explicit FolderSource(const Options& opt) : opt_(opt) {}
-
-  std::string open(const std::string& dir)
-  {
-    dir_ = dir;
-    std::error_code ec;
-    for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    {
-      const std::filesystem::path& p = it->path();
-      std::error_code type_ec;
-      if (lower(p.extension().string()) == ".png" && std::filesystem::is_regular_file(p, type_ec))
-        files_.push_back(p.string());
-      else
-        ++ignored_;
-    }
-    if (ec)
-      return "cannot list folder '" + dir + "': " + ec.message();
-    if (files_.empty())
-      return "folder '" + dir + "' has no .png files" +
-             (ignored_ ? " (" + std::to_string(ignored_) + " other entries)" : std::string());
-    std::sort(files_.begin(), files_.end());
-    return std::string();
-  }
-
-  bool next(Frame* frame) override
-  {
-    if (index_ >= files_.size())
-      return false;
-    const std::string& file = files_[index_];
-    const std_msgs::Header header = syntheticHeader(opt_, index_, &frame->receive_time);
-    ++index_;
-    frame->image.reset();
-    frame->skipped.clear();
-    frame->skipped = pngTooLarge(file);
-    if (!frame->skipped.empty())
-      return true;
-    cv::Mat img;
-    try
-    {
-      img = cv::imread(file, cv::IMREAD_UNCHANGED);
-    }
-    catch (const cv::Exception& e)
-    {
-      frame->skipped = "cannot decode '" + file + "': " + e.what();
-      return true;
-    }
-    if (img.empty())
-    {
-      frame->skipped = "cannot read '" + file + "' (not a PNG, truncated or unreadable)";
-      return true;
-    }
-    std::string encoding;
-    if (img.depth() == CV_8U && img.channels() == 1)
-      encoding = sensor_msgs::image_encodings::MONO8;
-    else if (img.depth() == CV_8U && img.channels() == 3)
-      encoding = sensor_msgs::image_encodings::BGR8;
-    else if (img.depth() == CV_8U && img.channels() == 4)
-      encoding = sensor_msgs::image_encodings::BGRA8;
-    else if (img.depth() == CV_16U && img.channels() == 1)
-      encoding = sensor_msgs::image_encodings::MONO16;
-    else if (img.depth() == CV_16U)
-    {
-      // 16-bit colour: to 8-bit grey, as the nodelet has no 16-bit colour input.
-      cv::Mat grey;
-      cv::cvtColor(img, grey, img.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-      grey.convertTo(img, CV_8U, 1.0 / 257.0);
-      encoding = sensor_msgs::image_encodings::MONO8;
-    }
-    else
-    {
-      frame->skipped = "'" + file + "' has an unsupported layout (" + std::to_string(img.channels()) +
-                       " channels, depth " + std::to_string(img.depth()) + ")";
-      return true;
-    }
-    frame->image = cv_bridge::CvImage(header, encoding, img).toImageMsg();
-    return true;
-  }
-
-  int64_t total() const override { return static_cast<int64_t>(files_.size()); }
-  const std::vector<std::string>& files() const { return files_; }
-  bool rewind() override
-  {
-    index_ = 0;
-    return true;
-  }
-  std::string describe() const override
-  {
-    char fps[32];
-    std::snprintf(fps, sizeof fps, "%g", opt_.fps);
-    return "folder, " + std::to_string(files_.size()) + " PNG files" +
-           (ignored_ ? ", " + std::to_string(ignored_) + " other entries ignored" : std::string()) + ", " + fps +
-           " fps";
-  }
-
-private:
-  const Options& opt_;
-  std::string dir_;
-  std::vector<std::string> files_;
-  size_t ignored_ = 0;
-  size_t index_ = 0;
-};
-
-class VideoSource : public Source
-{
-public:
-  explicit VideoSource(const Options& opt) : opt_(opt) {}
-
-  std::string open(const std::string& path)
-  {
-    path_ = path;
-    if (!fileReadable(path))
-      return "cannot read input '" + path + "': no such file or not readable";
-    try
-    {
-      cap_.open(path);
-    }
-    catch (const cv::Exception& e)
-    {
-      return "cannot open '" + path + "' as a video: " + e.what();
-    }
-    if (!cap_.isOpened())
-      return "cannot open '" + path + "' as a video (not a bag, not a folder, and OpenCV's VideoCapture cannot "
-             "decode it)";
-    const double n = cap_.get(cv::CAP_PROP_FRAME_COUNT);
-    total_ = n > 0 && std::isfinite(n) ? static_cast<int64_t>(n) : -1;
-    // Check that a frame decodes before an output is created.
-    if (!readFrame(&first_))
-      return "video '" + path + "' has no frame that can be decoded";
-    have_first_ = true;
-    return std::string();
-  }
-
-  bool next(Frame* frame) override
-  {
-    cv::Mat bgr;
-    if (have_first_)
-    {
-      bgr = first_;
-      first_.release();
-      have_first_ = false;
-    }
-    else if (!readFrame(&bgr))
-      return false;
-    const std_msgs::Header header = syntheticHeader(opt_, index_++, &frame->receive_time);
-    frame->skipped.clear();
-    if (opt_.camera && bgr.depth() == CV_8U && (bgr.channels() == 3 || bgr.channels() == 1))
-    {
-      const char* encoding = bgr.channels() == 3 ? sensor_msgs::image_encodings::BGR8.c_str() :
-                                                   sensor_msgs::image_encodings::MONO8.c_str();
-      frame->image = cv_bridge::CvImage(header, encoding, bgr).toImageMsg();
-      return true;
-    }
-    cv::Mat grey;
-    if (bgr.channels() == 1)
-      grey = bgr;
-    else
-      cv::cvtColor(bgr, grey, bgr.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-    if (grey.depth() != CV_8U)
-      grey.convertTo(grey, CV_8U, grey.depth() == CV_16U ? 1.0 / 257.0 : 1.0);
-    frame->skipped.clear();
-    frame->image = cv_bridge::CvImage(header, sensor_msgs::image_encodings::MONO8, grey).toImageMsg();
-    return true;
-  }
-
-  int64_t total() const override { return total_; }
-  std::string describe() const override
-  {
-    char text[64];
-    std::snprintf(text, sizeof text, "video, %g fps stamps%s", opt_.fps, opt_.camera ? ", colour" : "");
-    return text;
-  }
-  bool skip() override
-  {
-    if (have_first_)
-    {
-      first_.release();
-      have_first_ = false;
-      ++index_;
-      return true;
-    }
-    try
-    {
-      if (!cap_.grab())
-        return false;
-    }
-    catch (const cv::Exception&)
-    {
-      return false;
-    }
-    ++index_;
-    return true;
-  }
-
-  bool rewind() override
-  {
-    cap_.release();
-    first_.release();
-    have_first_ = false;
-    index_ = 0;
-    try
-    {
-      return cap_.open(path_) && cap_.isOpened();
-    }
-    catch (const cv::Exception&)
-    {
-      return false;
-    }
-  }
-
-private:
-  bool readFrame(cv::Mat* out)
-  {
-    try
-    {
-      return cap_.read(*out) && !out->empty();
-    }
-    catch (const cv::Exception&)
-    {
-      return false;
-    }
-  }
-
-  const Options& opt_;
-  std::string path_;
-  cv::VideoCapture cap_;
-  int64_t total_ = -1;
-  cv::Mat first_;
-  bool have_first_ = false;
-  uint64_t index_ = 0;
-};
 
 enum class InputKind
 {
@@ -717,22 +299,11 @@ std::string openSource(const Options& opt, InputKind kind, std::unique_ptr<Sourc
     if (opt.fps_given || opt.start_given)
       std::cerr << "track_bag: warning: --fps and --start apply to folders and videos; a bag keeps its stamps"
                 << std::endl;
-    auto bag = std::make_unique<BagSource>();
-    const std::string error = bag->open(opt.input, opt.topic);
-    *source = std::move(bag);
-    return error;
+    return openBag(opt.input, opt.topic, source);
   }
   if (kind == InputKind::Folder)
-  {
-    auto folder = std::make_unique<FolderSource>(opt);
-    const std::string error = folder->open(opt.input);
-    *source = std::move(folder);
-    return error;
-  }
-  auto video = std::make_unique<VideoSource>(opt);
-  const std::string error = video->open(opt.input);
-  *source = std::move(video);
-  return error;
+    return openFolder(opt.input, opt, source);
+  return openVideo(opt.input, opt, source);
 }
 
 // The camera front end's parameters: --silhouette-params, else the package's config/silhouette.yaml.
@@ -914,7 +485,7 @@ std::string outputIsAnInput(const Options& opt, InputKind kind, const Source* so
   std::vector<std::string> inputs{opt.input};
   if (kind == InputKind::Folder)
   {
-    const auto& files = static_cast<const FolderSource*>(source)->files();
+    const std::vector<std::string> files = source->inputFiles();
     inputs.insert(inputs.end(), files.begin(), files.end());
   }
   for (const std::string& in : inputs)
@@ -1022,6 +593,21 @@ void processFrame(const Options& opt, const Frame& frame, torso_tracker::CameraF
                *cv_bridge::CvImage(image->header, "bgr8", result.debug).toImageMsg());
 }
 
+// "VmRSS N kB (peak VmHWM M kB)" of this process now, from /proc/self/status (issue 19: the high-water mark).
+std::string residentMemory()
+{
+  std::ifstream f("/proc/self/status");
+  std::string line, rss = "?", hwm = "?";
+  while (std::getline(f, line))
+  {
+    if (line.rfind("VmRSS:", 0) == 0)
+      rss = line.substr(line.find_first_not_of(" \t", 6));
+    else if (line.rfind("VmHWM:", 0) == 0)
+      hwm = line.substr(line.find_first_not_of(" \t", 6));
+  }
+  return "VmRSS " + rss + " (peak VmHWM " + hwm + ")";
+}
+
 int summarise(const Options& opt, InputKind kind, Source* source, const torso_tracker::FrameProcessor& processor,
               const RunState& st)
 {
@@ -1042,10 +628,11 @@ int summarise(const Options& opt, InputKind kind, Source* source, const torso_tr
   std::printf("  mean confidence: %.3f\n", c.meanConfidence());
   std::printf("  time resets:     %lu\n", static_cast<unsigned long>(st.time_resets));
   std::printf("  fps:             %.1f (%.2f s)\n", seconds > 0 ? static_cast<double>(in) / seconds : 0.0, seconds);
+  std::printf("  memory:          %s\n", residentMemory().c_str());
   if (in == 0)
   {
     if (kind == InputKind::Bag)
-      return fail(static_cast<BagSource*>(source)->emptyError());
+      return fail(source->emptyError());
     return fail("no frame of '" + opt.input + "' could be read");
   }
   return 0;

@@ -557,5 +557,31 @@ class TrackBag(unittest.TestCase):
         self.assertNotIn('terminate called', r.stderr)
         self.assert_no_output(out2)
 
+    def test_bag_whose_record_lengths_reach_past_its_end_is_refused_before_rosbag_reads_it(self):
+        # Found by fuzz_track_bag_bag (issue 19): track_bag of main crashed on it (SIGSEGV); a record length of
+        # 0xFFFFFFFF made rosbag allocate 4 GB. A 4 GB chunk claim on a valid bag is the second case.
+        found = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'fuzz', 'regressions',
+                             'fuzz_track_bag_bag', 'connection_header_claims_4gb.bag')
+        out = os.path.join(self.tmp, 'fuzzed_out.bag')
+        r = self.run_tool('--input', found, '--output', out)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn('beyond the end of the file', r.stderr)
+        self.assert_no_output(out)
+        path = os.path.join(self.tmp, 'chunk_claims_4gb.bag')
+        with rosbag.Bag(path, 'w', compression=rosbag.Compression.LZ4) as bag:
+            bag.write('/silhouette', bag_test_utils.image_msg(bag_test_utils.figure(), rospy.Time(100), 0),
+                      rospy.Time(100))
+        with open(path, 'rb') as f:
+            data = bytearray(f.read())
+        at = data.index(b'size=') + 5
+        data[at:at + 4] = struct.pack('<I', 0xFFFFFFF0)
+        with open(path, 'wb') as f:
+            f.write(bytes(data))
+        r = self.run_tool('--input', path, '--output', out)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn('is a chunk claiming 4294967280 bytes uncompressed', r.stderr)
+        self.assertNotIn('terminate called', r.stderr)
+        self.assert_no_output(out)
+
 if __name__ == '__main__':
     rostest.rosrun(PKG, 'track_bag', TrackBag, sys.argv)

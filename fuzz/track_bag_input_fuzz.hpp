@@ -1,0 +1,47 @@
+// What every track_bag input harness checks of a frame read from a fuzzed file (fuzz_track_bag_*.cpp): a frame is
+// an image or a reason it was skipped, never both nor neither; an image is consistent, within the size limit,
+// and the tracker's conversion (imageToMask) refuses or converts it without throwing.
+#pragma once
+
+#include <torso_tracker/ros/image_input.hpp>
+#include <torso_tracker/ros/track_bag_input.hpp>
+
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+namespace fuzz
+{
+// The input as a file on a RAM disk (the readers take paths); one per process, so parallel jobs do not share it.
+inline std::string writeInput(const uint8_t* data, size_t size, const char* suffix)
+{
+  static const std::string base = "/dev/shm/torso_tracker_fuzz_" + std::to_string(::getpid());
+  const std::string path = base + suffix;
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return path;
+}
+
+inline void checkFrame(const torso_tracker::track_bag::Frame& frame, bool from_bag)
+{
+  if (static_cast<bool>(frame.image) == !frame.skipped.empty())
+    std::abort();  // neither or both
+  if (!frame.image)
+    return;
+  const sensor_msgs::Image& img = *frame.image;
+  // A PNG or video frame is made by track_bag itself: consistent and within the limit. A bag's is as recorded.
+  if (!from_bag && (img.width == 0 || img.height == 0 || img.width > 8192 || img.height > 8192 ||
+                    static_cast<uint64_t>(img.step) * img.height != img.data.size()))
+    std::abort();
+  cv::Mat mask;
+  const std::string error = torso_tracker::imageToMask(img, &mask);
+  if (error.empty() && (mask.type() != CV_8UC1 || mask.cols != static_cast<int>(img.width) ||
+                        mask.rows != static_cast<int>(img.height)))
+    std::abort();
+  if (!error.empty() && !mask.empty())
+    std::abort();
+}
+}  // namespace fuzz
