@@ -10,4 +10,7 @@ if(CATKIN_ENABLE_TESTING)
   # It measures queueing and latency under a burst it makes itself: a neighbour test sharing the 2 cores
   # (ctest -j2) once left 54 answers in flight after the burst. Run it alone.
   set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_ros_reliability_overload.test PROPERTIES RUN_SERIAL TRUE)
+  # The silhouette nodelet's storm, overload and load/unload cycles (issue 19); it bursts too: alone.
+  add_rostest(test/ros/reliability_silhouette.test DEPENDENCIES torso_tracker_nodelet)
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_ros_reliability_silhouette.test PROPERTIES RUN_SERIAL TRUE)
 endif()

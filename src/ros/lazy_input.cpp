@@ -34,4 +34,10 @@ std::string LazyImageInput::update(bool wanted)
   return "";
 }
 
+void LazyImageInput::close()
+{
+  it_.reset();
+  sub_.shutdown();
+}
+
 }  // namespace torso_tracker

@@ -29,6 +29,17 @@ class TorsoTrackerNodelet : public nodelet::Nodelet
 public:
   ~TorsoTrackerNodelet() override
   {
+    // Members go in reverse order: the input, the publishers and the reconfigure server (declared first) would
+    // go after the mutexes and the state their callbacks use. Close them first; each shutdown waits for its
+    // callback in progress and drops the queued ones (issue 19: a lock of a destroyed mutex at teardown).
+    {
+      std::lock_guard<std::mutex> lock(connect_mutex_);
+      input_.close();
+    }
+    torso_pub_.shutdown();
+    torsos_pub_.shutdown();
+    debug_pub_.shutdown();
+    reconfigure_server_.reset();
     NODELET_INFO("torso_tracker: frames in %lu, out %lu, dropped %lu", static_cast<unsigned long>(frames_in_),
                   static_cast<unsigned long>(frames_out_), static_cast<unsigned long>(frames_dropped_));
   }

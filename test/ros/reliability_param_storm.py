@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""Parameter storm: sets random torso_tracker parameters (often exactly at their min or max) through
-dynamic_reconfigure's set_parameters service at ~private rate (default 100 Hz) while /storm/enable is
-true. Publishes the number of calls made so far on /storm/count."""
+"""Parameter storm: sets random parameters (often exactly at their min or max) of ~target (default
+/torso_tracker; ~config TorsoTracker or Silhouette names its cfg) through dynamic_reconfigure's set_parameters
+service at ~rate (default 100 Hz) while /storm/enable is true. Publishes the number of calls made so far on
+/storm/count."""
 import random
 
 import rospy
@@ -20,7 +21,10 @@ def main():
     count_pub = rospy.Publisher('/storm/count', UInt64, queue_size=1)
     rospy.wait_for_service(target + '/set_parameters')
     # The descriptions give every parameter's type and range.
-    from torso_tracker.cfg import TorsoTrackerConfig as cfg
+    if rospy.get_param('~config', 'TorsoTracker') == 'Silhouette':
+        from torso_tracker.cfg import SilhouetteConfig as cfg
+    else:
+        from torso_tracker.cfg import TorsoTrackerConfig as cfg
     params = cfg.config_description['parameters']
     # Several callers, each at rate / threads: one caller alone is limited by the service's round trip
     # on a loaded machine; concurrent callers also exercise the server's locking.

@@ -27,6 +27,10 @@ public:
   /// serialises calls (it holds its connect mutex). Returns what changed, for the log, or "" when nothing did.
   std::string update(bool wanted);
 
+  /// Unsubscribes for good (the nodelet's destructor): update() does nothing after it. The subscriber's shutdown
+  /// waits for an image callback in progress and drops the queued ones.
+  void close();
+
   bool lazy() const { return lazy_; }
   bool subscribed() const { return static_cast<bool>(sub_); }
 
