@@ -1,11 +1,11 @@
 # libFuzzer harnesses (fuzz/): a 30 s run of each is part of `make test`; `make fuzz` runs each for FUZZ_SECONDS
-# (default 400), two at a time (one a core): 6 harnesses in ~20 min, >= 10^6 inputs in total (docs/reliability.md).
+# (default 600), two at a time (one a core): 6 harnesses in ~30 min, >= 10^6 inputs in total (docs/reliability.md).
 TEST_HOOKS += test-fuzz
 FUZZ_XML := $(BUILD)/test_results/torso_tracker/fuzz.xml
 .PHONY: fuzz test-fuzz
 
 fuzz: deps
-	FUZZ_BUILD=$(BUILD)/fuzz FUZZ_SECONDS=$(or $(FUZZ_SECONDS),400) FUZZ_PARALLEL=$(or $(FUZZ_PARALLEL),2) $(REPO)/fuzz/run.sh
+	FUZZ_BUILD=$(BUILD)/fuzz FUZZ_SECONDS=$(or $(FUZZ_SECONDS),600) FUZZ_PARALLEL=$(or $(FUZZ_PARALLEL),2) $(REPO)/fuzz/run.sh
 
 test-fuzz:
 	@rm -f $(FUZZ_XML)
