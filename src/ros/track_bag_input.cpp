@@ -152,36 +152,49 @@ std::string headerField(const std::string& header, const std::string& name)
 
 constexpr uint64_t kMaxChunkBytes = uint64_t(512) << 20;
 
-std::string bagStructureError(const std::string& path)
+namespace
 {
-  std::ifstream f(path, std::ios::binary);
-  f.seekg(0, std::ios::end);
-  const uint64_t size = static_cast<uint64_t>(std::max<std::streamoff>(0, f.tellg()));
-  f.seekg(0);
-  char magic[13] = {0};
-  f.read(magic, sizeof magic);
-  if (f.gcount() != 13 || std::memcmp(magic, "#ROSBAG V2.0\n", 13) != 0)
-    return std::string();  // not a 2.0 bag: rosbag says what it is
-  // rosbag allocates what a record's lengths claim before it reads: a few bytes could cost 4 GB. Every
-  // top-level record (header, chunk, connection, index, chunk info) must fit in the file.
-  for (uint64_t pos = 13; pos < size;)
+// Whether the header's fields (4-byte length, "name=value") each fit in it: rosbag's header parser reads what a
+// field length claims.
+bool fieldsFit(const std::string& header)
+{
+  for (size_t pos = 0; pos < header.size();)
+  {
+    if (header.size() - pos < 4)
+      return false;
+    const uint32_t n = le32(reinterpret_cast<const unsigned char*>(header.data() + pos));
+    if (n > header.size() - pos - 4)
+      return false;
+    pos += 4 + n;
+  }
+  return true;
+}
+
+// The records of [pos, end) of `f`: each must fit in the range with its fields; an uncompressed chunk's records are
+// walked too. Returns "" or what is wrong.
+std::string walkRecords(std::ifstream& f, uint64_t pos, uint64_t end, const std::string& where)
+{
+  while (pos < end)
   {
     unsigned char len[4];
     const std::string at = "record at byte " + std::to_string(pos);
-    if (size - pos < 4 || !f.read(reinterpret_cast<char*>(len), 4))
-      return at + " is cut off (file of " + std::to_string(size) + " bytes)";
+    f.seekg(static_cast<std::streamoff>(pos));
+    if (end - pos < 4 || !f.read(reinterpret_cast<char*>(len), 4))
+      return at + " is cut off (" + where + " ends at byte " + std::to_string(end) + ")";
     const uint64_t header_len = le32(len);
-    if (header_len > size - pos - 4)
-      return at + " claims a " + std::to_string(header_len) + "-byte header, beyond the end of the file (" +
-             std::to_string(size) + " bytes)";
+    if (header_len > end - pos - 4)
+      return at + " claims a " + std::to_string(header_len) + "-byte header, beyond the end of the " + where +
+             " (byte " + std::to_string(end) + ")";
     std::string header(header_len, '\0');
     f.read(&header[0], static_cast<std::streamsize>(header_len));
-    if (size - pos - 4 - header_len < 4 || !f.read(reinterpret_cast<char*>(len), 4))
-      return at + " is cut off (file of " + std::to_string(size) + " bytes)";
+    if (!fieldsFit(header))
+      return at + " has a header field longer than its header";
+    if (end - pos - 4 - header_len < 4 || !f.read(reinterpret_cast<char*>(len), 4))
+      return at + " is cut off (" + where + " ends at byte " + std::to_string(end) + ")";
     const uint64_t data_len = le32(len);
-    if (data_len > size - pos - 8 - header_len)
-      return at + " claims " + std::to_string(data_len) + " bytes of data, beyond the end of the file (" +
-             std::to_string(size) + " bytes)";
+    if (data_len > end - pos - 8 - header_len)
+      return at + " claims " + std::to_string(data_len) + " bytes of data, beyond the end of the " + where +
+             " (byte " + std::to_string(end) + ")";
     const std::string chunk_size = headerField(header, "size");
     if (headerField(header, "op") == "\x05" && chunk_size.size() == 4)
     {
@@ -192,11 +205,30 @@ std::string bagStructureError(const std::string& path)
       if (claimed > limit)
         return at + " is a chunk claiming " + std::to_string(claimed) + " bytes uncompressed from " +
                std::to_string(data_len) + " (at most " + std::to_string(limit) + ")";
+      const uint64_t data = pos + 8 + header_len;
+      const std::string inner = none ? walkRecords(f, data, data + data_len, "chunk") : std::string();
+      if (!inner.empty())
+        return inner;
     }
     pos += 8 + header_len + data_len;
-    f.seekg(static_cast<std::streamoff>(pos));
   }
   return std::string();
+}
+}  // namespace
+
+std::string bagStructureError(const std::string& path)
+{
+  std::ifstream f(path, std::ios::binary);
+  f.seekg(0, std::ios::end);
+  const uint64_t size = static_cast<uint64_t>(std::max<std::streamoff>(0, f.tellg()));
+  f.seekg(0);
+  char magic[13] = {0};
+  f.read(magic, sizeof magic);
+  if (f.gcount() != 13 || std::memcmp(magic, "#ROSBAG V2.0\n", 13) != 0)
+    return std::string();  // not a 2.0 bag: rosbag says what it is
+  // rosbag allocates and parses what a record's lengths claim: a few bytes could cost 4 GB or read past a buffer.
+  // Every record (header, chunk and the records of an uncompressed one, connection, index, chunk info) must fit.
+  return walkRecords(f, 13, size, "file");
 }
 
 namespace

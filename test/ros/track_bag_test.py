@@ -560,13 +560,16 @@ class TrackBag(unittest.TestCase):
     def test_bag_whose_record_lengths_reach_past_its_end_is_refused_before_rosbag_reads_it(self):
         # Found by fuzz_track_bag_bag (issue 19): track_bag of main crashed on it (SIGSEGV); a record length of
         # 0xFFFFFFFF made rosbag allocate 4 GB. A 4 GB chunk claim on a valid bag is the second case.
-        found = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'fuzz', 'regressions',
-                             'fuzz_track_bag_bag', 'connection_header_claims_4gb.bag')
+        # The second found input: a record inside an uncompressed chunk whose header reaches past the chunk
+        # (a heap-buffer-overflow in rosbag's header parser under ASan; SIGSEGV of main's track_bag).
         out = os.path.join(self.tmp, 'fuzzed_out.bag')
-        r = self.run_tool('--input', found, '--output', out)
-        self.assertEqual(r.returncode, 1, r.stderr)
-        self.assertIn('beyond the end of the file', r.stderr)
-        self.assert_no_output(out)
+        for name in ('connection_header_claims_4gb.bag', 'chunk_record_header_field_past_its_header.bag'):
+            found = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'fuzz', 'regressions',
+                                 'fuzz_track_bag_bag', name)
+            r = self.run_tool('--input', found, '--output', out)
+            self.assertEqual(r.returncode, 1, r.stderr)
+            self.assertIn('beyond the end of the', r.stderr)
+            self.assert_no_output(out)
         path = os.path.join(self.tmp, 'chunk_claims_4gb.bag')
         with rosbag.Bag(path, 'w', compression=rosbag.Compression.LZ4) as bag:
             bag.write('/silhouette', bag_test_utils.image_msg(bag_test_utils.figure(), rospy.Time(100), 0),
