@@ -4,6 +4,7 @@
 
 #include <torso_tracker/body_labelling.hpp>
 #include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/stamp_order.hpp>
 #include <torso_tracker/types.hpp>
 
 #include <string>
@@ -61,7 +62,9 @@ double associationCost(const TrackPrediction& track, const FigureObservation& fi
 
 struct Association
 {
-  std::vector<int> track_of_figure;  ///< per figure: the track it continues; -1: none (starts one); -2: a merge
+  static constexpr int kNone = -1;    ///< track_of_figure: continues no track (starts one); the other vectors: none
+  static constexpr int kMerged = -2;  ///< track_of_figure: a merge of tracks (starts none)
+  std::vector<int> track_of_figure;  ///< per figure: the track it continues, kNone or kMerged
   std::vector<int> figure_of_track;  ///< per track: the figure it continues, -1 when unseen this frame
   std::vector<int> merge_of_track;   ///< per track: the figure it is merged into, -1 when none
 };
@@ -148,8 +151,7 @@ private:
   bool label_parts_ = true;
   std::vector<Track> tracks_;
   int next_id_ = 1;
-  bool has_stamp_ = false;
-  double last_stamp_ = 0.0;
+  StampOrder<double> stamps_;
 };
 
 }  // namespace torso_tracker

@@ -85,7 +85,7 @@ Association associate(const std::vector<TrackPrediction>& tracks, const std::vec
                       const FigureTrackingParams& params)
 {
   Association a;
-  a.track_of_figure.assign(figures.size(), -1);
+  a.track_of_figure.assign(figures.size(), Association::kNone);
   a.figure_of_track.assign(tracks.size(), -1);
   a.merge_of_track.assign(tracks.size(), -1);
   std::vector<std::vector<double>> cost(tracks.size(), std::vector<double>(figures.size(), -1.0));
@@ -141,7 +141,7 @@ Association associate(const std::vector<TrackPrediction>& tracks, const std::vec
   // A merged figure is accounted for: mark it so no track is started from it.
   for (size_t f = 0; f < figures.size(); ++f)
     if (merged_figure[f])
-      a.track_of_figure[f] = -2;
+      a.track_of_figure[f] = Association::kMerged;
   return a;
 }
 
@@ -168,15 +168,14 @@ void FigureTracker::setParams(const FigureTrackingParams& params, const TrackerP
 void FigureTracker::reset()
 {
   tracks_.clear();
-  has_stamp_ = false;
-  last_stamp_ = 0.0;
+  stamps_.forget();
 }
 
 std::vector<cv::Point2f> FigureTracker::predictedCentroids(double stamp) const
 {
   std::vector<cv::Point2f> out;
   out.reserve(tracks_.size());
-  if (has_stamp_ && stamp < last_stamp_)
+  if (stamps_.isBefore(stamp))
     return out;  // update() will drop them all
   for (const Track& t : tracks_)
     if (t.confirmed)  // a blob seen once or twice must not cut a person in two
@@ -283,13 +282,12 @@ FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stam
   FigureFrame frame;
   if (!std::isfinite(stamp))
     return frame;
-  if (has_stamp_ && stamp < last_stamp_)
+  if (stamps_.isBefore(stamp))
   {
     reset();  // a looping bag or a restarted driver: the predictions would mix two time lines
     frame.reset = true;
   }
-  has_stamp_ = true;
-  last_stamp_ = stamp;
+  stamps_.wentBackwards(stamp);  // remembers it
 
   figures.erase(std::remove_if(figures.begin(), figures.end(), [](const Segmentation& s) { return !s.has_figure(); }),
                 figures.end());
@@ -316,9 +314,9 @@ FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stam
   }
   for (size_t f = 0; f < figures.size(); ++f)
   {
-    if (a.track_of_figure[f] == -2)
+    if (a.track_of_figure[f] == Association::kMerged)
       frame.merged.push_back(std::move(figures[f]));
-    if (a.track_of_figure[f] != -1)
+    if (a.track_of_figure[f] != Association::kNone)
       continue;
     tracks_.emplace_back(next_id_++, tracker_params_, labelling_params_);
     results.push_back(observed(tracks_.back(), std::move(figures[f]), seen[f], stamp));

@@ -21,7 +21,7 @@ std::string FrameProcessor::setParams(const PipelineParams& params)
 void FrameProcessor::reset()
 {
   pipeline_.reset();
-  has_stamp_ = false;
+  stamps_.forget();
 }
 
 ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool want_debug)
@@ -31,7 +31,7 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
   try
   {
     cv::Mat mask;
-    ImageLimits limits;
+    ImageLimits limits;  // the pipeline's own, which a caller may have set
     limits.max_side = pipeline_.params().max_image_side;
     limits.max_pixels = pipeline_.params().max_image_pixels;
     frame.error = imageToMask(image, &mask, limits);
@@ -41,13 +41,11 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
       return frame;
     }
     // A looping bag or a restarted driver: the back window would mix two time lines.
-    if (has_stamp_ && image.header.stamp < last_stamp_)
+    if (stamps_.wentBackwards(image.header.stamp))
     {
       pipeline_.reset();
       frame.time_reset = true;
     }
-    has_stamp_ = true;
-    last_stamp_ = image.header.stamp;
 
     const FrameResult result = pipeline_.process(mask, image.header.stamp.toSec());
     if (!result.ok)

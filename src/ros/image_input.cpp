@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <sstream>
@@ -33,22 +34,29 @@ EncodingInfo encodingInfo(const std::string& encoding)
   return {};
 }
 
-}  // namespace
-
-bool isSupportedEncoding(const std::string& encoding)
+const std::vector<std::string>& maskEncodings()
 {
-  return encodingInfo(encoding).cv_type >= 0;
+  static const std::vector<std::string> encodings = {enc::MONO8, enc::TYPE_8UC1, enc::BGR8,   enc::RGB8,
+                                                     enc::BGRA8, enc::RGBA8,    enc::MONO16, enc::TYPE_16UC1};
+  return encodings;
 }
 
-std::string imageToMask(const sensor_msgs::Image& msg, cv::Mat* mask, const ImageLimits& limits)
+// "a, b or c"
+std::string listOf(const std::vector<std::string>& names)
 {
-  if (mask == nullptr)
-    return "internal error: no output mask";
-  mask->release();
-  const EncodingInfo info = encodingInfo(msg.encoding);
-  if (info.cv_type < 0)
-    return "unsupported encoding '" + msg.encoding +
-           "' (expected mono8, 8UC1, bgr8, rgb8, bgra8, rgba8, mono16 or 16UC1)";
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return out;
+}
+
+}  // namespace
+
+std::string checkImage(const sensor_msgs::Image& msg, const std::vector<std::string>& encodings,
+                       const ImageLimits& limits)
+{
+  if (std::find(encodings.begin(), encodings.end(), msg.encoding) == encodings.end())
+    return "unsupported encoding '" + msg.encoding + "' (expected " + listOf(encodings) + ")";
   std::ostringstream why;
   if (msg.width == 0 || msg.height == 0)
   {
@@ -64,15 +72,24 @@ std::string imageToMask(const sensor_msgs::Image& msg, cv::Mat* mask, const Imag
         << limits.max_pixels << " px)";
     return why.str();
   }
-  const uint64_t row_bytes = width * static_cast<uint64_t>(CV_ELEM_SIZE(info.cv_type));
+  uint64_t channel_bytes = 0, row_bytes = 0;
+  try
+  {
+    channel_bytes = static_cast<uint64_t>(enc::bitDepth(msg.encoding)) / 8;
+    row_bytes = width * channel_bytes * static_cast<uint64_t>(enc::numChannels(msg.encoding));
+  }
+  catch (const std::exception& e)  // an encoding of `encodings` that image_encodings does not know
+  {
+    return "encoding '" + msg.encoding + "' has no known pixel size: " + e.what();
+  }
   if (step < row_bytes)
   {
     why << "step " << step << " is smaller than width * bytes per pixel = " << row_bytes << " for " << msg.encoding;
     return why.str();
   }
-  if (step % static_cast<uint64_t>(CV_ELEM_SIZE1(info.cv_type)) != 0)
+  if (channel_bytes > 1 && step % channel_bytes != 0)
   {
-    why << "step " << step << " is not a multiple of the " << CV_ELEM_SIZE1(info.cv_type) << "-byte channel size of "
+    why << "step " << step << " is not a multiple of the " << channel_bytes << "-byte channel size of "
         << msg.encoding;
     return why.str();
   }
@@ -82,6 +99,25 @@ std::string imageToMask(const sensor_msgs::Image& msg, cv::Mat* mask, const Imag
     why << "data size " << msg.data.size() << " does not match step * height = " << step * height;
     return why.str();
   }
+  return std::string();
+}
+
+bool isSupportedEncoding(const std::string& encoding)
+{
+  const std::vector<std::string>& all = maskEncodings();
+  return std::find(all.begin(), all.end(), encoding) != all.end();
+}
+
+std::string imageToMask(const sensor_msgs::Image& msg, cv::Mat* mask, const ImageLimits& limits)
+{
+  if (mask == nullptr)
+    return "internal error: no output mask";
+  mask->release();
+  const std::string bad = checkImage(msg, maskEncodings(), limits);
+  if (!bad.empty())
+    return bad;
+  const EncodingInfo info = encodingInfo(msg.encoding);
+  const uint64_t width = msg.width, height = msg.height, step = msg.step;
   try
   {
     // Only read through this header: the message's data is const.

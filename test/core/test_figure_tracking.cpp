@@ -133,7 +133,7 @@ TEST(FigureAssociation, BlobOverTwoPredictionsAndLargerThanEitherIsAMerge)
   Association a = associate(tracks, {figure(130, 100, 1700, blob_box)}, p);
   EXPECT_EQ(a.merge_of_track, (std::vector<int>{0, 0}));
   EXPECT_EQ(a.figure_of_track, (std::vector<int>{-1, -1}));  // neither is updated from the blob
-  EXPECT_EQ(a.track_of_figure, (std::vector<int>{-2}));      // and it starts no track
+  EXPECT_EQ(a.track_of_figure, (std::vector<int>{Association::kMerged}));  // and it starts no track
   // Not larger than one person: one of them simply continues, the other is unseen.
   a = associate(tracks, {figure(105, 100, 1100, blob_box)}, p);
   EXPECT_EQ(a.figure_of_track, (std::vector<int>{0, -1}));

@@ -236,6 +236,41 @@ TEST(ImageInput, NullOutputIsAnErrorNotACrash)
   EXPECT_FALSE(imageToMask(toImageMsg(drawFigure(), enc::MONO8), nullptr).empty());
 }
 
+// ---- the one image check of every nodelet (checkImage) ---------------------------------------------
+
+TEST(ImageCheck, OnlyTheListedEncodingsPassAndTheRefusalNamesThem)
+{
+  const sensor_msgs::Image msg = toImageMsg(cv::Mat::zeros(4, 5, CV_8UC3), enc::BGR8);
+  EXPECT_EQ(checkImage(msg, {enc::BGR8, enc::MONO8}), "");
+  EXPECT_EQ(checkImage(msg, {enc::RGB8, enc::MONO8}), "unsupported encoding 'bgr8' (expected rgb8 or mono8)");
+}
+
+TEST(ImageCheck, DataLongerOrShorterThanStepTimesHeightIsRefused)
+{
+  sensor_msgs::Image msg = toImageMsg(cv::Mat::zeros(4, 5, CV_8UC3), enc::BGR8);
+  msg.data.push_back(0);
+  EXPECT_NE(checkImage(msg, {enc::BGR8}).find("data size"), std::string::npos);
+  msg.data.resize(msg.data.size() - 2);
+  EXPECT_NE(checkImage(msg, {enc::BGR8}).find("data size"), std::string::npos);
+}
+
+TEST(ImageCheck, DepthEncodingsNeedWholeChannelsPerStep)
+{
+  sensor_msgs::Image msg;  // a 32FC1 depth image, 3x2
+  msg.encoding = enc::TYPE_32FC1;
+  msg.width = 3;
+  msg.height = 2;
+  msg.step = 12;
+  msg.data.resize(24);
+  EXPECT_EQ(checkImage(msg, {enc::TYPE_32FC1, enc::TYPE_16UC1}), "");
+  msg.step = 10;  // less than 3 * 4 bytes
+  msg.data.resize(20);
+  EXPECT_NE(checkImage(msg, {enc::TYPE_32FC1}).find("smaller than width"), std::string::npos);
+  msg.step = 14;  // not a multiple of 4
+  msg.data.resize(28);
+  EXPECT_NE(checkImage(msg, {enc::TYPE_32FC1}).find("not a multiple"), std::string::npos);
+}
+
 // ---- conversions ---------------------------------------------------------------------------------
 
 TEST(Conversions, RoiCoversTheBoxWithWholePixels)

@@ -5,6 +5,7 @@
 #include <torso_tracker/pipeline.hpp>
 #include <torso_tracker/ros/image_input.hpp>
 #include <torso_tracker/ros/msgs.hpp>
+#include <torso_tracker/stamp_order.hpp>
 
 #include <sensor_msgs/Image.h>
 
@@ -70,9 +71,8 @@ private:
   Pipeline pipeline_;
   DebugDrawer debug_drawer_;  ///< keeps the debug image's buffer and legend from frame to frame
   FrameCounters counters_;
-  bool has_stamp_ = false;
   bool record_features_ = false;
-  ros::Time last_stamp_;
+  StampOrder<ros::Time> stamps_;
 };
 
 }  // namespace torso_tracker
