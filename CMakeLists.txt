@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.0.2)
+cmake_minimum_required(VERSION 3.13)  # add_link_options, target_link_options
 project(torso_tracker)
 
 if(NOT CMAKE_BUILD_TYPE)
@@ -18,10 +18,20 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib image_transport cv_bridge sensor_msgs geometry_msgs std_msgs
-  dynamic_reconfigure message_generation rosbag)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio tracking)
+  dynamic_reconfigure message_generation rosbag roslib)
+# video: BackgroundSubtractorMOG2/KNN (src/core/background_subtraction.cpp); videoio: track_bag's reader.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio video)
 find_package(CGAL REQUIRED)
-find_package(Eigen3 REQUIRED NO_MODULE)  # the config file: CGAL's FindEigen3 module has no Eigen3::Eigen target
+# The generated Python messages and the libraries go to the devel space's Python and lib folders. catkin's
+# cached environment (the one ctest and catkin_make run_tests use) lists a folder only if it exists when it is
+# written, so on a first configure the rostests' `import torso_tracker.msg` failed: make them and refresh the
+# cache, as catkin_python_setup() does. (The Makefile used to configure twice for this.)
+if(NOT EXISTS "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}" OR
+   NOT EXISTS "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_LIB_DESTINATION}")
+  file(MAKE_DIRECTORY "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}"
+                      "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_LIB_DESTINATION}")
+  safe_execute_process(COMMAND ${GENERATE_ENVIRONMENT_CACHE_COMMAND})
+endif()
 find_package(yaml-cpp REQUIRED)  # parameter files, read as rosparam's C++ side does (not OpenCV's FileStorage)
 
 file(GLOB TORSO_TRACKER_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
@@ -37,7 +47,7 @@ catkin_package(
                  dynamic_reconfigure message_runtime rosbag
   DEPENDS OpenCV)
 
-# ---- ROS-free core: OpenCV, CGAL, Eigen only ------------------------------------------------------
+# ---- ROS-free core: OpenCV and CGAL only ----------------------------------------------------------
 add_library(torso_tracker_core
   src/core/preprocessing.cpp
   src/core/contour_sampling.cpp
@@ -78,17 +88,19 @@ add_custom_target(torso_tracker_param_tables DEPENDS ${TORSO_TRACKER_TABLE_HEADE
 add_dependencies(torso_tracker_core torso_tracker_param_tables)
 target_include_directories(torso_tracker_core PUBLIC include ${OpenCV_INCLUDE_DIRS}
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/param_tables> PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(torso_tracker_core PUBLIC ${OpenCV_LIBS} PRIVATE CGAL::CGAL Eigen3::Eigen)
+target_link_libraries(torso_tracker_core PUBLIC ${OpenCV_LIBS} PRIVATE CGAL::CGAL)
 
 # ---- ROS layer -----------------------------------------------------------------------------------
 include_directories(include ${catkin_INCLUDE_DIRS})
 
 add_library(torso_tracker_ros src/ros/conversions.cpp src/ros/parameters.cpp src/ros/image_input.cpp
-  src/ros/frame_processor.cpp src/ros/lazy_input.cpp src/ros/exceptions.cpp src/ros/feature_csv.cpp)
+  src/ros/frame_processor.cpp src/ros/lazy_input.cpp src/ros/exceptions.cpp src/ros/feature_csv.cpp
+  src/ros/camera_front_end.cpp)
 target_link_libraries(torso_tracker_ros torso_tracker_core yaml-cpp ${catkin_LIBRARIES})
 add_dependencies(torso_tracker_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-add_library(torso_tracker_nodelet src/ros/torso_tracker_nodelet.cpp)
+# One plugin library, every nodelet a class of it (nodelet_plugins.xml: lib/libtorso_tracker_nodelet).
+add_library(torso_tracker_nodelet src/ros/torso_tracker_nodelet.cpp src/ros/silhouette_nodelet.cpp)
 target_link_libraries(torso_tracker_nodelet torso_tracker_ros ${catkin_LIBRARIES})
 
 add_executable(torso_tracker_node src/ros/torso_tracker_node.cpp)
@@ -105,7 +117,7 @@ install(TARGETS torso_tracker_node track_bag RUNTIME DESTINATION ${CATKIN_PACKAG
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch cfg config rviz rosbag DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(PROGRAMS scripts/generate_sequences.py scripts/evaluate
+install(PROGRAMS scripts/generate_sequences.py scripts/evaluate scripts/generate_camera_bag.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION} OPTIONAL)
 
 # ---- Benchmarks (make bench) ---------------------------------------------------------------------
@@ -133,15 +145,19 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/track_bag.test)
   # Launch-file YAML with hostile values: rejected alone, rosparam and dynparam report what runs.
   add_rostest(test/ros/launch_params.test)
+  # The silhouette nodelet on its own: encodings, malformed images, header copy, laziness.
+  add_rostest(test/ros/silhouette_nodelet.test)
+  # camera_pipeline.launch on a generated camera bag: one TorsoStamped per frame, torso IoU floor.
+  add_rostest(test/ros/camera_pipeline.test)
+  # track_bag --camera on generated camera videos, PNG folders and bags.
+  add_rostest(test/ros/track_bag_camera.test)
   add_dependencies(tests torso_tracker_nodelet torso_tracker_node track_bag)
 
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)  # every launch file parses and names existing packages and nodes
 endif()
 
-# ---- Feature modules: each cmake/*.cmake adds its own targets, tests and install rules -------------
-file(GLOB TORSO_TRACKER_MODULES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/*.cmake)
-list(SORT TORSO_TRACKER_MODULES)
-foreach(module ${TORSO_TRACKER_MODULES})
-  include(${module})
-endforeach()
+# ---- Feature modules: each adds only its own targets, tests and install rules ---------------------
+include(cmake/reliability.cmake)  # reliability rostests (docs/reliability.md)
+include(cmake/perf.cmake)         # benchmarks and the latency probe, not built by default
+include(cmake/install.cmake)      # install rules the install-space check needs

@@ -27,13 +27,11 @@ help:
 deps:
 	@$(REPO)/scripts/install_deps.sh
 
-# Configured twice: catkin's setup_cached.sh (the environment of ctest) lists only devel folders that
-# existed at configure time.
+# Configured once: CMakeLists.txt makes the devel Python folder before catkin writes setup_cached.sh.
 build: deps
 	@mkdir -p $(ROS_HOME)
 	cmake -S $(REPO) -B $(BUILD) $(CMAKE_FLAGS)
 	$(MAKE) -C $(BUILD) -j$(JOBS)
-	cmake $(BUILD) > /dev/null
 	@mkdir -p $(BUILD)/devel
 	@for sh in bash sh zsh; do \
 	  printf '# Forwards to the devel space (see DEVEL in the Makefile).\n. "%s/setup.%s"\n' "$(DEVEL)" $$sh \

@@ -27,7 +27,6 @@
   <exec_depend>message_runtime</exec_depend>
   <build_depend>libopencv-dev</build_depend>
   <build_depend>libcgal-dev</build_depend>
-  <build_depend>eigen</build_depend>
   <depend>yaml-cpp</depend>
 
   <test_depend>rostest</test_depend>

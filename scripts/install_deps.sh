@@ -1,5 +1,5 @@
 #!/bin/bash
-# Installs the Debian 12 packages torso_tracker needs (ROS 1 from Debian, OpenCV, CGAL, Eigen, test tools).
+# Installs the Debian 12 packages torso_tracker needs (ROS 1 from Debian, OpenCV, CGAL, test tools).
 # Idempotent and non-interactive: does nothing when all are installed. Extra package names may be given
 # as arguments (scripts/demo.sh passes rviz for RVIZ=1).
 set -eo pipefail
@@ -15,7 +15,7 @@ PACKAGES=(
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   librosbag-dev python3-rosbag
   librostest-dev python3-rostest python3-roslaunch python3-rosmaster rosout rosbash
-  libcgal-dev libeigen3-dev libgtest-dev libyaml-cpp-dev
+  libcgal-dev libgtest-dev libyaml-cpp-dev
   python3-rostopic python3-rosnode python3-rosmsg
   python3-opencv python3-numpy libbenchmark-dev
   opencv-doc python3-pil libroslib-dev  # vtest.avi for make evaluate, its GIF; track_bag finds config/ via roslib
