@@ -1,0 +1,47 @@
+#include "png_header.hpp"
+
+#include <torso_tracker/pipeline.hpp>
+
+#include <cstring>
+#include <fstream>
+
+namespace torso_tracker
+{
+namespace track_bag
+{
+
+// Width and height from a PNG's IHDR chunk (bytes 16..23 of the file); false if it does not start like a PNG.
+bool pngHeaderSize(const std::string& file, uint32_t* width, uint32_t* height)
+{
+  std::ifstream f(file, std::ios::binary);
+  unsigned char b[24] = {0};
+  f.read(reinterpret_cast<char*>(b), sizeof b);
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (f.gcount() != static_cast<std::streamsize>(sizeof b) || std::memcmp(b, kSignature, 8) != 0 ||
+      std::memcmp(b + 12, "IHDR", 4) != 0)
+    return false;
+  auto be32 = [](const unsigned char* p) {
+    return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | uint32_t(p[3]);
+  };
+  *width = be32(b + 16);
+  *height = be32(b + 20);
+  return true;
+}
+
+// Why a PNG must not be decoded (larger than the tracker's size limit, read from its header), or "".
+std::string pngTooLarge(const std::string& file)
+{
+  uint32_t w = 0, h = 0;
+  if (!pngHeaderSize(file, &w, &h))
+    return std::string();  // not a PNG header: imread reports it
+  const torso_tracker::PipelineParams limits;
+  if (w <= static_cast<uint32_t>(limits.max_image_side) && h <= static_cast<uint32_t>(limits.max_image_side) &&
+      static_cast<uint64_t>(w) * h <= static_cast<uint64_t>(limits.max_image_pixels))
+    return std::string();
+  return "'" + file + "' is " + std::to_string(w) + "x" + std::to_string(h) + " by its header, beyond the size limit (" +
+         std::to_string(limits.max_image_side) + " px a side, " + std::to_string(limits.max_image_pixels) +
+         " px); not decoded";
+}
+
+}  // namespace track_bag
+}  // namespace torso_tracker
