@@ -22,8 +22,8 @@ echo "test_workspace: $WS, torso_tracker at $(git -C "$WS/src/torso_tracker" log
 cd "$WS"
 catkin_make -j"$JOBS" -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 > "$WS/catkin_make.log" 2>&1 ||
   { tail -n 40 "$WS/catkin_make.log"; echo "test_workspace: catkin_make failed ($WS/catkin_make.log)"; exit 1; }
-# shellcheck disable=SC1091
-source devel/setup.bash
+# Not sourced before run_tests: the tests must run from catkin's cached environment alone, as for a user who
+# runs the two commands in a row (that is where the first-configure bug showed).
 catkin_make -j"$JOBS" ${TESTS:-run_tests} > "$WS/run_tests.log" 2>&1 ||
   { tail -n 40 "$WS/run_tests.log"; echo "test_workspace: catkin_make ${TESTS:-run_tests} failed ($WS/run_tests.log)"; exit 1; }
 rc=0
