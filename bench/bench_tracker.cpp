@@ -1,7 +1,7 @@
 // Per-frame cost of the tracking step (TorsoTracker::update: area confidence, model update, distance map,
 // translation search, regression) on a synthetic stick figure moving at 2 px/frame, at 320x240 and
 // 640x480 scale. Run with --benchmark_repetitions=10 for the median.
-#include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/torso_tracking.hpp>
 
 #include <benchmark/benchmark.h>
 #include <opencv2/imgproc.hpp>

@@ -19,7 +19,7 @@ PACKAGES=(
   python3-rostopic python3-rosnode python3-rosmsg
   python3-opencv python3-numpy libbenchmark-dev
   opencv-doc python3-pil libroslib-dev  # vtest.avi for make evaluate, its GIF; track_bag finds config/ via roslib
-  cmake make g++
+  cmake make g++ universal-ctags  # scripts/long_functions.py (make test)
   "$@"
 )
 

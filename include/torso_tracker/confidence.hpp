@@ -6,7 +6,7 @@
 #pragma once
 
 #include <torso_tracker/figure_tracking.hpp>
-#include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/torso_tracking.hpp>
 
 #include <opencv2/core.hpp>
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include <torso_tracker/body_labelling.hpp>
-#include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/torso_tracking.hpp>
 #include <torso_tracker/stamp_order.hpp>
 #include <torso_tracker/types.hpp>
 
@@ -144,6 +144,8 @@ private:
   TrackPrediction predict(const Track& track, double stamp) const;
   FigureResult observed(Track& track, Segmentation segmentation, const FigureObservation& seen, double stamp);
   FigureResult unseen(Track& track, const FigureObservation* merge, double stamp);
+  /// Drop the track after this frame's ageing: unconfirmed and missed, or missed / occluded too long.
+  bool expired(const Track& track) const;
 
   FigureTrackingParams params_;
   TrackerParams tracker_params_;

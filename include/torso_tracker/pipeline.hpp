@@ -7,7 +7,7 @@
 #include <torso_tracker/figure_tracking.hpp>
 #include <torso_tracker/flow_segmentation.hpp>
 #include <torso_tracker/preprocessing.hpp>
-#include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/torso_tracking.hpp>
 #include <torso_tracker/types.hpp>
 
 #include <string>

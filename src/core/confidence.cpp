@@ -103,6 +103,42 @@ double boxIoU(const cv::Rect2f& a, const cv::Rect2f& b)
   return uni > 0.0 ? inter / uni : 0.0;
 }
 
+namespace
+{
+// x[12], x[13], structure: a segment above the box (a head) and one below it (legs), other than the torso's own
+// (index ti). With the segment graph (Segmentation::links) and a torso segment: the head must be adjacent to it,
+// the legs at most two links away (through the pelvis); without it, any segment counts.
+void structureFeatures(const Segmentation& seg, int ti, const cv::Rect2f& box, ConfidenceFeatures* x)
+{
+  const int n = static_cast<int>(seg.segments.size());
+  std::vector<int> hops(static_cast<size_t>(n), seg.links.empty() || ti < 0 || ti >= n ? 0 : 3);
+  if (hops.size() > 0 && !seg.links.empty() && ti >= 0 && ti < n)
+  {
+    hops[static_cast<size_t>(ti)] = 0;
+    for (int round = 0; round < 2; ++round)
+      for (const SegmentLink& l : seg.links)
+        if (l.a >= 0 && l.b >= 0 && l.a < n && l.b < n)
+        {
+          int& ha = hops[static_cast<size_t>(l.a)];
+          int& hb = hops[static_cast<size_t>(l.b)];
+          ha = std::min(ha, hb + 1);
+          hb = std::min(hb, ha + 1);
+        }
+  }
+  for (int i = 0; i < n; ++i)
+  {
+    if (i == ti)
+      continue;
+    const cv::Point2f& c = seg.segments[static_cast<size_t>(i)].centroid;
+    const int h = hops[static_cast<size_t>(i)];
+    if (c.y < box.y && h <= 1)
+      (*x)[12] = 1.0;
+    if (c.y > box.y + box.height && h <= 2)
+      (*x)[13] = 1.0;
+  }
+}
+}  // namespace
+
 ConfidenceFeatures confidenceFeatures(const FigureResult& figure, const cv::Size& image, const cv::Rect2f* previous,
                                       const TrackerParams& tracker, int confirm_frames)
 {
@@ -130,34 +166,7 @@ ConfidenceFeatures confidenceFeatures(const FigureResult& figure, const cv::Size
     x[10] = boxIoU(ts.core_box.area() > 0.f ? ts.core_box : ts.box, box);
   }
   x[11] = std::min(2.0, n / 6.0);
-  // Structure: a segment above the box (a head) and one below it (legs), other than the torso's own. With the
-  // segment graph (Segmentation::links) and a torso segment: the head must be adjacent to it, the legs at most two
-  // links away (through the pelvis); without it, any segment counts.
-  std::vector<int> hops(static_cast<size_t>(n), seg.links.empty() || ti < 0 || ti >= n ? 0 : 3);
-  if (hops.size() > 0 && !seg.links.empty() && ti >= 0 && ti < n)
-  {
-    hops[static_cast<size_t>(ti)] = 0;
-    for (int round = 0; round < 2; ++round)
-      for (const SegmentLink& l : seg.links)
-        if (l.a >= 0 && l.b >= 0 && l.a < n && l.b < n)
-        {
-          int& ha = hops[static_cast<size_t>(l.a)];
-          int& hb = hops[static_cast<size_t>(l.b)];
-          ha = std::min(ha, hb + 1);
-          hb = std::min(hb, ha + 1);
-        }
-  }
-  for (int i = 0; i < n; ++i)
-  {
-    if (i == ti)
-      continue;
-    const cv::Point2f& c = seg.segments[static_cast<size_t>(i)].centroid;
-    const int h = hops[static_cast<size_t>(i)];
-    if (c.y < box.y && h <= 1)
-      x[12] = 1.0;
-    if (c.y > box.y + box.height && h <= 2)
-      x[13] = 1.0;
-  }
+  structureFeatures(seg, ti, box, &x);
   if (previous && previous->area() > 0.f)
   {
     x[14] = 1.0;

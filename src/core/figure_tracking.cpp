@@ -277,6 +277,14 @@ FigureResult FigureTracker::unseen(Track& track, const FigureObservation* merge,
   return r;
 }
 
+bool FigureTracker::expired(const Track& track) const
+{
+  // Inside a merge the blob is still in view: it is kept far longer than when it is lost altogether.
+  return !track.confirmed ? track.missed > 0
+                          : (track.merged ? track.occluded > params_.occlusion_frames
+                                          : track.missed - track.occluded > params_.hold_frames);
+}
+
 FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stamp)
 {
   FigureFrame frame;
@@ -331,11 +339,7 @@ FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stam
   {
     Track& track = tracks_[t];
     ++track.age;
-    // Inside a merge the blob is still in view: it is kept far longer than when it is lost altogether.
-    const bool drop = !track.confirmed ? track.missed > 0
-                                       : (track.merged ? track.occluded > params_.occlusion_frames
-                                                       : track.missed - track.occluded > params_.hold_frames);
-    if (drop)
+    if (expired(track))
       continue;
     FigureResult& r = results[t];
     r.track_id = track.id;

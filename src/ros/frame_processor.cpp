@@ -9,6 +9,33 @@
 namespace torso_tracker
 {
 
+namespace
+{
+// Per figure its confidence features (setRecordFeatures, issue 14).
+std::vector<ProcessedFrame::FigureFeatures> figureFeatures(const FrameResult& result)
+{
+  std::vector<ProcessedFrame::FigureFeatures> out;
+  for (size_t i = 0; i < result.figures.size() && i < result.confidence_features.size(); ++i)
+  {
+    const FigureResult& f = result.figures[i];
+    ProcessedFrame::FigureFeatures ff;
+    ff.track_id = f.track_id;
+    ff.primary = static_cast<int>(i) == result.primary;
+    ff.confirmed = f.confirmed;
+    ff.valid = f.torso.valid;
+    ff.state = toString(f.state);
+    ff.source = f.torso.source;
+    ff.box = f.torso.box;
+    ff.figure_box = f.figure_box;
+    ff.confidence = f.torso.confidence;
+    ff.area_confidence = f.torso.area_confidence;
+    ff.x = result.confidence_features[i];
+    out.push_back(std::move(ff));
+  }
+  return out;
+}
+}  // namespace
+
 FrameProcessor::FrameProcessor(const PipelineParams& params) : pipeline_(params)
 {
 }
@@ -57,23 +84,7 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
     frame.torso = toMsg(result, image.header, static_cast<int>(image.width), static_cast<int>(image.height));
     frame.torsos = toArrayMsg(result, image.header, static_cast<int>(image.width), static_cast<int>(image.height));
     if (record_features_)
-      for (size_t i = 0; i < result.figures.size() && i < result.confidence_features.size(); ++i)
-      {
-        const FigureResult& f = result.figures[i];
-        ProcessedFrame::FigureFeatures ff;
-        ff.track_id = f.track_id;
-        ff.primary = static_cast<int>(i) == result.primary;
-        ff.confirmed = f.confirmed;
-        ff.valid = f.torso.valid;
-        ff.state = toString(f.state);
-        ff.source = f.torso.source;
-        ff.box = f.torso.box;
-        ff.figure_box = f.figure_box;
-        ff.confidence = f.torso.confidence;
-        ff.area_confidence = f.torso.area_confidence;
-        ff.x = result.confidence_features[i];
-        frame.features.push_back(std::move(ff));
-      }
+      frame.features = figureFeatures(result);
     if (want_debug)
     {
       // A drawing failure must not cost the frame its TorsoStamped.

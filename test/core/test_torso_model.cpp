@@ -1,5 +1,5 @@
 // Equations 3.5, 3.6, 3.7 and the helpers of the torso model, on windows worked out by hand.
-#include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/torso_tracking.hpp>
 
 #include <gtest/gtest.h>
 

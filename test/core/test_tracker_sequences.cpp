@@ -1,6 +1,6 @@
 // The tracker over synthetic sequences: a stick figure's segments and contour built directly (no
 // segmentation code), moved, corrupted and interrupted.
-#include <torso_tracker/torso_model.hpp>
+#include <torso_tracker/torso_tracking.hpp>
 
 #include <opencv2/imgproc.hpp>
 
