@@ -37,6 +37,7 @@ torso_half_width: 1.05
 head_band: 0.5
 run_weight: 0.7
 run_quantile: 0.55
+lean_min_angle: 25.0
 label_parts: true
 carve_torso: true
 part_window: 7
@@ -50,6 +51,7 @@ gate_area_ratio: 3.0
 merge_area_ratio: 1.4
 hold_frames: 30
 confirm_frames: 3
+publish_unconfirmed: false
 # ROS layer (read once at start):
 queue_size: 1
 lazy: true

@@ -270,23 +270,36 @@ void loop(const Options& opt, Source* source, torso_tracker::CameraFrontEnd* fro
   }
 }
 
-// --params and --confidence-model into the processor; 0, or the exit status of the error (reported).
+// With --camera, what camera_pipeline.launch loads: the package's config/camera.yaml (tracker parameters) and
+// config/camera_confidence_model.yaml, unless given; empty when not found.
+std::string cameraDefault(const Options& opt, const std::string& given, const std::string& file)
+{
+  if (!opt.camera || !given.empty())
+    return given;
+  const std::string pkg = ros::package::getPath("torso_tracker");
+  return !pkg.empty() && fileReadable(pkg + "/config/" + file) ? pkg + "/config/" + file : std::string();
+}
+
+// --params and --confidence-model (with --camera: the camera defaults) into the processor; 0, or the exit status
+// of the error (reported).
 int configureProcessor(const Options& opt, torso_tracker::FrameProcessor* processor)
 {
   torso_tracker::TorsoTrackerConfig config = torso_tracker::defaultConfig();
-  if (!opt.params.empty())
+  const std::string params = cameraDefault(opt, opt.params, "camera.yaml");
+  const std::string confidence_model = cameraDefault(opt, opt.confidence_model, "camera_confidence_model.yaml");
+  if (!params.empty())
   {
-    const std::string error = torso_tracker::loadConfigFile(opt.params, &config);
+    const std::string error = torso_tracker::loadConfigFile(params, &config);
     if (!error.empty())
       return usageFail(error);  // a bad --params file is a bad argument: exit 2 before any output
   }
   torso_tracker::PipelineParams pipeline_params = torso_tracker::toPipelineParams(config);
-  if (opt.confidence_model.empty() && !torso_tracker::defaultConfidenceModelError().empty())
+  if (confidence_model.empty() && !torso_tracker::defaultConfidenceModelError().empty())
     std::cerr << "track_bag: warning: " << torso_tracker::defaultConfidenceModelError()
               << "; publishing the thesis's area confidence" << std::endl;
-  if (!opt.confidence_model.empty())
+  if (!confidence_model.empty())
   {
-    const std::string error = torso_tracker::loadConfidenceModel(opt.confidence_model, &pipeline_params.confidence_model);
+    const std::string error = torso_tracker::loadConfidenceModel(confidence_model, &pipeline_params.confidence_model);
     if (!error.empty())
       return fail(error);
   }
