@@ -1,4 +1,4 @@
-// libFuzzer harness: random bytes as a PNG of a track_bag input folder (track_bag_input.hpp readPng): never a
+// libFuzzer harness: random bytes as a PNG of a track_bag input folder (src/ros/track_bag/folder_source.cpp readPng): never a
 // crash, a hang or a decode beyond the size limit; the frame is an image or a reason (track_bag_input_fuzz.hpp).
 #include "track_bag_input_fuzz.hpp"
 

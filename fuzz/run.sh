@@ -23,6 +23,8 @@ mkdir -p "$OUT/generated/torso_tracker"
   "$OUT/generated/torso_tracker/TorsoTrackerParams.h" TORSO_TRACKER_PARAMS
 /usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/Silhouette.cfg" \
   "$OUT/generated/torso_tracker/SilhouetteParams.h" TORSO_TRACKER_SILHOUETTE_PARAMS
+/usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/DepthSilhouette.cfg" \
+  "$OUT/generated/torso_tracker/DepthSilhouetteParams.h" TORSO_TRACKER_DEPTH_PARAMS
 FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -frounding-math -I$ROOT/include -I$OUT/generated -I/usr/include/opencv4"
 CORE=$(cd "$ROOT/src/core" && ls *.cpp | sed "s/\.cpp$//")  # every core stage
 objs=()
@@ -40,16 +42,18 @@ DEVEL=${FUZZ_DEVEL:-$ROOT/.devel}
 ROS_LIBS="-ldynamic_reconfigure_config_init_mutex -lroscpp -lrosconsole -lroscpp_serialization -lrostime -lxmlrpcpp \
   -lcpp_common -lyaml-cpp -lboost_system"
 harnesses=(fuzz_pipeline fuzz_segmentation)
-# track_bag's input readers (src/ros/track_bag_input.cpp, through include/torso_tracker/ros/track_bag_input.hpp)
+# track_bag's input readers (src/ros/track_bag/{source,bag_source,folder_source,video_source,png_header}.cpp,
+# through src/ros/track_bag/source.hpp)
 # and the tracker's image conversion (src/ros/image_input.cpp) behind them.
 INPUT_LIBS="-lopencv_imgcodecs -lopencv_videoio -lcv_bridge -lrosbag -lrosbag_storage -lroscpp_serialization \
   -lrostime -lcpp_common -lroslz4 -lboost_system -lboost_filesystem"
 ROS_INC="-I/usr/include/xmlrpcpp -I/usr/include/pluginlib -I/usr/include/class_loader -I/usr/include/ament_index_cpp \
   -I/usr/include/rcpputils -I/usr/include/rcutils"  # rosbag's headers need these (as CMake's catkin_INCLUDE_DIRS)
 input_objs=()
-for f in track_bag_input image_input; do
-  o="$OUT/$f.o"
-  if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/$f.cpp" "$ROOT/include" -newer "$o" -name '*.*' | head -1)" ]; then
+for f in track_bag/source track_bag/bag_source track_bag/folder_source track_bag/video_source track_bag/png_header \
+  image_input; do
+  o="$OUT/${f//\//_}.o"
+  if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/$f.cpp" "$ROOT/include" "$ROOT/src/ros/track_bag" -newer "$o" -name '*.*' | head -1)" ]; then
     clang++ $FLAGS $ROS_INC -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/$f.cpp" -o "$o" &
   fi
   input_objs+=("$o")

@@ -4,7 +4,8 @@
 #pragma once
 
 #include <torso_tracker/ros/image_input.hpp>
-#include <torso_tracker/ros/track_bag_input.hpp>
+// track_bag's sources as the tool runs them (src/ros/track_bag/{bag,folder,video}_source.cpp).
+#include "../src/ros/track_bag/source.hpp"
 
 #include <unistd.h>
 
