@@ -1,4 +1,4 @@
-// libFuzzer harness: random bytes as a track_bag input bag (track_bag_input.hpp openBag): open refuses it with a
+// libFuzzer harness: random bytes as a track_bag input bag (src/ros/track_bag/bag_source.cpp openBagSource): open refuses it with a
 // message (or a std::exception, which track_bag's main reports, exit 1), or every message read is consistent
 // (track_bag_input_fuzz.hpp); a corrupted message is a std::runtime_error naming it (exit 1). Anything else
 // escapes and is a crash.
@@ -13,7 +13,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   std::unique_ptr<torso_tracker::track_bag::Source> source;
   try
   {
-    if (!torso_tracker::track_bag::openBag(path, "/silhouette", &source).empty())
+    std::string error;
+    source = torso_tracker::track_bag::openBagSource(path, "/silhouette", &error);
+    if (!error.empty())
       return 0;
   }
   catch (const std::exception&)

@@ -1,4 +1,4 @@
-// libFuzzer harness: random bytes as a track_bag input video (track_bag_input.hpp openVideo, OpenCV's
+// libFuzzer harness: random bytes as a track_bag input video (src/ros/track_bag/video_source.cpp openVideoSource, OpenCV's
 // VideoCapture): open refuses it or every frame read (at most kFrames) is consistent (track_bag_input_fuzz.hpp);
 // grey and --camera (colour) both; rewind works or says it failed.
 #include "track_bag_input_fuzz.hpp"
@@ -12,10 +12,12 @@ constexpr int kFrames = 8;
 
 void readAll(const std::string& path, bool camera)
 {
-  torso_tracker::track_bag::InputOptions opt;
+  torso_tracker::track_bag::Options opt;
   opt.camera = camera;
   std::unique_ptr<torso_tracker::track_bag::Source> source;
-  if (!torso_tracker::track_bag::openVideo(path, opt, &source).empty())
+  std::string error;
+  source = torso_tracker::track_bag::openVideoSource(opt, path, &error);
+  if (!error.empty())
     return;
   torso_tracker::track_bag::Frame frame;
   for (int i = 0; i < kFrames && source->next(&frame); ++i)

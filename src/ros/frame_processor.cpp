@@ -16,6 +16,33 @@ namespace
 constexpr size_t kLargeFrameBytes = size_t(8) << 20;
 }  // namespace
 
+namespace
+{
+// Per figure its confidence features (setRecordFeatures, issue 14).
+std::vector<ProcessedFrame::FigureFeatures> figureFeatures(const FrameResult& result)
+{
+  std::vector<ProcessedFrame::FigureFeatures> out;
+  for (size_t i = 0; i < result.figures.size() && i < result.confidence_features.size(); ++i)
+  {
+    const FigureResult& f = result.figures[i];
+    ProcessedFrame::FigureFeatures ff;
+    ff.track_id = f.track_id;
+    ff.primary = static_cast<int>(i) == result.primary;
+    ff.confirmed = f.confirmed;
+    ff.valid = f.torso.valid;
+    ff.state = toString(f.state);
+    ff.source = f.torso.source;
+    ff.box = f.torso.box;
+    ff.figure_box = f.figure_box;
+    ff.confidence = f.torso.confidence;
+    ff.area_confidence = f.torso.area_confidence;
+    ff.x = result.confidence_features[i];
+    out.push_back(std::move(ff));
+  }
+  return out;
+}
+}  // namespace
+
 FrameProcessor::FrameProcessor(const PipelineParams& params) : pipeline_(params)
 {
 }
@@ -28,7 +55,7 @@ std::string FrameProcessor::setParams(const PipelineParams& params)
 void FrameProcessor::reset()
 {
   pipeline_.reset();
-  has_stamp_ = false;
+  stamps_.forget();
 }
 
 // glibc keeps what a huge frame freed: freeing a block it had mmapped raises its mmap threshold to that block's
@@ -55,7 +82,7 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
   try
   {
     cv::Mat mask;
-    ImageLimits limits;
+    ImageLimits limits;  // the pipeline's own, which a caller may have set
     limits.max_side = pipeline_.params().max_image_side;
     limits.max_pixels = pipeline_.params().max_image_pixels;
     frame.error = imageToMask(image, &mask, limits);
@@ -65,13 +92,11 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
       return frame;
     }
     // A looping bag or a restarted driver: the back window would mix two time lines.
-    if (has_stamp_ && image.header.stamp < last_stamp_)
+    if (stamps_.wentBackwards(image.header.stamp))
     {
       pipeline_.reset();
       frame.time_reset = true;
     }
-    has_stamp_ = true;
-    last_stamp_ = image.header.stamp;
 
     const FrameResult result = pipeline_.process(mask, image.header.stamp.toSec());
     if (!result.ok)
@@ -83,23 +108,7 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
     frame.torso = toMsg(result, image.header, static_cast<int>(image.width), static_cast<int>(image.height));
     frame.torsos = toArrayMsg(result, image.header, static_cast<int>(image.width), static_cast<int>(image.height));
     if (record_features_)
-      for (size_t i = 0; i < result.figures.size() && i < result.confidence_features.size(); ++i)
-      {
-        const FigureResult& f = result.figures[i];
-        ProcessedFrame::FigureFeatures ff;
-        ff.track_id = f.track_id;
-        ff.primary = static_cast<int>(i) == result.primary;
-        ff.confirmed = f.confirmed;
-        ff.valid = f.torso.valid;
-        ff.state = toString(f.state);
-        ff.source = f.torso.source;
-        ff.box = f.torso.box;
-        ff.figure_box = f.figure_box;
-        ff.confidence = f.torso.confidence;
-        ff.area_confidence = f.torso.area_confidence;
-        ff.x = result.confidence_features[i];
-        frame.features.push_back(std::move(ff));
-      }
+      frame.features = figureFeatures(result);
     if (want_debug)
     {
       // A drawing failure must not cost the frame its TorsoStamped.

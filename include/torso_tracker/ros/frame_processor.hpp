@@ -5,6 +5,7 @@
 #include <torso_tracker/pipeline.hpp>
 #include <torso_tracker/ros/image_input.hpp>
 #include <torso_tracker/ros/msgs.hpp>
+#include <torso_tracker/stamp_order.hpp>
 
 #include <sensor_msgs/Image.h>
 
@@ -72,9 +73,8 @@ private:
   Pipeline pipeline_;
   DebugDrawer debug_drawer_;  ///< keeps the debug image's buffer and legend from frame to frame
   FrameCounters counters_;
-  bool has_stamp_ = false;
   bool record_features_ = false;
-  ros::Time last_stamp_;
+  StampOrder<ros::Time> stamps_;
   int frames_since_large_ = -1;  ///< frames since one of more than kLargeFrameBytes, -1: none yet
 };
 
