@@ -110,13 +110,25 @@ std::string bagStructureError(const std::string& path)
   f.seekg(0, std::ios::end);
   const uint64_t size = static_cast<uint64_t>(std::max<std::streamoff>(0, f.tellg()));
   f.seekg(0);
-  char magic[13] = {0};
-  f.read(magic, sizeof magic);
-  if (f.gcount() != 13 || std::memcmp(magic, "#ROSBAG V2.0\n", 13) != 0)
+  // rosbag takes the version from "#ROS%s V%d.%d" of everything up to the first '\n' (so "#ROSBAG V2.0 junk\n"
+  // is a 2.0 bag too, fuzz_track_bag_bag's third find), its %s into a 100-byte buffer.
+  constexpr size_t kMaxVersionLine = 4096;  // a real one is 13 bytes
+  std::string line;
+  for (char c; line.size() <= kMaxVersionLine && f.get(c) && c != '\n';)
+    line.push_back(c);
+  if (line.size() > kMaxVersionLine)
+    return "its first line (the version) is longer than " + std::to_string(kMaxVersionLine) + " bytes";
+  const size_t name_end = line.find_first_of(" \t\r\v\f", 4);
+  if (line.compare(0, 4, "#ROS") == 0 && (name_end == std::string::npos ? line.size() : name_end) - 4 >= 100)
+    return "its version line names a format longer than 99 characters";
+  char name[100];
+  int major = 0, minor = 0;
+  if (std::sscanf(line.c_str(), "#ROS%99s V%d.%d", name, &major, &minor) != 3 || major * 100 + minor != 200)
     return std::string();  // not a 2.0 bag: rosbag says what it is
   // rosbag allocates and parses what a record's lengths claim: a few bytes could cost 4 GB or read past a buffer.
   // Every record (header, chunk and the records of an uncompressed one, connection, index, chunk info) must fit.
-  return walkRecords(f, 13, size, "file");
+  f.clear();
+  return walkRecords(f, line.size() + 1, size, "file");
 }
 
 namespace
