@@ -467,6 +467,12 @@ bool foldOnce(const std::map<std::pair<int, int>, Chord>& chords, double min_are
 }
 
 // Moments, boxes and the ball of each segment from its triangles.
+// A triangle's second moment along one axis is A/6 times this of its corners' coordinates: a^2 + b^2 + c^2 + ab + ac + bc.
+double squareSum(double a, double b, double c)
+{
+  return a * a + b * b + c * c + a * b + a * c + b * c;
+}
+
 void measureSegments(const FlowDiscretization& flow, const std::vector<int>& tri_segment, Segmentation& seg)
 {
   const size_t k = seg.segments.size();
@@ -479,9 +485,8 @@ void measureSegments(const FlowDiscretization& flow, const std::vector<int>& tri
     seg.segments[s].area += t.area;
     const cv::Point2f c = (t.p[0] + t.p[1] + t.p[2]) / 3.f;
     moment[s] += cv::Point2d(c.x, c.y) * t.area;
-    // Second moment of a triangle: A/6 (x1^2 + x2^2 + x3^2 + x1 x2 + x1 x3 + x2 x3), same for y.
-    const auto sq = [](double a, double b, double c) { return a * a + b * b + c * c + a * b + a * c + b * c; };
-    moment2[s] += cv::Point2d(sq(t.p[0].x, t.p[1].x, t.p[2].x), sq(t.p[0].y, t.p[1].y, t.p[2].y)) * (t.area / 6.0);
+    moment2[s] += cv::Point2d(squareSum(t.p[0].x, t.p[1].x, t.p[2].x), squareSum(t.p[0].y, t.p[1].y, t.p[2].y)) *
+                  (t.area / 6.0);
     for (const auto& p : t.p)
     {
       box_min[s] = cv::Point2f(std::min(box_min[s].x, p.x), std::min(box_min[s].y, p.y));
@@ -622,6 +627,7 @@ Segmentation buildSegments(const FlowDiscretization& flow, GroupMerger& merger)
   }
   return seg;
 }
+
 // The thick part's principal axis (Segmentation::body_axis): second moments of the triangles whose circumradius
 // is at least kThickRadius of the largest. Limbs are thinner than that and leave it out; so does a head.
 void measureBodyAxis(const FlowDiscretization& flow, Segmentation& seg)
@@ -636,14 +642,13 @@ void measureBodyAxis(const FlowDiscretization& flow, Segmentation& seg)
   {
     if (!(t.radius >= kThickRadius * r_max) || !(t.area > 0.0))
       continue;
-    // Second moments of a triangle about the origin: A/6 (sum x_i^2 + sum_{i<j} x_i x_j), A/12 (... xy).
+    // Mixed second moment of a triangle about the origin: A/12 (2 sum x_i y_i + sum_{i!=j} x_i y_j).
     const cv::Point2d p0(t.p[0]), p1(t.p[1]), p2(t.p[2]);
     a += t.area;
     mx += t.area * (p0.x + p1.x + p2.x) / 3.0;
     my += t.area * (p0.y + p1.y + p2.y) / 3.0;
-    const auto sq = [](double u, double v, double w) { return u * u + v * v + w * w + u * v + u * w + v * w; };
-    sxx += t.area / 6.0 * sq(p0.x, p1.x, p2.x);
-    syy += t.area / 6.0 * sq(p0.y, p1.y, p2.y);
+    sxx += t.area / 6.0 * squareSum(p0.x, p1.x, p2.x);
+    syy += t.area / 6.0 * squareSum(p0.y, p1.y, p2.y);
     sxy += t.area / 12.0 * (2.0 * (p0.x * p0.y + p1.x * p1.y + p2.x * p2.y) + p0.x * p1.y + p1.x * p0.y +
                             p0.x * p2.y + p2.x * p0.y + p1.x * p2.y + p2.x * p1.y);
   }
