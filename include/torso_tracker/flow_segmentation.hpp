@@ -66,6 +66,14 @@ struct FlowDiscretization
 /// edges, so holes work) and computes the discrete flow with exact predicates.
 FlowDiscretization discretizeFlow(const std::vector<std::vector<cv::Point2f>>& closed_curves);
 
+/// The principal axis of a figure's thick part (its torso), pointing up the image, and its variance ratio.
+struct BodyAxis
+{
+  cv::Point2f axis{0.f, -1.f};
+  float elongation = 1.f;  ///< major / minor second moment; 1: no direction
+};
+BodyAxis thickPartAxis(const FlowDiscretization& flow);
+
 /// Region of each inside triangle after cutting at the body's narrowings and branchings (narrowing_cuts.cpp).
 std::vector<int> narrowingRegions(const FlowDiscretization& flow, const NarrowingParams& params);
 

@@ -19,8 +19,9 @@ struct CarvedTorso
 /// and lowered by a tenth of its height (the torso's own columns, the pelvis). Pieces smaller than min_fraction of the figure
 /// stay with the torso. With `labels`, the pieces are labelled "head" (above), "arm" (beside) or "leg"
 /// (below), and the torso piece "torso"; without, only the torso. An invalid index or an empty box returns
-/// the input unchanged.
+/// the input unchanged. With lean != 0 [rad], box is in the frame of the image turned by -lean about pivot (a
+/// leaning body's box, leaningTorsoBox): above, beside and below are the body's.
 CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const cv::Rect2f& box,
-                       double min_fraction, bool labels);
+                       double min_fraction, bool labels, float lean = 0.f, const cv::Point2f& pivot = cv::Point2f());
 
 }  // namespace torso_tracker

@@ -97,6 +97,17 @@ cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::R
 /// Returns an empty rect (and index -1) when no segment has a ball or the contours are empty.
 cv::Rect2f bodyProportionBox(const Segmentation& segmentation, const TrackerParams& params, int* index = nullptr);
 
+/// The torso box of a leaning figure in the body's own frame: `box` is upright in the frame of the image turned by
+/// -lean [rad] about `pivot` (its thick part's ball). lean 0 (and an empty box) for a figure that stands upright
+/// within lean_min_angle, whose box bodyProportionBox gives in the image's frame.
+struct LeaningBox
+{
+  cv::Rect2f box;
+  cv::Point2f pivot;
+  float lean = 0.f;
+};
+LeaningBox leaningTorsoBox(const Segmentation& segmentation, const TrackerParams& params);
+
 /// One frame of the back window.
 struct WindowEntry
 {

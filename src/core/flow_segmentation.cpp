@@ -628,11 +628,14 @@ Segmentation buildSegments(const FlowDiscretization& flow, GroupMerger& merger)
   return seg;
 }
 
-// The thick part's principal axis (Segmentation::body_axis): second moments of the triangles whose circumradius
-// is at least kThickRadius of the largest. Limbs are thinner than that and leave it out; so does a head.
-void measureBodyAxis(const FlowDiscretization& flow, Segmentation& seg)
+}  // namespace
+
+// Second moments of the triangles whose circumradius is at least kThickRadius of the largest. Limbs are thinner
+// than that and leave it out; so does a head.
+BodyAxis thickPartAxis(const FlowDiscretization& flow)
 {
   constexpr double kThickRadius = 0.55;  // training seeds 1-3: 0.5-0.6 alike, 0.75 too few triangles
+  BodyAxis out;
   double r_max = 0.0;
   for (const auto& t : flow.triangles)
     if (std::isfinite(t.radius))
@@ -653,24 +656,23 @@ void measureBodyAxis(const FlowDiscretization& flow, Segmentation& seg)
                             p0.x * p2.y + p2.x * p0.y + p1.x * p2.y + p2.x * p1.y);
   }
   if (!(a > 0.0))
-    return;
+    return out;
   mx /= a;
   my /= a;
   const double cxx = sxx / a - mx * mx, cyy = syy / a - my * my, cxy = sxy / a - mx * my;
   const double mean = 0.5 * (cxx + cyy), d = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
   const double major = mean + d, minor = mean - d;
   if (!(major > 0.0) || !std::isfinite(major))
-    return;
+    return out;
   // Eigenvector of the major eigenvalue, turned to point up.
   cv::Point2d v = std::abs(cxy) > 1e-12 ? cv::Point2d(cxy, major - cxx) : (cxx >= cyy ? cv::Point2d(1, 0) : cv::Point2d(0, 1));
   v *= 1.0 / std::hypot(v.x, v.y);
   if (v.y > 0.0 || (v.y == 0.0 && v.x < 0.0))
     v = -v;
-  seg.body_axis = cv::Point2f(static_cast<float>(v.x), static_cast<float>(v.y));
-  seg.body_elongation = static_cast<float>(minor > 1e-12 ? std::min(major / minor, 1e6) : 1e6);
+  out.axis = cv::Point2f(static_cast<float>(v.x), static_cast<float>(v.y));
+  out.elongation = static_cast<float>(minor > 1e-12 ? std::min(major / minor, 1e6) : 1e6);
+  return out;
 }
-
-}  // namespace
 
 Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParams& params)
 {
@@ -700,7 +702,9 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
   seg.missing_delaunay_edges = flow.missing_edges;
   seg.raw_segments = static_cast<int>(raw.area.size());
   seg.figure_area = total_area;
-  measureBodyAxis(flow, seg);
+  const BodyAxis axis = thickPartAxis(flow);
+  seg.body_axis = axis.axis;
+  seg.body_elongation = axis.elongation;
   return seg;
 }
 

@@ -109,6 +109,8 @@ public:
     : f_(f), p_(p), tree_(spanningTree(f, thickestMaximum(f))), total_(tree_.sub[tree_.order.front()]),
       max_width_(2.0 * p.limb_width * f.triangles[tree_.order.front()].radius)
   {
+    const BodyAxis a = thickPartAxis(f);
+    up_ = a.elongation >= kAxisElongation ? a.axis : cv::Point2f(0.f, -1.f);
   }
 
   std::vector<int> regions()
@@ -126,6 +128,7 @@ public:
         accept(c);
     if (p_.hip_height > 0.0)
       hipCut();
+    keepPelvis();
     return label();
   }
 
@@ -136,10 +139,13 @@ private:
     double score;
     int limb_side;      // parent or child: the side that is the limb
   };
+  static constexpr float kAxisElongation = 1.5f;  // below: the thick part has no direction; the image's up
   const FlowDiscretization& f_;
   const NarrowingParams& p_;
   Tree tree_;
   double total_, max_width_;
+  cv::Point2f up_;
+  int hip_cut_ = -1;
   std::vector<char> cut_, suppressed_;  // per child triangle: its parent edge is cut / may not be cut
 
   int edgeIndex(int a, int b) const
@@ -386,7 +392,49 @@ private:
       }
     }
     if (best >= 0 && best_dy < 0.1f * h)
+    {
       cut_[best] = 1;
+      hip_cut_ = best;
+    }
+  }
+
+  // A region below the torso that is no limb itself but carries two limbs (the pelvis between a waist cut and
+  // the legs' cuts) or the hip cut's legs (a strip between a waist cut and the hip line) is torso: its cut is
+  // undone. A sliver between two cuts of one limb is left to the folding.
+  void keepPelvis()
+  {
+    const std::vector<int> region = label();
+    const int n = static_cast<int>(f_.triangles.size()), root = tree_.order.front();
+    std::vector<int> top(n, -1), children(n, 0);  // per region: its cut child triangle, limbs cut off below it
+    std::vector<double> reach(n, 0.0), area(n, 0.0);
+    std::vector<cv::Point2d> moment(n, cv::Point2d(0, 0));
+    for (int c : tree_.order)
+      if (tree_.parent[c] >= 0 && cut_[c])
+      {
+        top[region[c]] = c;
+        children[region[tree_.parent[c]]] += c == hip_cut_ ? 2 : 1;
+      }
+    for (int i = 0; i < n; ++i)
+    {
+      const int r = region[i], c = top[r];
+      if (c < 0)
+        continue;
+      const cv::Point2f g = centroid(f_.triangles[i]);
+      reach[r] = std::max(reach[r], static_cast<double>(cv::norm(g - midpoint(tree_.parent[c], c))));
+      area[r] += f_.triangles[i].area;
+      moment[r] += cv::Point2d(g.x, g.y) * f_.triangles[i].area;
+    }
+    const cv::Point2f ball = f_.triangles[root].center;
+    for (int r = 0; r < n; ++r)
+    {
+      const int c = top[r];
+      if (c < 0 || children[r] < 2 || region[tree_.parent[c]] != region[root] || !(area[r] > 0.0))
+        continue;
+      const double chord = length(tree_.parent[c], c);
+      const cv::Point2f g(static_cast<float>(moment[r].x / area[r]), static_cast<float>(moment[r].y / area[r]));
+      if ((g - ball).dot(up_) < 0.f && reach[r] < p_.elongation * chord)
+        cut_[c] = 0;
+    }
   }
 
   std::vector<int> label() const

@@ -191,8 +191,12 @@ void Pipeline::carve(FigureResult& figure) const
   TorsoEstimate& t = figure.torso;
   if (!t.valid || t.segment_index < 0)
     return;
-  CarvedTorso c = carveTorso(figure.segmentation, t.segment_index, t.box, params_.segmentation.min_area_fraction,
-                             params_.label_parts);
+  // A leaning body is carved along its box in its own frame, not along that box's bounding box.
+  const LeaningBox lean = leaningTorsoBox(figure.segmentation, params_.tracker);
+  const bool leaning = lean.lean != 0.f && lean.box.area() > 0.f;
+  CarvedTorso c = carveTorso(figure.segmentation, t.segment_index, leaning ? lean.box : t.box,
+                             params_.segmentation.min_area_fraction, params_.label_parts, leaning ? lean.lean : 0.f,
+                             lean.pivot);
   figure.segmentation = std::move(c.segmentation);
   t.segment_index = c.torso_index;
 }

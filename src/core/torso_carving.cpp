@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace torso_tracker
@@ -37,18 +38,35 @@ enum Side : uint8_t
 };
 
 // Pixel (x, y) covers the point (x, y), as cv::fillPoly and the evaluation rasterise.
-Side sideOf(int x, int y, const cv::Rect2f& b)
+Side sideOf(float x, float y, const cv::Rect2f& b)
 {
-  if (static_cast<float>(y) < b.y)
+  if (y < b.y)
     return kAbove;
-  if (static_cast<float>(y) >= b.y + b.height)
+  if (y >= b.y + b.height)
     return kBelow;
-  if (static_cast<float>(x) < b.x)
+  if (x < b.x)
     return kLeft;
-  if (static_cast<float>(x) >= b.x + b.width)
+  if (x >= b.x + b.width)
     return kRight;
   return kInside;
 }
+
+float imageColumn(int x, int)
+{
+  return static_cast<float>(x);
+}
+
+// The image turned by -lean about pivot: the frame of a leaning body's box (leaningTorsoBox).
+struct BodyFrame
+{
+  cv::Point2f pivot;
+  float cos_a = 1.f, sin_a = 0.f;
+  cv::Point2f operator()(const cv::Point2f& p) const
+  {
+    const cv::Point2f d = p - pivot;
+    return {pivot.x + cos_a * d.x + sin_a * d.y, pivot.y - sin_a * d.x + cos_a * d.y};
+  }
+};
 
 // A piece below the box whose centroid is beside the box's columns is a hand hanging beside the thighs.
 const char* partOf(Side s, const cv::Point2f& centroid, const cv::Rect2f& box)
@@ -158,9 +176,27 @@ std::vector<Component> components(const cv::Mat& img, uint8_t value, cv::Mat& la
   return out;
 }
 
+// How far a piece sticks out across the body: the span of across(x, y) over its pixels (image columns for an
+// upright body), pixels of `m` at offset `at`.
+template <typename AcrossFn>
+float acrossSpan(const cv::Mat& m, const cv::Point& at, AcrossFn across)
+{
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  for (int y = 0; y < m.rows; ++y)
+    for (int x = 0; x < m.cols; ++x)
+      if (m.at<uint8_t>(y, x))
+      {
+        const float a = across(x + at.x, y + at.y);
+        lo = std::min(lo, a);
+        hi = std::max(hi, a);
+      }
+  return hi >= lo ? hi - lo + 1.f : 0.f;
+}
+
 // The connected pieces outside the box of at least min_px pixels; smaller ones are marked inside again, and
 // so are pieces beside it that stick out less than min_side px: the rounding of the torso's flanks, not an arm.
-std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
+template <typename AcrossFn>
+std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px, int min_side, AcrossFn across)
 {
   std::vector<Piece> out;
   for (const Side s : {kAbove, kBelow, kLeft, kRight})
@@ -171,7 +207,7 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
     {
       const cv::Mat m = labels == k;
       const bool beside = s == kLeft || s == kRight;
-      if (comp[k].area >= min_px && (!beside || comp[k].x1 - comp[k].x0 + 1 >= min_side))
+      if (comp[k].area >= min_px && (!beside || acrossSpan(m, at, across) >= static_cast<float>(min_side)))
         out.push_back(Piece{m, s});
       else
         sides.setTo(kInside, m);
@@ -254,12 +290,12 @@ struct Cut
 // Cuts `segment` by side(x, y): pieces off kInside of at least min_px pixels (beside: min_side px wide) are
 // cut off, the largest inside piece is kept, other inside pieces of min_px are unlabelled pieces. Empty when
 // nothing is cut.
-template <typename SideFn>
-Cut cutSegment(const Segment& segment, SideFn side, int min_px, int min_side)
+template <typename SideFn, typename AcrossFn>
+Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px, int min_side)
 {
   cv::Rect roi;
   cv::Mat sides = sideImage(segment.outline, side, &roi);
-  std::vector<Piece> pieces = outsidePieces(sides, min_px, min_side);
+  std::vector<Piece> pieces = outsidePieces(sides, roi.tl(), min_px, min_side, across);
   cv::Mat inside;
   const std::vector<Component> comp = pieces.empty() ? std::vector<Component>() : components(sides, kInside, inside);
   const int k = static_cast<int>(comp.size());
@@ -350,7 +386,7 @@ void trimRaisedArms(Segmentation& seg, const cv::Rect2f& box, int min_px, int mi
       const Segment& s = seg.segments[static_cast<size_t>(i)];
       if (s.label != "head" || s.centroid.y > box.y || s.box.width < kWideHead * box.width || s.outline.size() < 3)
         continue;
-      Cut cut = cutSegment(s, side, min_px, min_side);
+      Cut cut = cutSegment(s, side, imageColumn, min_px, min_side);
       for (size_t j = 1; j < cut.segments.size(); ++j)
         cut.segments[j].label = cut.sides[j] == kInside ? "" : "arm";
       cut_one = !cut.segments.empty();
@@ -362,7 +398,7 @@ void trimRaisedArms(Segmentation& seg, const cv::Rect2f& box, int min_px, int mi
 }  // namespace
 
 CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const cv::Rect2f& box, double min_fraction,
-                       bool labels)
+                       bool labels, float lean, const cv::Point2f& pivot)
 {
   CarvedTorso out{segmentation, torso_index};
   const int n = static_cast<int>(segmentation.segments.size());
@@ -375,12 +411,17 @@ CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const 
   const int min_px = std::max(1, static_cast<int>(std::ceil(min_fraction * segmentation.figure_area)));
   // An arm is about half a torso ball radius wide (thickest ball of the segment; the evaluation's figures).
   const int min_side = std::max(1, static_cast<int>(std::lround(kMinArmWidth * torso.ball_radius)));
-  Cut cut = cutSegment(torso, [&](int x, int y) { return sideOf(x, y, cut_box); }, min_px, min_side);
+  const BodyFrame body{pivot, std::cos(lean), std::sin(lean)};
+  auto inBody = [&](int x, int y) { return body(cv::Point2f(static_cast<float>(x), static_cast<float>(y))); };
+  Cut cut = lean == 0.f
+                ? cutSegment(torso, [&](int x, int y) { return sideOf(x, y, cut_box); }, imageColumn, min_px, min_side)
+                : cutSegment(torso, [&](int x, int y) { const cv::Point2f q = inBody(x, y); return sideOf(q.x, q.y, cut_box); },
+                             [&](int x, int y) { return inBody(x, y).x; }, min_px, min_side);
   for (size_t j = 1; j < cut.segments.size(); ++j)
-    cut.segments[j].label = labels ? partOf(cut.sides[j], cut.segments[j].centroid, cut_box) : "";
+    cut.segments[j].label = labels ? partOf(cut.sides[j], lean == 0.f ? cut.segments[j].centroid : body(cut.segments[j].centroid), cut_box) : "";
   if (!cut.segments.empty())
     splice(out.segmentation, torso_index, std::move(cut), &out.torso_index);
-  if (labels)
+  if (labels && lean == 0.f)
     trimRaisedArms(out.segmentation, box, min_px, min_side, &out.torso_index);
   return out;
 }

@@ -471,10 +471,9 @@ cv::Point2f rotated(const cv::Point2f& p, const cv::Point2f& c, float cos_a, flo
   return {c.x + cos_a * d.x - sin_a * d.y, c.y + sin_a * d.x + cos_a * d.y};
 }
 
-// A leaning body (squats, bows, rolls): the upright box of the figure turned so that its thick part's axis is
-// vertical, turned back; its bounding box is the torso's, as the ground truth's is of the leaning torso.
-cv::Rect2f leaningProportionBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& center,
-                                float r, float lean, const TrackerParams& params)
+// The upright box of a figure turned by -lean about `center` (its box in the body's own frame).
+cv::Rect2f bodyFrameBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& center, float r,
+                        float lean, const TrackerParams& params)
 {
   const float c = std::cos(lean), sn = std::sin(lean);
   std::vector<std::vector<cv::Point2f>> upright(contours.size());
@@ -484,9 +483,18 @@ cv::Rect2f leaningProportionBox(const std::vector<std::vector<cv::Point2f>>& con
     for (const auto& p : contours[i])
       upright[i].push_back(rotated(p, center, c, -sn));
   }
-  const cv::Rect2f b = uprightProportionBox(upright, center, r, cv::Rect2f(), params);
+  return uprightProportionBox(upright, center, r, cv::Rect2f(), params);
+}
+
+// A leaning body (squats, bows, rolls): the box in the body's frame turned back; its bounding box is the
+// torso's, as the ground truth's is of the leaning torso.
+cv::Rect2f leaningProportionBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& center,
+                                float r, float lean, const TrackerParams& params)
+{
+  const cv::Rect2f b = bodyFrameBox(contours, center, r, lean, params);
   if (!(b.area() > 0.f))
     return b;
+  const float c = std::cos(lean), sn = std::sin(lean);
   const cv::Point2f corners[4] = {b.tl(), {b.x + b.width, b.y}, {b.x, b.y + b.height}, b.br()};
   float x0 = std::numeric_limits<float>::max(), y0 = x0, x1 = std::numeric_limits<float>::lowest(), y1 = x1;
   for (const auto& q : corners)
@@ -498,6 +506,17 @@ cv::Rect2f leaningProportionBox(const std::vector<std::vector<cv::Point2f>>& con
     y1 = std::max(y1, p.y);
   }
   return {x0, y0, x1 - x0, y1 - y0};
+}
+
+// The segment with the largest ball (-1 when none has one).
+int thickestSegment(const Segmentation& seg)
+{
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)
+    if (seg.segments[i].ball_radius > 0.f && std::isfinite(seg.segments[i].ball_radius) &&
+        (best < 0 || seg.segments[i].ball_radius > seg.segments[best].ball_radius))
+      best = i;
+  return best;
 }
 
 // How far the figure leans [rad, positive: its top towards +x]; 0 when it is upright within lean_min_angle or
@@ -521,11 +540,7 @@ cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& param
   // IoU, the best of all segments' rectangles (an oracle) only 0.56, since the torso segment carries neck,
   // pelvis and often a leg or an arm. The figure's proportions are steadier: the true torso spans 0.17-0.19
   // to 0.48-0.52 of the figure's height, and is about 2.1 ball radii wide.
-  int best = -1;
-  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)
-    if (seg.segments[i].ball_radius > 0.f && std::isfinite(seg.segments[i].ball_radius) &&
-        (best < 0 || seg.segments[i].ball_radius > seg.segments[best].ball_radius))
-      best = i;
+  const int best = thickestSegment(seg);
   if (best < 0)
     return cv::Rect2f();
   const Segment& s = seg.segments[static_cast<size_t>(best)];
@@ -538,6 +553,20 @@ cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& param
   if (index && box.area() > 0.f)
     *index = best;
   return box;
+}
+
+LeaningBox leaningTorsoBox(const Segmentation& seg, const TrackerParams& params)
+{
+  LeaningBox out;
+  out.lean = leanOf(seg, params);
+  const int best = thickestSegment(seg);
+  if (out.lean == 0.f || best < 0)
+    return LeaningBox();
+  const Segment& s = seg.segments[static_cast<size_t>(best)];
+  std::vector<std::vector<cv::Point2f>> fallback;
+  out.pivot = s.ball_center;
+  out.box = bodyFrameBox(figureContours(seg, fallback), s.ball_center, s.ball_radius, out.lean, params);
+  return out;
 }
 
 TorsoTracker::TorsoTracker(const TrackerParams& params) : params_(params) {}

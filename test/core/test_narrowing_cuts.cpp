@@ -99,3 +99,22 @@ TEST(NarrowingCuts, ABlobWithBumpsIsOneSegment)
   const Segmentation seg = narrowingSegments(m);
   EXPECT_EQ(seg.segments.size(), 1u);
 }
+
+TEST(NarrowingCuts, APelvisBetweenAWaistAndTwoLegsStaysWithTheTorso)
+{
+  // A 70 px wide torso on a 38 px wide pelvis (a narrowing: the waist), two 14 px legs splayed from the pelvis.
+  // The waist's cut would leave the pelvis a region of its own between the torso and the legs' cuts: it is torso.
+  cv::Mat m = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::rectangle(m, cv::Rect(125, 20, 70, 120), 255, cv::FILLED);
+  cv::rectangle(m, cv::Rect(141, 140, 38, 16), 255, cv::FILLED);
+  cv::line(m, {150, 152}, {128, 212}, 255, 14);
+  cv::line(m, {170, 152}, {192, 212}, 255, 14);
+  const Segmentation seg = narrowingSegments(m);
+  ASSERT_GE(seg.segments.size(), 3u);
+  EXPECT_GT(bottom(seg.segments[0]), 150.f);  // the torso reaches the crotch (y 156)
+  EXPECT_LT(bottom(seg.segments[0]), 175.f);  // and does not run down a leg
+  int legs = 0;
+  for (size_t i = 1; i < seg.segments.size(); ++i)
+    legs += seg.segments[i].centroid.y > 160.f;
+  EXPECT_GE(legs, 2);
+}

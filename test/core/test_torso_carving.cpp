@@ -179,3 +179,36 @@ TEST(TorsoCarving, ANarrowHeadIsLeftAlone)
   const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
   EXPECT_EQ(c.segmentation.segments.size(), 2u);
 }
+
+TEST(TorsoCarving, ALeaningBodyIsCarvedInItsOwnFrameSoItsLegsAreLegs)
+{
+  // A 40 x 60 torso with a 30 px wide leg column below it, the whole body leaning 40 degrees (its top towards
+  // +x) about the torso's centre. Carved along its box in the body's frame, the column is one "leg"; the
+  // bounding box of that box would put it beside the torso: an "arm".
+  const cv::Point2f pivot(100.f, 100.f);
+  const float lean = static_cast<float>(40.0 * CV_PI / 180.0), c = std::cos(lean), s = std::sin(lean);
+  auto toImage = [&](float x, float y) {
+    const cv::Point2f d(x - pivot.x, y - pivot.y);
+    return cv::Point(cvRound(pivot.x + c * d.x - s * d.y), cvRound(pivot.y + s * d.x + c * d.y));
+  };
+  cv::Mat m = cv::Mat::zeros(240, 240, CV_8UC1);
+  for (const cv::Rect2f& r : {cv::Rect2f(80, 70, 40, 60), cv::Rect2f(85, 129, 30, 50)})
+  {
+    const std::vector<cv::Point> corners{toImage(r.x, r.y), toImage(r.x + r.width, r.y),
+                                         toImage(r.x + r.width, r.y + r.height), toImage(r.x, r.y + r.height)};
+    cv::fillConvexPoly(m, corners, 255);
+  }
+  const Segmentation seg = oneSegment(m);
+  const CarvedTorso out = carveTorso(seg, 0, cv::Rect2f(80, 70, 40, 60), 0.01, true, lean, pivot);
+  ASSERT_GE(out.segmentation.segments.size(), 2u);
+  EXPECT_EQ(countLabel(out.segmentation, "leg"), 1);
+  EXPECT_EQ(countLabel(out.segmentation, "arm"), 0);
+  for (const Segment& piece : out.segmentation.segments)
+    if (piece.label == "leg")
+    {
+      const cv::Point expected = toImage(100.f, 160.f);  // the column's centre
+      EXPECT_NEAR(piece.centroid.x, expected.x, 5.f);
+      EXPECT_NEAR(piece.centroid.y, expected.y, 5.f);
+    }
+  EXPECT_EQ(out.segmentation.segments[static_cast<size_t>(out.torso_index)].label, "torso");
+}
