@@ -38,6 +38,7 @@ head_band: 0.5
 run_weight: 0.7
 run_quantile: 0.55
 lean_min_angle: 25.0
+bend_tolerance: 0.04
 label_parts: true
 carve_torso: true
 part_window: 7

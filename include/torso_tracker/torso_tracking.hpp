@@ -35,6 +35,8 @@ struct TrackerParams
   double run_weight = 0.7;          ///< Improved: weight of the rows' silhouette runs in the box's sides (0: off)
   double run_quantile = 0.55;       ///< Improved: the sides are this outer quantile of the runs' ends
   double lean_min_angle = 25.0;     ///< Improved: a body leaning more than this [deg] is boxed along its axis (90: never)
+  double bend_tolerance = 0.04;     ///< Improved: feet that stay within this share of the standing height while the
+                                    ///< figure gets shorter: a bend, boxed against the standing height (0: off)
   BoxModel box_model = BoxModel::Equivalent;  ///< which box of a segment the model tracks
   int window_size = 7;            ///< W_s, frames in the back window (thesis 4.5)
   double tolerance = 1.0;         ///< t, in standard deviations (thesis 4.5)
@@ -95,7 +97,30 @@ cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::R
 /// A figure whose thick part (Segmentation::body_axis) leans more than lean_min_angle gets that box in a frame
 /// turned upright about the ball, centred on the ball and as wide as the cap; the result is its bounding box.
 /// Returns an empty rect (and index -1) when no segment has a ball or the contours are empty.
-cv::Rect2f bodyProportionBox(const Segmentation& segmentation, const TrackerParams& params, int* index = nullptr);
+/// The figure height a proportion box is measured against: at least `standing` [px]; `measured` (optional)
+/// receives the figure's own top, bottom and its ball centre's y (in the box's frame: the body's when leaning).
+struct FigureHeight
+{
+  float standing = 0.f;
+  cv::Vec3f* measured = nullptr;
+};
+cv::Rect2f bodyProportionBox(const Segmentation& segmentation, const TrackerParams& params, int* index = nullptr,
+                             const FigureHeight& height = FigureHeight());
+
+/// A figure whose lowest point stays put while it gets shorter bends its knees (squats, sits down): its torso
+/// keeps its length, so its box is measured against the height it stood at. Feet that move (walking, hopping)
+/// or a figure under half that height start it again.
+class StandingHeight
+{
+public:
+  /// The height [px] to measure this frame's box against, given the figure's top and bottom (image y, down) and
+  /// bend_tolerance (0: off, the figure's own height).
+  float update(float top, float bottom, float ball_y, float tolerance);
+  void reset();
+
+private:
+  float height_ = 0.f, bottom_ = 0.f, ball_y_ = 0.f;  ///< standing height, its lowest point and its ball's centre
+};
 
 /// The torso box of a leaning figure in the body's own frame: `box` is upright in the frame of the image turned by
 /// -lean [rad] about `pivot` (its thick part's ball). lean 0 (and an empty box) for a figure that stands upright
@@ -134,7 +159,10 @@ public:
   const std::deque<WindowEntry>& window() const { return window_; }
 
 private:
+  cv::Rect2f standingBox(const Segmentation& seg, int* index);
+
   TrackerParams params_;
+  StandingHeight standing_;
   std::deque<WindowEntry> window_;
   double last_stamp_ = 0.0;
   bool has_stamp_ = false;

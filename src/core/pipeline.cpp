@@ -191,10 +191,12 @@ void Pipeline::carve(FigureResult& figure) const
   TorsoEstimate& t = figure.torso;
   if (!t.valid || t.segment_index < 0)
     return;
-  // A leaning body is carved along its box in its own frame, not along that box's bounding box.
+  // A leaning body is carved along its box in its own frame, not along that box's bounding box; a bending one
+  // along the box of its own height (its thighs are in front of the pelvis the published box reaches down to).
   const LeaningBox lean = leaningTorsoBox(figure.segmentation, params_.tracker);
   const bool leaning = lean.lean != 0.f && lean.box.area() > 0.f;
-  CarvedTorso c = carveTorso(figure.segmentation, t.segment_index, leaning ? lean.box : t.box,
+  const cv::Rect2f own = bodyProportionBox(figure.segmentation, params_.tracker);
+  CarvedTorso c = carveTorso(figure.segmentation, t.segment_index, leaning ? lean.box : own.area() > 0.f ? own : t.box,
                              params_.segmentation.min_area_fraction, params_.label_parts, leaning ? lean.lean : 0.f,
                              lean.pivot);
   figure.segmentation = std::move(c.segmentation);

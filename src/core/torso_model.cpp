@@ -405,7 +405,7 @@ float highestReached(const std::vector<std::vector<cv::Point2f>>& contours, cons
 // bodyProportionBox of an upright figure: the ball (center, r) of the torso segment, `core` its equivalent
 // rectangle (empty: centred on the ball, as wide as the cap).
 cv::Rect2f uprightProportionBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& center,
-                                float r, const cv::Rect2f& core, const TrackerParams& params)
+                                float r, const cv::Rect2f& core, const TrackerParams& params, const FigureHeight& height)
 {
   const float band = static_cast<float>(std::max(0.0, params.head_band)) * r;
   float top = std::numeric_limits<float>::max(), top_any = top, bottom = std::numeric_limits<float>::lowest();
@@ -428,7 +428,9 @@ cv::Rect2f uprightProportionBox(const std::vector<std::vector<cv::Point2f>>& con
     top = std::max(top, reached);
   if (!(bottom > top))
     return cv::Rect2f();
-  const float h = bottom - top;
+  if (height.measured)
+    *height.measured = cv::Vec3f(top, bottom, center.y);
+  const float h = std::max(bottom - top, height.standing);
   const float cx = core.area() > 0.f ? core.x + 0.5f * core.width : center.x;
   const float cap = 2.f * static_cast<float>(std::max(0.0, params.torso_half_width)) * r;
   const float w = core.area() > 0.f ? std::min(core.width, cap) : cap;
@@ -473,7 +475,7 @@ cv::Point2f rotated(const cv::Point2f& p, const cv::Point2f& c, float cos_a, flo
 
 // The upright box of a figure turned by -lean about `center` (its box in the body's own frame).
 cv::Rect2f bodyFrameBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& center, float r,
-                        float lean, const TrackerParams& params)
+                        float lean, const TrackerParams& params, const FigureHeight& height = FigureHeight())
 {
   const float c = std::cos(lean), sn = std::sin(lean);
   std::vector<std::vector<cv::Point2f>> upright(contours.size());
@@ -483,15 +485,15 @@ cv::Rect2f bodyFrameBox(const std::vector<std::vector<cv::Point2f>>& contours, c
     for (const auto& p : contours[i])
       upright[i].push_back(rotated(p, center, c, -sn));
   }
-  return uprightProportionBox(upright, center, r, cv::Rect2f(), params);
+  return uprightProportionBox(upright, center, r, cv::Rect2f(), params, height);
 }
 
 // A leaning body (squats, bows, rolls): the box in the body's frame turned back; its bounding box is the
 // torso's, as the ground truth's is of the leaning torso.
 cv::Rect2f leaningProportionBox(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& center,
-                                float r, float lean, const TrackerParams& params)
+                                float r, float lean, const TrackerParams& params, const FigureHeight& height)
 {
-  const cv::Rect2f b = bodyFrameBox(contours, center, r, lean, params);
+  const cv::Rect2f b = bodyFrameBox(contours, center, r, lean, params, height);
   if (!(b.area() > 0.f))
     return b;
   const float c = std::cos(lean), sn = std::sin(lean);
@@ -532,7 +534,7 @@ float leanOf(const Segmentation& seg, const TrackerParams& params)
 }
 }  // namespace
 
-cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& params, int* index)
+cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& params, int* index, const FigureHeight& height)
 {
   if (index)
     *index = -1;
@@ -548,8 +550,8 @@ cv::Rect2f bodyProportionBox(const Segmentation& seg, const TrackerParams& param
   const auto& contours = figureContours(seg, fallback);
   const float lean = leanOf(seg, params);
   const cv::Rect2f box = lean == 0.f ? uprightProportionBox(contours, s.ball_center, s.ball_radius,
-                                                             s.core_box.area() > 0.f ? s.core_box : s.box, params)
-                                     : leaningProportionBox(contours, s.ball_center, s.ball_radius, lean, params);
+                                                             s.core_box.area() > 0.f ? s.core_box : s.box, params, height)
+                                     : leaningProportionBox(contours, s.ball_center, s.ball_radius, lean, params, height);
   if (index && box.area() > 0.f)
     *index = best;
   return box;
@@ -579,8 +581,48 @@ void TorsoTracker::setParams(const TrackerParams& params)
     reset();  // entries were weighed for another window length
 }
 
+// The body-proportion box, measured against the height the figure stood at while it bends its knees.
+cv::Rect2f TorsoTracker::standingBox(const Segmentation& seg, int* index)
+{
+  cv::Vec3f span(0.f, 0.f, 0.f);
+  const cv::Rect2f box = bodyProportionBox(seg, params_, index, FigureHeight{0.f, &span});
+  const float standing = standing_.update(span[0], span[1], span[2], static_cast<float>(params_.bend_tolerance));
+  return standing > span[1] - span[0] ? bodyProportionBox(seg, params_, index, FigureHeight{standing, nullptr}) : box;
+}
+
+float StandingHeight::update(float top, float bottom, float ball_y, float tolerance)
+{
+  constexpr float kMinShare = 0.5f;  // shorter than this share of the standing height: not a bend (occlusion, a new figure)
+  constexpr float kMinBend = 0.92f;  // a stride or a nod shortens a figure less than this
+  constexpr float kBallShare = 0.5f; // the torso comes down with the head (not the hands coming down over it)
+  const float h = bottom - top;
+  if (!(h > 0.f) || !(tolerance > 0.f))
+  {
+    reset();
+    return std::max(h, 0.f);
+  }
+  const bool feet_stayed = height_ > 0.f && std::abs(bottom - bottom_) <= tolerance * height_;
+  if (feet_stayed && h < kMinBend * height_ && h >= kMinShare * height_ && ball_y - ball_y_ >= kBallShare * (height_ - h))
+    return height_;  // the feet stayed, the head and the torso came down
+  if (!feet_stayed || h >= height_)
+  {
+    height_ = h;
+    bottom_ = bottom;
+    ball_y_ = ball_y;
+  }
+  return h;
+}
+
+void StandingHeight::reset()
+{
+  height_ = 0.f;
+  bottom_ = 0.f;
+  ball_y_ = 0.f;
+}
+
 void TorsoTracker::reset()
 {
+  standing_.reset();
   window_.clear();
   aligned_.clear();
   has_stamp_ = false;
@@ -817,7 +859,7 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
     // frame's body-proportion box is better than it on every sequence of the evaluation set. The thesis's
     // state (window, matching, confidence) still runs: it decides the confidence and the fallbacks.
     int index = -1;
-    const cv::Rect2f refined = bodyProportionBox(segmentation, params_, &index);
+    const cv::Rect2f refined = standingBox(segmentation, &index);
     if (refined.area() > 0.f)
     {
       out = refined;

@@ -453,3 +453,45 @@ TEST(TorsoModelProportion, RunQuantileIgnoresAFewRowsWidenedByAnArm)
   p.run_quantile = 1.0;  // the outermost end takes the arm in
   EXPECT_NEAR(bodyProportionBox(seg, p).br().x, 90.f, 1e-3);
 }
+
+TEST(StandingHeight, AFigureBendingItsKneesIsMeasuredAgainstTheHeightItStoodAt)
+{
+  StandingHeight s;
+  EXPECT_FLOAT_EQ(s.update(20.f, 220.f, 70.f, 0.04f), 200.f);  // standing: 200 px, feet at 220, ball at 70
+  // Squatting: the head comes down 60 px, the ball 50 px, the feet stay (within 0.04 x 200 = 8 px).
+  EXPECT_FLOAT_EQ(s.update(80.f, 222.f, 120.f, 0.04f), 200.f);
+  // Up again: its own height.
+  EXPECT_FLOAT_EQ(s.update(21.f, 220.f, 71.f, 0.04f), 199.f);
+}
+
+TEST(StandingHeight, FeetThatMoveHandsThatComeDownOrAStrideKeepTheFiguresOwnHeight)
+{
+  StandingHeight walking_away;
+  walking_away.update(20.f, 220.f, 70.f, 0.04f);
+  EXPECT_FLOAT_EQ(walking_away.update(40.f, 200.f, 80.f, 0.04f), 160.f);  // the feet rose 20 px (> 8)
+  StandingHeight hands;
+  hands.update(0.f, 220.f, 70.f, 0.04f);  // hands over the head set the top
+  EXPECT_FLOAT_EQ(hands.update(30.f, 220.f, 70.f, 0.04f), 190.f);  // hands down: the ball did not move
+  StandingHeight stride;
+  stride.update(20.f, 220.f, 70.f, 0.04f);
+  EXPECT_FLOAT_EQ(stride.update(30.f, 220.f, 80.f, 0.04f), 190.f);  // 5 % shorter: under the 8 % of a bend
+  StandingHeight off;
+  off.update(20.f, 220.f, 70.f, 0.f);
+  EXPECT_FLOAT_EQ(off.update(80.f, 220.f, 120.f, 0.f), 140.f);  // tolerance 0: off
+}
+
+TEST(TorsoModelProportion, AStandingHeightLowersTheBoxOfABendingFigure)
+{
+  // The stick figure's own box, then the same figure measured against a 1.5 x taller standing height: the box
+  // starts at the same top plus torso_top of the taller height, and is 1.5 x as tall.
+  const Segmentation seg = proportionFigure();
+  TrackerParams p;
+  cv::Vec3f own(0.f, 0.f, 0.f);
+  const cv::Rect2f a = bodyProportionBox(seg, p, nullptr, FigureHeight{0.f, &own});
+  const float h = own[1] - own[0];
+  ASSERT_GT(h, 0.f);
+  const cv::Rect2f b = bodyProportionBox(seg, p, nullptr, FigureHeight{1.5f * h, nullptr});
+  EXPECT_NEAR(a.y, own[0] + static_cast<float>(p.torso_top) * h, 0.5f);
+  EXPECT_NEAR(b.y, own[0] + static_cast<float>(p.torso_top) * 1.5f * h, 0.5f);
+  EXPECT_NEAR(b.height, 1.5f * a.height, 0.5f);
+}
