@@ -176,22 +176,23 @@ private:
                                           [](int j) { return j >= 0; }));
   }
 
-  // The farthest triangle centroid of the side of edge (u, c) that holds `side`, from the chord's midpoint.
-  double reach(int u, int c, int side) const
+  // Does a triangle centroid of the side of edge (u, c) that holds `side` lie at least `target` from the
+  // chord's midpoint? Stops at the first one (only the comparison is used, not the farthest distance).
+  bool reaches(int u, int c, int side, double target) const
   {
     const cv::Point2f m = midpoint(u, c);
-    double far = 0.0;
     std::vector<std::pair<int, int>> stack{{side, side == c ? u : c}};
     while (!stack.empty())
     {
       const auto [t, prev] = stack.back();
       stack.pop_back();
-      far = std::max(far, static_cast<double>(cv::norm(centroid(f_.triangles[t]) - m)));
+      if (static_cast<double>(cv::norm(centroid(f_.triangles[t]) - m)) >= target)
+        return true;
       for (int j : f_.triangles[t].neighbor)
         if (j >= 0 && j != prev && (tree_.parent[j] == t || tree_.parent[t] == j))
           stack.emplace_back(j, t);
     }
-    return far;
+    return false;
   }
 
   // Is the side of tree edge (u, c) that holds `side` (u or c) a limb? Without the width test: a sizeable,
@@ -206,7 +207,7 @@ private:
     // Cheap bound first: the longest centroid path is at least the straight distance.
     const double m = cv::norm(midpoint(u, c) - centroid(f_.triangles[side]));
     const double path = m + (side == c ? tree_.down[c] : tree_.up[c] - hop(f_, u, c));
-    return path >= p_.elongation * len && reach(u, c, side) >= p_.elongation * len;
+    return path >= p_.elongation * len && reaches(u, c, side, p_.elongation * len);
   }
 
   // The body's width behind a chord: the largest median edge of the triangles whose centroids lie within
@@ -379,7 +380,7 @@ private:
       const cv::Point2f d = t.p[(e + 1) % 3] - t.p[(e + 2) % 3];
       const float dy = std::abs(midpoint(u, c).y - y_cut);
       if (std::abs(d.x) >= std::abs(d.y) && dy < best_dy && tree_.sub[c] >= p_.min_part_fraction * total_ &&
-          reach(u, c, c) >= p_.elongation * cv::norm(d))
+          reaches(u, c, c, p_.elongation * cv::norm(d)))
       {
         best = c;
         best_dy = dy;

@@ -118,43 +118,46 @@ struct Component
 };
 
 // 8-connected components of the pixels of `img` equal to `value`: labels (CV_32S, 0 elsewhere, k >= 1 for the
-// k-th component) and per component its area and columns (index 0 unused). Written here because OpenCV's
-// connectedComponents hands a region this small to its thread pool, which costs more than the labelling.
+// k-th component in raster order of its first pixel) and per component its area and columns (index 0 unused).
+// Written here because OpenCV's connectedComponents hands a region this small to its thread pool, which costs
+// more than the labelling. The flood fill runs on a copy with a one-pixel border that is never `value`, so the
+// eight neighbours are fixed offsets without bounds tests; `labels` is a view of the interior.
 std::vector<Component> components(const cv::Mat& img, uint8_t value, cv::Mat& labels)
 {
-  labels = cv::Mat::zeros(img.size(), CV_32S);
+  cv::Mat pad, lab = cv::Mat::zeros(img.rows + 2, img.cols + 2, CV_32S);
+  cv::copyMakeBorder(img, pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(static_cast<uint8_t>(~value)));
+  const int w = pad.cols;
+  const uint8_t* v = pad.ptr<uint8_t>();
+  int* l = lab.ptr<int>();
+  const std::array<int, 8> off{-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
   std::vector<Component> out(1);
-  std::vector<cv::Point> stack;
-  for (int y = 0; y < img.rows; ++y)
-    for (int x = 0; x < img.cols; ++x)
+  std::vector<int> stack;
+  for (int y = 1; y <= img.rows; ++y)
+    for (int i = y * w + 1, end = i + img.cols; i < end; ++i)
     {
-      if (img.at<uint8_t>(y, x) != value || labels.at<int>(y, x))
+      if (v[i] != value || l[i])
         continue;
       const int k = static_cast<int>(out.size());
-      Component c{0, x, x};
-      labels.at<int>(y, x) = k;
-      stack.assign(1, cv::Point(x, y));
+      Component c{0, i % w - 1, i % w - 1};
+      l[i] = k;
+      stack.assign(1, i);
       while (!stack.empty())
       {
-        const cv::Point p = stack.back();
+        const int p = stack.back();
         stack.pop_back();
         ++c.area;
-        c.x0 = std::min(c.x0, p.x);
-        c.x1 = std::max(c.x1, p.x);
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx)
+        c.x0 = std::min(c.x0, p % w - 1);
+        c.x1 = std::max(c.x1, p % w - 1);
+        for (const int d : off)
+          if (v[p + d] == value && !l[p + d])
           {
-            const cv::Point q(p.x + dx, p.y + dy);
-            if (q.x >= 0 && q.y >= 0 && q.x < img.cols && q.y < img.rows && img.at<uint8_t>(q) == value &&
-                !labels.at<int>(q))
-            {
-              labels.at<int>(q) = k;
-              stack.push_back(q);
-            }
+            l[p + d] = k;
+            stack.push_back(p + d);
           }
       }
       out.push_back(c);
     }
+  labels = lab(cv::Rect(1, 1, img.cols, img.rows));
   return out;
 }
 
@@ -167,14 +170,27 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
   {
     cv::Mat labels;
     const std::vector<Component> comp = components(sides, s, labels);
+    std::vector<char> dropped(comp.size(), 0);
+    bool any_dropped = false;
     for (int k = 1; k < static_cast<int>(comp.size()); ++k)
     {
-      const cv::Mat m = labels == k;
       const bool beside = s == kLeft || s == kRight;
       if (comp[k].area >= min_px && (!beside || comp[k].x1 - comp[k].x0 + 1 >= min_side))
-        out.push_back(Piece{m, s});
+        out.push_back(Piece{labels == k, s});
       else
-        sides.setTo(kInside, m);
+      {
+        dropped[static_cast<size_t>(k)] = 1;
+        any_dropped = true;
+      }
+    }
+    // One pass for every dropped component (they do not overlap), not one image compare each.
+    for (int y = 0; any_dropped && y < sides.rows; ++y)
+    {
+      uint8_t* row = sides.ptr<uint8_t>(y);
+      const int* lab = labels.ptr<int>(y);
+      for (int x = 0; x < sides.cols; ++x)
+        if (lab[x] && dropped[static_cast<size_t>(lab[x])])
+          row[x] = kInside;
     }
   }
   return out;
