@@ -109,6 +109,14 @@ public:
     : f_(f), p_(p), tree_(spanningTree(f, thickestMaximum(f))), total_(tree_.sub[tree_.order.front()]),
       max_width_(2.0 * p.limb_width * f.triangles[tree_.order.front()].radius)
   {
+    // A triangle's median edge, read by widestBehind for every chord near it: computed once.
+    median_edge_.reserve(f.triangles.size());
+    for (const FlowTriangle& tr : f.triangles)
+    {
+      std::array<double, 3> e{cv::norm(tr.p[1] - tr.p[2]), cv::norm(tr.p[2] - tr.p[0]), cv::norm(tr.p[0] - tr.p[1])};
+      std::sort(e.begin(), e.end());
+      median_edge_.push_back(e[1]);
+    }
   }
 
   std::vector<int> regions()
@@ -141,6 +149,7 @@ private:
   Tree tree_;
   double total_, max_width_;
   std::vector<char> cut_, suppressed_;  // per child triangle: its parent edge is cut / may not be cut
+  std::vector<double> median_edge_;     // per triangle
 
   int edgeIndex(int a, int b) const
   {
@@ -222,11 +231,8 @@ private:
     {
       const auto [t, prev] = stack.back();
       stack.pop_back();
-      const FlowTriangle& tr = f_.triangles[t];
-      std::array<double, 3> e{cv::norm(tr.p[1] - tr.p[2]), cv::norm(tr.p[2] - tr.p[0]), cv::norm(tr.p[0] - tr.p[1])};
-      std::sort(e.begin(), e.end());
-      widest = std::max(widest, e[1]);
-      for (int j : tr.neighbor)
+      widest = std::max(widest, median_edge_[static_cast<size_t>(t)]);
+      for (int j : f_.triangles[t].neighbor)
         if (j >= 0 && j != prev && j != from && (tree_.parent[j] == t || tree_.parent[t] == j) &&
             cv::norm(centroid(f_.triangles[j]) - m) <= radius)
           stack.emplace_back(j, t);

@@ -115,65 +115,90 @@ struct Component
 {
   int area = 0;
   int x0 = 0, x1 = 0;  ///< columns it spans, inclusive
+  uint8_t value = 0;
 };
 
-// 8-connected components of the pixels of `img` equal to `value`: labels (CV_32S, 0 elsewhere, k >= 1 for the
-// k-th component in raster order of its first pixel) and per component its area and columns (index 0 unused).
-// Written here because OpenCV's connectedComponents hands a region this small to its thread pool, which costs
-// more than the labelling. The flood fill runs on a copy with a one-pixel border that is never `value`, so the
-// eight neighbours are fixed offsets without bounds tests; `labels` is a view of the interior.
-std::vector<Component> components(const cv::Mat& img, uint8_t value, cv::Mat& labels)
+// 8-connected components of the pixels of `img` of equal value, of `only` (or, when `only` is 0, of every value
+// but 0 and kInside): labels (CV_32S, 0 elsewhere, k >= 1 for the k-th component in raster order of its first
+// pixel) and per component its area, columns and value (index 0 unused). Written here because OpenCV's
+// connectedComponents hands a region this small to its thread pool, which costs more than the labelling. Runs of
+// a row are joined to the touching runs of equal value of the row above (union-find, the earliest run the root);
+// one pass serves all four sides outside the box.
+std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& labels)
 {
-  cv::Mat pad, lab = cv::Mat::zeros(img.rows + 2, img.cols + 2, CV_32S);
-  cv::copyMakeBorder(img, pad, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(static_cast<uint8_t>(~value)));
-  const int w = pad.cols;
-  const uint8_t* v = pad.ptr<uint8_t>();
-  int* l = lab.ptr<int>();
-  const std::array<int, 8> off{-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
-  std::vector<Component> out(1);
-  std::vector<int> stack;
-  for (int y = 1; y <= img.rows; ++y)
-    for (int i = y * w + 1, end = i + img.cols; i < end; ++i)
+  struct Run
+  {
+    int y, x0, x1;
+    uint8_t value;
+    int parent;
+  };
+  std::vector<Run> runs;
+  const auto find = [&runs](int r) {
+    while (runs[r].parent != r)
+      r = runs[r].parent = runs[runs[r].parent].parent;
+    return r;
+  };
+  size_t above_begin = 0, above_end = 0;
+  for (int y = 0; y < img.rows; ++y)
+  {
+    const uint8_t* row = img.ptr<uint8_t>(y);
+    const size_t begin = runs.size();
+    for (int x = 0; x < img.cols; ++x)
     {
-      if (v[i] != value || l[i])
+      const uint8_t v = row[x];
+      if (!v || (only ? v != only : v == kInside))
         continue;
-      const int k = static_cast<int>(out.size());
-      Component c{0, i % w - 1, i % w - 1};
-      l[i] = k;
-      stack.assign(1, i);
-      while (!stack.empty())
-      {
-        const int p = stack.back();
-        stack.pop_back();
-        ++c.area;
-        c.x0 = std::min(c.x0, p % w - 1);
-        c.x1 = std::max(c.x1, p % w - 1);
-        for (const int d : off)
-          if (v[p + d] == value && !l[p + d])
-          {
-            l[p + d] = k;
-            stack.push_back(p + d);
-          }
-      }
-      out.push_back(c);
+      const int x0 = x, r = static_cast<int>(runs.size());
+      while (x + 1 < img.cols && row[x + 1] == v)
+        ++x;
+      runs.push_back(Run{y, x0, x, v, r});
+      for (size_t q = above_begin; q < above_end; ++q)
+        if (runs[q].value == v && runs[q].x0 <= x + 1 && runs[q].x1 >= x0 - 1)
+        {
+          const int a = find(static_cast<int>(q)), b = find(r);
+          runs[static_cast<size_t>(std::max(a, b))].parent = std::min(a, b);
+        }
     }
-  labels = lab(cv::Rect(1, 1, img.cols, img.rows));
+    above_begin = begin;
+    above_end = runs.size();
+  }
+  labels = cv::Mat::zeros(img.size(), CV_32S);
+  std::vector<Component> out(1);
+  std::vector<int> label_of(runs.size(), 0);
+  for (size_t r = 0; r < runs.size(); ++r)
+  {
+    const Run& run = runs[r];
+    const int root = find(static_cast<int>(r));
+    if (root == static_cast<int>(r))
+    {
+      label_of[r] = static_cast<int>(out.size());
+      out.push_back(Component{0, run.x0, run.x1, run.value});
+    }
+    const int k = label_of[static_cast<size_t>(root)];
+    Component& c = out[static_cast<size_t>(k)];
+    c.area += run.x1 - run.x0 + 1;
+    c.x0 = std::min(c.x0, run.x0);
+    c.x1 = std::max(c.x1, run.x1);
+    std::fill(labels.ptr<int>(run.y) + run.x0, labels.ptr<int>(run.y) + run.x1 + 1, k);
+  }
   return out;
 }
 
 // The connected pieces outside the box of at least min_px pixels; smaller ones are marked inside again, and
 // so are pieces beside it that stick out less than min_side px: the rounding of the torso's flanks, not an arm.
+// Pieces come side by side (above, below, left, right), each side's in raster order.
 std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
 {
   std::vector<Piece> out;
+  cv::Mat labels;
+  const std::vector<Component> comp = components(sides, 0, labels);
+  std::vector<char> dropped(comp.size(), 0);
+  bool any_dropped = false;
   for (const Side s : {kAbove, kBelow, kLeft, kRight})
-  {
-    cv::Mat labels;
-    const std::vector<Component> comp = components(sides, s, labels);
-    std::vector<char> dropped(comp.size(), 0);
-    bool any_dropped = false;
     for (int k = 1; k < static_cast<int>(comp.size()); ++k)
     {
+      if (comp[k].value != s)
+        continue;
       const bool beside = s == kLeft || s == kRight;
       if (comp[k].area >= min_px && (!beside || comp[k].x1 - comp[k].x0 + 1 >= min_side))
         out.push_back(Piece{labels == k, s});
@@ -183,15 +208,14 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
         any_dropped = true;
       }
     }
-    // One pass for every dropped component (they do not overlap), not one image compare each.
-    for (int y = 0; any_dropped && y < sides.rows; ++y)
-    {
-      uint8_t* row = sides.ptr<uint8_t>(y);
-      const int* lab = labels.ptr<int>(y);
-      for (int x = 0; x < sides.cols; ++x)
-        if (lab[x] && dropped[static_cast<size_t>(lab[x])])
-          row[x] = kInside;
-    }
+  // One pass for every dropped component (they do not overlap), not one image compare each.
+  for (int y = 0; any_dropped && y < sides.rows; ++y)
+  {
+    uint8_t* row = sides.ptr<uint8_t>(y);
+    const int* lab = labels.ptr<int>(y);
+    for (int x = 0; x < sides.cols; ++x)
+      if (lab[x] && dropped[static_cast<size_t>(lab[x])])
+        row[x] = kInside;
   }
   return out;
 }
