@@ -73,6 +73,7 @@ struct Piece
 {
   cv::Mat mask;  ///< CV_8U over the region of interest, 255 inside
   Side side;
+  cv::Rect bounds;  ///< of the mask's pixels
 };
 
 cv::Rect2f pointBounds(const std::vector<cv::Point2f>& pts)
@@ -116,6 +117,8 @@ struct Component
   int area = 0;
   int x0 = 0, x1 = 0;  ///< columns it spans, inclusive
   uint8_t value = 0;
+  int y0 = 0, y1 = 0;  ///< rows it spans, inclusive
+  cv::Rect bounds() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
 };
 
 // 8-connected components of the pixels of `img` of equal value, of `only` (or, when `only` is 0, of every value
@@ -172,13 +175,14 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
     if (root == static_cast<int>(r))
     {
       label_of[r] = static_cast<int>(out.size());
-      out.push_back(Component{0, run.x0, run.x1, run.value});
+      out.push_back(Component{0, run.x0, run.x1, run.value, run.y, run.y});
     }
     const int k = label_of[static_cast<size_t>(root)];
     Component& c = out[static_cast<size_t>(k)];
     c.area += run.x1 - run.x0 + 1;
     c.x0 = std::min(c.x0, run.x0);
     c.x1 = std::max(c.x1, run.x1);
+    c.y1 = run.y;  // runs come in raster order
     std::fill(labels.ptr<int>(run.y) + run.x0, labels.ptr<int>(run.y) + run.x1 + 1, k);
   }
   return out;
@@ -201,7 +205,7 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
         continue;
       const bool beside = s == kLeft || s == kRight;
       if (comp[k].area >= min_px && (!beside || comp[k].x1 - comp[k].x0 + 1 >= min_side))
-        out.push_back(Piece{labels == k, s});
+        out.push_back(Piece{labels == k, s, comp[k].bounds()});
       else
       {
         dropped[static_cast<size_t>(k)] = 1;
@@ -221,11 +225,11 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, int min_px, int min_side)
 }
 
 // A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. Works on
-// the piece's bounds (the mask has a zero margin): the distance transform is the costly part.
-Segment segmentOf(const cv::Mat& full_mask, const cv::Point& roi_offset)
+// the piece's bounds (known from the labelling; the mask has a zero margin): the distance transform is the
+// costly part.
+Segment segmentOf(const cv::Mat& full_mask, const cv::Rect& bounds, const cv::Point& roi_offset)
 {
   Segment s;
-  const cv::Rect bounds = cv::boundingRect(full_mask);
   if (bounds.area() == 0)
     return s;
   const cv::Rect sub = (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(cv::Point(), full_mask.size());
@@ -311,14 +315,14 @@ Cut cutSegment(const Segment& segment, SideFn side, int min_px, int min_side)
       main = i;
   for (int i = 1; i < k; ++i)
     if (i != main && comp[i].area >= min_px)
-      pieces.push_back(Piece{inside == i, kInside});  // cut off from the kept piece by the others
+      pieces.push_back(Piece{inside == i, kInside, comp[i].bounds()});  // cut off from the kept piece by the others
   Cut cut;
-  cut.segments.push_back(segmentOf(inside == main, roi.tl()));
+  cut.segments.push_back(segmentOf(inside == main, comp[main].bounds(), roi.tl()));
   cut.segments.back().label = segment.label;
   cut.sides.push_back(kInside);
   for (const Piece& p : pieces)
   {
-    cut.segments.push_back(segmentOf(p.mask, roi.tl()));
+    cut.segments.push_back(segmentOf(p.mask, p.bounds, roi.tl()));
     cut.sides.push_back(p.side);
   }
   // The contour samples go to the piece that covers them, the rest stay with the kept piece.
