@@ -10,3 +10,8 @@ add_executable(latency_probe EXCLUDE_FROM_ALL src/tools/latency_probe.cpp)
 target_link_libraries(latency_probe ${catkin_LIBRARIES} ${OpenCV_LIBS})
 target_include_directories(latency_probe PRIVATE include bench ${OpenCV_INCLUDE_DIRS})  # bench/stick_figure.hpp
 add_dependencies(latency_probe ${PROJECT_NAME}_generate_messages_cpp torso_tracker_nodelet)
+
+# Fixed frame count through Pipeline::process for callgrind instruction counts (docs/performance.md section 9).
+add_executable(callgrind_frames EXCLUDE_FROM_ALL bench/callgrind_frames.cpp)
+target_link_libraries(callgrind_frames torso_tracker_core ${OpenCV_LIBS})
+target_include_directories(callgrind_frames PRIVATE include bench ${OpenCV_INCLUDE_DIRS})
