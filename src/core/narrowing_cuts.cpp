@@ -109,6 +109,14 @@ public:
     : f_(f), p_(p), tree_(spanningTree(f, thickestMaximum(f))), total_(tree_.sub[tree_.order.front()]),
       max_width_(2.0 * p.limb_width * f.triangles[tree_.order.front()].radius)
   {
+    // A triangle's median edge, read by widestBehind for every chord near it: computed once.
+    median_edge_.reserve(f.triangles.size());
+    for (const FlowTriangle& tr : f.triangles)
+    {
+      std::array<double, 3> e{cv::norm(tr.p[1] - tr.p[2]), cv::norm(tr.p[2] - tr.p[0]), cv::norm(tr.p[0] - tr.p[1])};
+      std::sort(e.begin(), e.end());
+      median_edge_.push_back(e[1]);
+    }
     const BodyAxis a = thickPartAxis(f);
     up_ = a.elongation >= kAxisElongation ? a.axis : cv::Point2f(0.f, -1.f);
   }
@@ -147,6 +155,7 @@ private:
   cv::Point2f up_;
   int hip_cut_ = -1;
   std::vector<char> cut_, suppressed_;  // per child triangle: its parent edge is cut / may not be cut
+  std::vector<double> median_edge_;     // per triangle
 
   int edgeIndex(int a, int b) const
   {
@@ -182,22 +191,23 @@ private:
                                           [](int j) { return j >= 0; }));
   }
 
-  // The farthest triangle centroid of the side of edge (u, c) that holds `side`, from the chord's midpoint.
-  double reach(int u, int c, int side) const
+  // Does a triangle centroid of the side of edge (u, c) that holds `side` lie at least `target` from the
+  // chord's midpoint? Stops at the first one (only the comparison is used, not the farthest distance).
+  bool reaches(int u, int c, int side, double target) const
   {
     const cv::Point2f m = midpoint(u, c);
-    double far = 0.0;
     std::vector<std::pair<int, int>> stack{{side, side == c ? u : c}};
     while (!stack.empty())
     {
       const auto [t, prev] = stack.back();
       stack.pop_back();
-      far = std::max(far, static_cast<double>(cv::norm(centroid(f_.triangles[t]) - m)));
+      if (static_cast<double>(cv::norm(centroid(f_.triangles[t]) - m)) >= target)
+        return true;
       for (int j : f_.triangles[t].neighbor)
         if (j >= 0 && j != prev && (tree_.parent[j] == t || tree_.parent[t] == j))
           stack.emplace_back(j, t);
     }
-    return far;
+    return false;
   }
 
   // Is the side of tree edge (u, c) that holds `side` (u or c) a limb? Without the width test: a sizeable,
@@ -212,7 +222,7 @@ private:
     // Cheap bound first: the longest centroid path is at least the straight distance.
     const double m = cv::norm(midpoint(u, c) - centroid(f_.triangles[side]));
     const double path = m + (side == c ? tree_.down[c] : tree_.up[c] - hop(f_, u, c));
-    return path >= p_.elongation * len && reach(u, c, side) >= p_.elongation * len;
+    return path >= p_.elongation * len && reaches(u, c, side, p_.elongation * len);
   }
 
   // The body's width behind a chord: the largest median edge of the triangles whose centroids lie within
@@ -227,11 +237,8 @@ private:
     {
       const auto [t, prev] = stack.back();
       stack.pop_back();
-      const FlowTriangle& tr = f_.triangles[t];
-      std::array<double, 3> e{cv::norm(tr.p[1] - tr.p[2]), cv::norm(tr.p[2] - tr.p[0]), cv::norm(tr.p[0] - tr.p[1])};
-      std::sort(e.begin(), e.end());
-      widest = std::max(widest, e[1]);
-      for (int j : tr.neighbor)
+      widest = std::max(widest, median_edge_[static_cast<size_t>(t)]);
+      for (int j : f_.triangles[t].neighbor)
         if (j >= 0 && j != prev && j != from && (tree_.parent[j] == t || tree_.parent[t] == j) &&
             cv::norm(centroid(f_.triangles[j]) - m) <= radius)
           stack.emplace_back(j, t);
@@ -385,7 +392,7 @@ private:
       const cv::Point2f d = t.p[(e + 1) % 3] - t.p[(e + 2) % 3];
       const float dy = std::abs(midpoint(u, c).y - y_cut);
       if (std::abs(d.x) >= std::abs(d.y) && dy < best_dy && tree_.sub[c] >= p_.min_part_fraction * total_ &&
-          reach(u, c, c) >= p_.elongation * cv::norm(d))
+          reaches(u, c, c, p_.elongation * cv::norm(d)))
       {
         best = c;
         best_dy = dy;

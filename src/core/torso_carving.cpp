@@ -91,6 +91,7 @@ struct Piece
 {
   cv::Mat mask;  ///< CV_8U over the region of interest, 255 inside
   Side side;
+  cv::Rect bounds;  ///< of the mask's pixels
 };
 
 cv::Rect2f pointBounds(const std::vector<cv::Point2f>& pts)
@@ -133,46 +134,75 @@ struct Component
 {
   int area = 0;
   int x0 = 0, x1 = 0;  ///< columns it spans, inclusive
+  uint8_t value = 0;
+  int y0 = 0, y1 = 0;  ///< rows it spans, inclusive
+  cv::Rect bounds() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
 };
 
-// 8-connected components of the pixels of `img` equal to `value`: labels (CV_32S, 0 elsewhere, k >= 1 for the
-// k-th component) and per component its area and columns (index 0 unused). Written here because OpenCV's
-// connectedComponents hands a region this small to its thread pool, which costs more than the labelling.
-std::vector<Component> components(const cv::Mat& img, uint8_t value, cv::Mat& labels)
+// 8-connected components of the pixels of `img` of equal value, of `only` (or, when `only` is 0, of every value
+// but 0 and kInside): labels (CV_32S, 0 elsewhere, k >= 1 for the k-th component in raster order of its first
+// pixel) and per component its area, columns and value (index 0 unused). Written here because OpenCV's
+// connectedComponents hands a region this small to its thread pool, which costs more than the labelling. Runs of
+// a row are joined to the touching runs of equal value of the row above (union-find, the earliest run the root);
+// one pass serves all four sides outside the box.
+std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& labels)
 {
-  labels = cv::Mat::zeros(img.size(), CV_32S);
-  std::vector<Component> out(1);
-  std::vector<cv::Point> stack;
+  struct Run
+  {
+    int y, x0, x1;
+    uint8_t value;
+    int parent;
+  };
+  std::vector<Run> runs;
+  const auto find = [&runs](int r) {
+    while (runs[r].parent != r)
+      r = runs[r].parent = runs[runs[r].parent].parent;
+    return r;
+  };
+  size_t above_begin = 0, above_end = 0;
   for (int y = 0; y < img.rows; ++y)
+  {
+    const uint8_t* row = img.ptr<uint8_t>(y);
+    const size_t begin = runs.size();
     for (int x = 0; x < img.cols; ++x)
     {
-      if (img.at<uint8_t>(y, x) != value || labels.at<int>(y, x))
+      const uint8_t v = row[x];
+      if (!v || (only ? v != only : v == kInside))
         continue;
-      const int k = static_cast<int>(out.size());
-      Component c{0, x, x};
-      labels.at<int>(y, x) = k;
-      stack.assign(1, cv::Point(x, y));
-      while (!stack.empty())
-      {
-        const cv::Point p = stack.back();
-        stack.pop_back();
-        ++c.area;
-        c.x0 = std::min(c.x0, p.x);
-        c.x1 = std::max(c.x1, p.x);
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx)
-          {
-            const cv::Point q(p.x + dx, p.y + dy);
-            if (q.x >= 0 && q.y >= 0 && q.x < img.cols && q.y < img.rows && img.at<uint8_t>(q) == value &&
-                !labels.at<int>(q))
-            {
-              labels.at<int>(q) = k;
-              stack.push_back(q);
-            }
-          }
-      }
-      out.push_back(c);
+      const int x0 = x, r = static_cast<int>(runs.size());
+      while (x + 1 < img.cols && row[x + 1] == v)
+        ++x;
+      runs.push_back(Run{y, x0, x, v, r});
+      for (size_t q = above_begin; q < above_end; ++q)
+        if (runs[q].value == v && runs[q].x0 <= x + 1 && runs[q].x1 >= x0 - 1)
+        {
+          const int a = find(static_cast<int>(q)), b = find(r);
+          runs[static_cast<size_t>(std::max(a, b))].parent = std::min(a, b);
+        }
     }
+    above_begin = begin;
+    above_end = runs.size();
+  }
+  labels = cv::Mat::zeros(img.size(), CV_32S);
+  std::vector<Component> out(1);
+  std::vector<int> label_of(runs.size(), 0);
+  for (size_t r = 0; r < runs.size(); ++r)
+  {
+    const Run& run = runs[r];
+    const int root = find(static_cast<int>(r));
+    if (root == static_cast<int>(r))
+    {
+      label_of[r] = static_cast<int>(out.size());
+      out.push_back(Component{0, run.x0, run.x1, run.value, run.y, run.y});
+    }
+    const int k = label_of[static_cast<size_t>(root)];
+    Component& c = out[static_cast<size_t>(k)];
+    c.area += run.x1 - run.x0 + 1;
+    c.x0 = std::min(c.x0, run.x0);
+    c.x1 = std::max(c.x1, run.x1);
+    c.y1 = run.y;  // runs come in raster order
+    std::fill(labels.ptr<int>(run.y) + run.x0, labels.ptr<int>(run.y) + run.x1 + 1, k);
+  }
   return out;
 }
 
@@ -195,33 +225,49 @@ float acrossSpan(const cv::Mat& m, const cv::Point& at, AcrossFn across)
 
 // The connected pieces outside the box of at least min_px pixels; smaller ones are marked inside again, and
 // so are pieces beside it that stick out less than min_side px: the rounding of the torso's flanks, not an arm.
+// Pieces come side by side (above, below, left, right), each side's in raster order.
 template <typename AcrossFn>
 std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px, int min_side, AcrossFn across)
 {
   std::vector<Piece> out;
+  cv::Mat labels;
+  const std::vector<Component> comp = components(sides, 0, labels);
+  std::vector<char> dropped(comp.size(), 0);
+  bool any_dropped = false;
   for (const Side s : {kAbove, kBelow, kLeft, kRight})
-  {
-    cv::Mat labels;
-    const std::vector<Component> comp = components(sides, s, labels);
     for (int k = 1; k < static_cast<int>(comp.size()); ++k)
     {
-      const cv::Mat m = labels == k;
+      if (comp[k].value != s)
+        continue;
       const bool beside = s == kLeft || s == kRight;
-      if (comp[k].area >= min_px && (!beside || acrossSpan(m, at, across) >= static_cast<float>(min_side)))
-        out.push_back(Piece{m, s});
+      const cv::Rect b = comp[k].bounds();  // the piece's pixels all lie in its bounds
+      const cv::Mat m = comp[k].area >= min_px ? cv::Mat(labels == k) : cv::Mat();
+      if (!m.empty() && (!beside || acrossSpan(m(b), at + b.tl(), across) >= static_cast<float>(min_side)))
+        out.push_back(Piece{m, s, b});
       else
-        sides.setTo(kInside, m);
+      {
+        dropped[static_cast<size_t>(k)] = 1;
+        any_dropped = true;
+      }
     }
+  // One pass for every dropped component (they do not overlap), not one image compare each.
+  for (int y = 0; any_dropped && y < sides.rows; ++y)
+  {
+    uint8_t* row = sides.ptr<uint8_t>(y);
+    const int* lab = labels.ptr<int>(y);
+    for (int x = 0; x < sides.cols; ++x)
+      if (lab[x] && dropped[static_cast<size_t>(lab[x])])
+        row[x] = kInside;
   }
   return out;
 }
 
 // A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. Works on
-// the piece's bounds (the mask has a zero margin): the distance transform is the costly part.
-Segment segmentOf(const cv::Mat& full_mask, const cv::Point& roi_offset)
+// the piece's bounds (known from the labelling; the mask has a zero margin): the distance transform is the
+// costly part.
+Segment segmentOf(const cv::Mat& full_mask, const cv::Rect& bounds, const cv::Point& roi_offset)
 {
   Segment s;
-  const cv::Rect bounds = cv::boundingRect(full_mask);
   if (bounds.area() == 0)
     return s;
   const cv::Rect sub = (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(cv::Point(), full_mask.size());
@@ -307,14 +353,14 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
       main = i;
   for (int i = 1; i < k; ++i)
     if (i != main && comp[i].area >= min_px)
-      pieces.push_back(Piece{inside == i, kInside});  // cut off from the kept piece by the others
+      pieces.push_back(Piece{inside == i, kInside, comp[i].bounds()});  // cut off from the kept piece by the others
   Cut cut;
-  cut.segments.push_back(segmentOf(inside == main, roi.tl()));
+  cut.segments.push_back(segmentOf(inside == main, comp[main].bounds(), roi.tl()));
   cut.segments.back().label = segment.label;
   cut.sides.push_back(kInside);
   for (const Piece& p : pieces)
   {
-    cut.segments.push_back(segmentOf(p.mask, roi.tl()));
+    cut.segments.push_back(segmentOf(p.mask, p.bounds, roi.tl()));
     cut.sides.push_back(p.side);
   }
   // The contour samples go to the piece that covers them, the rest stay with the kept piece.
