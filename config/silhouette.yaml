@@ -8,6 +8,7 @@ shadow_threshold: 0.5
 learning_rate: 0.002  # time constant 500 frames; -1 = automatic (1/n: absorbs a figure that stands still)
 open_size: 3
 close_size: 7
+open_vertical: 9      # vertical-line opening: drops a barrier tape's band (vtest A-F 0.666 -> 0.688)
 init_frames: 20        # first background: per-pixel median of 20 frames ...
 init_stride: 5         # ... one every 5 frames (track_bag --camera samples the whole input instead)
 hold_still_frames: 100  # people who stop stay foreground this long (3.3 s at 30 Hz) before the model may learn them

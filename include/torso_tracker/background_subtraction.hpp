@@ -29,6 +29,10 @@ struct BackgroundSubtractionParams
   double learning_rate = -1.0;      ///< -1: automatic (1 / min(frames seen, history)); 0: frozen; else 0..1
   int open_size = 3;                ///< elliptic opening (removes speckle) [px]; 0 or 1 = none
   int close_size = 7;               ///< elliptic closing after the opening (fills cracks) [px]; 0 or 1 = none
+  /// Last, an opening by a vertical line of this many px: foreground thinner than that from top to bottom (a
+  /// barrier tape or a wire across the scene) is dropped, and with it the bridge it makes between people's heads.
+  /// People, upright, keep their shape. 0 or 1 = none.
+  int open_vertical = 0;
   /// Robust start: the first background is the per-pixel median of this many frames (every init_stride-th
   /// frame from the start), so people in view from the first frame who move are not learnt into it. While
   /// the samples are being taken, the silhouette is the difference to the median of the samples so far.

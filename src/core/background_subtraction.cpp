@@ -31,6 +31,8 @@ std::string validateBackgroundParams(const BackgroundSubtractionParams& p)
     e << "open_size " << p.open_size << " outside 0..51";
   else if (p.close_size < 0 || p.close_size > 51)
     e << "close_size " << p.close_size << " outside 0..51";
+  else if (p.open_vertical < 0 || p.open_vertical > 51)
+    e << "open_vertical " << p.open_vertical << " outside 0..51";
   else if (p.init_frames < 0 || p.init_frames > 200)
     e << "init_frames " << p.init_frames << " outside 0..200";
   else if (p.init_stride < 1 || p.init_stride > 1000)
@@ -329,6 +331,10 @@ void BackgroundSubtraction::apply(const cv::Mat& image, cv::Mat& silhouette, cv:
   toInputSize(image.size(), silhouette, raw);
   morph(silhouette, cv::MORPH_OPEN, params_.open_size);
   morph(silhouette, cv::MORPH_CLOSE, params_.close_size);
+  if (params_.open_vertical > 1)
+    cv::morphologyEx(silhouette, silhouette, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, params_.open_vertical)), cv::Point(-1, -1), 1,
+                     cv::BORDER_CONSTANT, cv::Scalar(0));
 }
 
 cv::Mat drawSilhouetteDebug(const cv::Mat& image, const cv::Mat& raw, const cv::Mat& silhouette)

@@ -191,6 +191,38 @@ TEST(BackgroundSubtraction, ClosingFillsAOnePixelCrackInTheFigure)
   EXPECT_EQ(cv::countNonZero(run(0)(cv::Rect(45, 55, 30, 1))), 0);
 }
 
+// vtest.avi: a barrier tape across the yard is foreground (it flutters) and joins the heads of people under it
+// into one blob. A vertical opening drops the band and keeps the people, so they are two figures again.
+TEST(BackgroundSubtraction, VerticalOpeningDropsAThinHorizontalBandBetweenTwoFiguresAndKeepsThem)
+{
+  const cv::Mat bg(kSize, CV_8UC3, cv::Scalar(90, 140, 60));
+  auto run = [&](int open_vertical) {
+    BackgroundSubtractionParams p;
+    p.open_vertical = open_vertical;
+    BackgroundSubtraction bs(p);
+    cv::Mat sil;
+    for (int i = 0; i < 30; ++i)
+      bs.apply(bg, sil);
+    cv::Mat f = bg.clone();
+    f(cv::Rect(30, 30, 20, 60)).setTo(cv::Scalar(250, 250, 250));   // two upright figures
+    f(cv::Rect(100, 30, 20, 60)).setTo(cv::Scalar(250, 250, 250));
+    f(cv::Rect(0, 35, kSize.width, 4)).setTo(cv::Scalar(250, 250, 250));  // a tape 4 px thick across
+    bs.apply(f, sil);
+    return sil;
+  };
+  auto components = [](const cv::Mat& sil) {
+    cv::Mat labels;
+    return cv::connectedComponents(sil, labels) - 1;  // without the background
+  };
+  const cv::Mat opened = run(9), plain = run(0);
+  EXPECT_EQ(components(plain), 1);
+  EXPECT_EQ(components(opened), 2);
+  EXPECT_EQ(cv::countNonZero(opened(cv::Rect(60, 30, 30, 12))), 0);           // no band between them
+  EXPECT_GE(iou(opened, cv::Rect(30, 30, 20, 60)) + iou(opened, cv::Rect(100, 30, 20, 60)), 2 * 0.45);
+  EXPECT_GE(cv::countNonZero(opened(cv::Rect(30, 30, 20, 60))), 0.95 * 20 * 60);  // each figure kept whole
+  EXPECT_GE(cv::countNonZero(opened(cv::Rect(100, 30, 20, 60))), 0.95 * 20 * 60);
+}
+
 TEST(BackgroundSubtraction, ZeroLearningRateKeepsAStoppedObjectAsForeground)
 {
   const cv::Mat bg = texturedBackground();
@@ -253,6 +285,7 @@ TEST(BackgroundSubtraction, InvalidParametersAreRejectedAndTheOldOnesKept)
                       +[](BackgroundSubtractionParams& q) { q.learning_rate = -0.5; },
                       +[](BackgroundSubtractionParams& q) { q.var_threshold = 0.0; },
                       +[](BackgroundSubtractionParams& q) { q.close_size = 60; },
+                      +[](BackgroundSubtractionParams& q) { q.open_vertical = -1; },
                       +[](BackgroundSubtractionParams& q) { q.method = static_cast<BackgroundMethod>(7); }})
   {
     BackgroundSubtractionParams q;
