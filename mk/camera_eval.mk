@@ -43,12 +43,12 @@ perf-camera: perf-build
 
 # In make test (test-camera-video): the camera path on vtest.avi frames 0-299 against the by-eye labels
 # (track_bag --camera with config/camera.yaml and the scoring, about 10 s), with floors below what was measured
-# (docs/camera_front_end.md: mean IoU 0.693, IoU >= 0.5 on 94 %, 0 held entries >= 0.1); without the front end's
-# vertical opening (open_vertical 0) it measures 0.676 / 93 % and fails the IoU floor; the silhouette defaults
+# (docs/camera_front_end.md: mean IoU 0.695, IoU >= 0.5 on 95 %, 0 held entries >= 0.1); without the front end's
+# vertical opening (open_vertical 0) it measured 0.676 / 93 % and fails both floors; the silhouette defaults
 # without config/camera.yaml (no early publishing, the anatomical box) measure 0.628 / 89 % and fail both floors.
 TEST_HOOKS += test-camera-video
 CAMERA_VIDEO_IOU_FLOOR ?= 0.685
-CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.93
+CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.94
 CAMERA_VIDEO_XML := $(BUILD)/test_results/torso_tracker/camera_video.xml
 .PHONY: test-camera-video
 test-camera-video:

@@ -119,6 +119,12 @@ private:
 /// an even count. Throws std::invalid_argument for an empty list or mixed sizes or types.
 cv::Mat medianImage(const std::vector<cv::Mat>& frames);
 
+/// Per pixel, the median of the largest group of frames that agree there (every channel within `radius` of one
+/// frame's value, the frame with most such partners): the background where people stand in fewer frames than it
+/// shows but in more than half of them together (a group at a lamp post and others walking past). Same checks
+/// as medianImage.
+cv::Mat densestMedianImage(const std::vector<cv::Mat>& frames, int radius);
+
 /// The background model's classification of `image` against one background image, as MOG2 does it against
 /// a single Gaussian of variance `variance`: 255 where the squared colour distance exceeds
 /// var_threshold * variance, 127 (shadow) where the pixel is darker than the background by a ratio in

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -152,6 +153,74 @@ cv::Mat medianImage(const std::vector<cv::Mat>& frames)
   return out;
 }
 
+namespace
+{
+constexpr size_t kDensestPartners = 15;
+
+// One pixel's value in the densest group of `n` samples (each `c` channels, src[k] + x): the median, per channel,
+// of the samples within `radius` of the sample with most neighbours.
+void densestMedian(const std::vector<const uchar*>& src, int x, int c, int radius, std::vector<uchar>& v, uchar* out)
+{
+  const size_t n = src.size();
+  size_t best = 0;
+  int best_count = -1;
+  auto near = [&](size_t i, size_t j) {
+    for (int k = 0; k < c; ++k)
+      if (std::abs(static_cast<int>(src[i][x + k]) - static_cast<int>(src[j][x + k])) > radius)
+        return false;
+    return true;
+  };
+  // Partners are counted among every step-th sample only (at most kDensestPartners): the group is as large there,
+  // at a fraction of the cost.
+  const size_t step = (n + kDensestPartners - 1) / kDensestPartners;
+  for (size_t i = 0; i < n; ++i)
+  {
+    int count = 0;
+    for (size_t j = 0; j < n; j += step)
+      count += near(i, j) ? 1 : 0;
+    if (count > best_count)
+    {
+      best_count = count;
+      best = i;
+    }
+  }
+  for (int k = 0; k < c; ++k)
+  {
+    v.clear();
+    for (size_t j = 0; j < n; ++j)
+      if (near(best, j))
+        v.push_back(src[j][x + k]);
+    std::nth_element(v.begin(), v.begin() + static_cast<long>((v.size() - 1) / 2), v.end());
+    out[x + k] = v[(v.size() - 1) / 2];
+  }
+}
+}  // namespace
+
+cv::Mat densestMedianImage(const std::vector<cv::Mat>& frames, int radius)
+{
+  if (frames.empty() || frames.front().empty())
+    throw std::invalid_argument("densestMedianImage: no frames");
+  const cv::Mat& check = frames.front();
+  for (const cv::Mat& f : frames)
+    if (f.size() != check.size() || f.type() != check.type() || (f.type() != CV_8UC1 && f.type() != CV_8UC3))
+      throw std::invalid_argument("densestMedianImage: frames must all be CV_8UC1 or all CV_8UC3 of one size");
+  cv::Mat out(check.size(), check.type());
+  const int c = check.channels();
+  cv::parallel_for_(cv::Range(0, check.rows), [&](const cv::Range& rows) {
+    std::vector<const uchar*> src(frames.size());
+    std::vector<uchar> v;
+    v.reserve(frames.size());
+    for (int y = rows.start; y < rows.end; ++y)
+    {
+      for (size_t k = 0; k < frames.size(); ++k)
+        src[k] = frames[k].ptr<uchar>(y);
+      for (int x = 0; x < check.cols * c; x += c)
+        densestMedian(src, x, c, radius, v, out.ptr<uchar>(y));
+    }
+  });
+  return out;
+}
+
 cv::Mat differenceMask(const cv::Mat& image, const cv::Mat& background, double var_threshold, double variance,
                        bool shadows, double shadow_threshold)
 {
@@ -231,13 +300,17 @@ void BackgroundSubtraction::toInputSize(const cv::Size& size, cv::Mat& silhouett
     raw_.copyTo(*raw);
 }
 
+// Offline start: two samples of one background pixel differ by the sensor noise and the light's drift, people's
+// clothes by more.
+constexpr int kDensestRadius = 20;
+
 void BackgroundSubtraction::prime(const std::vector<cv::Mat>& frames)
 {
   std::vector<cv::Mat> work;
   work.reserve(frames.size());
   for (const cv::Mat& f : frames)
     work.push_back(f.empty() ? f : scaled(f));
-  const cv::Mat background = medianImage(work);
+  const cv::Mat background = densestMedianImage(work, kDensestRadius);
   build();
   size_ = frames.front().size();
   type_ = background.type();

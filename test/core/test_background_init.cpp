@@ -173,6 +173,45 @@ TEST(BackgroundInit, MedianImageIsThePerPixelLowerMiddleValue)
   EXPECT_EQ(cv::countNonZero(medianImage(frames) != 7), 0);
 }
 
+// vtest.avi: where a group stands at the lamp post and others walk past, people cover the ground in more than
+// half of the priming samples, but no one of them in as many as the ground shows; the median is a person (a
+// ghost blob at the start), the densest group is the ground.
+TEST(BackgroundInit, DensestMedianIsTheBackgroundWhereDifferentPeopleCoverMoreThanHalfOfTheFrames)
+{
+  std::vector<cv::Mat> frames;
+  for (int v : {100, 30, 102, 30, 60, 99, 30, 60, 101, 60})  // ground 4 times, two people 3 times each
+    frames.push_back(cv::Mat(2, 3, CV_8UC3, cv::Scalar(v, v, v)));
+  EXPECT_EQ(cv::countNonZero(medianImage(frames).reshape(1) != 60), 0);  // the median is the second person
+  EXPECT_EQ(cv::countNonZero(densestMedianImage(frames, 20).reshape(1) != 100), 0);
+  EXPECT_THROW(densestMedianImage({}, 20), std::invalid_argument);
+}
+
+// The offline start uses it: a pixel where two people stood through 60 % of the priming frames is not a ghost.
+TEST(BackgroundInit, PrimingFromFramesWherePeopleCoverMostOfARegionLeavesNoGhostThere)
+{
+  const cv::Mat bg(cv::Size(160, 120), CV_8UC3, cv::Scalar(90, 140, 60));
+  std::vector<cv::Mat> samples;
+  const cv::Rect region(60, 40, 20, 40);
+  for (int i = 0; i < 10; ++i)
+  {
+    cv::Mat f = bg.clone();
+    if (i % 5 == 1 || i % 5 == 2 || i % 5 == 3)
+      f(region).setTo(i % 2 ? cv::Scalar(20, 20, 20) : cv::Scalar(48, 48, 48));  // both darker: the median is one
+    samples.push_back(f);
+  }
+  BackgroundSubtractionParams p;
+  p.learning_rate = 0.002;  // the camera configuration's: the first frame is judged by the primed model
+  BackgroundSubtraction bs(p);
+  bs.prime(samples);
+  cv::Mat sil;
+  bs.apply(bg, sil);
+  EXPECT_EQ(cv::countNonZero(sil(region)), 0);
+  cv::Mat person = bg.clone();
+  person(region).setTo(cv::Scalar(20, 20, 20));
+  bs.apply(person, sil);
+  EXPECT_GE(cv::countNonZero(sil(region)), 0.9 * region.area());  // and a person there is seen
+}
+
 }  // namespace
 }  // namespace torso_tracker
 
