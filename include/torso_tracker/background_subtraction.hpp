@@ -29,6 +29,10 @@ struct BackgroundSubtractionParams
   double learning_rate = -1.0;      ///< -1: automatic (1 / min(frames seen, history)); 0: frozen; else 0..1
   int open_size = 3;                ///< elliptic opening (removes speckle) [px]; 0 or 1 = none
   int close_size = 7;               ///< elliptic closing after the opening (fills cracks) [px]; 0 or 1 = none
+  /// Last, an opening by a vertical line of this many px: foreground thinner than that from top to bottom (a
+  /// barrier tape or a wire across the scene) is dropped, and with it the bridge it makes between people's heads.
+  /// People, upright, keep their shape. 0 or 1 = none.
+  int open_vertical = 0;
   /// Robust start: the first background is the per-pixel median of this many frames (every init_stride-th
   /// frame from the start), so people in view from the first frame who move are not learnt into it. While
   /// the samples are being taken, the silhouette is the difference to the median of the samples so far.
@@ -114,6 +118,12 @@ private:
 /// Per-pixel median of equally sized frames of one type (CV_8UC1 or CV_8UC3); the lower middle value for
 /// an even count. Throws std::invalid_argument for an empty list or mixed sizes or types.
 cv::Mat medianImage(const std::vector<cv::Mat>& frames);
+
+/// Per pixel, the median of the largest group of frames that agree there (every channel within `radius` of one
+/// frame's value, the frame with most such partners): the background where people stand in fewer frames than it
+/// shows but in more than half of them together (a group at a lamp post and others walking past). Same checks
+/// as medianImage.
+cv::Mat densestMedianImage(const std::vector<cv::Mat>& frames, int radius);
 
 /// The background model's classification of `image` against one background image, as MOG2 does it against
 /// a single Gaussian of variance `variance`: 255 where the squared colour distance exceeds
