@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace torso_tracker
@@ -122,14 +123,24 @@ void morph(cv::Mat& mask, int op, int size)
 // so the silhouettes before and after the model is seeded agree.
 constexpr double kInitialVariance = 15.0;
 
-cv::Mat medianImage(const std::vector<cv::Mat>& frames)
+namespace
+{
+// Both medians take one size and type of 8-bit grey or colour frames.
+void checkFrames(const std::vector<cv::Mat>& frames, const std::string& who)
 {
   if (frames.empty() || frames.front().empty())
-    throw std::invalid_argument("medianImage: no frames");
+    throw std::invalid_argument(who + ": no frames");
   const cv::Mat& first = frames.front();
   for (const cv::Mat& f : frames)
     if (f.size() != first.size() || f.type() != first.type() || (f.type() != CV_8UC1 && f.type() != CV_8UC3))
-      throw std::invalid_argument("medianImage: frames must all be CV_8UC1 or all CV_8UC3 of one size");
+      throw std::invalid_argument(who + ": frames must all be CV_8UC1 or all CV_8UC3 of one size");
+}
+}  // namespace
+
+cv::Mat medianImage(const std::vector<cv::Mat>& frames)
+{
+  checkFrames(frames, "medianImage");
+  const cv::Mat& first = frames.front();
   cv::Mat out(first.size(), first.type());
   const int values = first.cols * first.channels();
   const size_t n = frames.size(), middle = (n - 1) / 2;
@@ -198,12 +209,8 @@ void densestMedian(const std::vector<const uchar*>& src, int x, int c, int radiu
 
 cv::Mat densestMedianImage(const std::vector<cv::Mat>& frames, int radius)
 {
-  if (frames.empty() || frames.front().empty())
-    throw std::invalid_argument("densestMedianImage: no frames");
+  checkFrames(frames, "densestMedianImage");
   const cv::Mat& check = frames.front();
-  for (const cv::Mat& f : frames)
-    if (f.size() != check.size() || f.type() != check.type() || (f.type() != CV_8UC1 && f.type() != CV_8UC3))
-      throw std::invalid_argument("densestMedianImage: frames must all be CV_8UC1 or all CV_8UC3 of one size");
   cv::Mat out(check.size(), check.type());
   const int c = check.channels();
   cv::parallel_for_(cv::Range(0, check.rows), [&](const cv::Range& rows) {
