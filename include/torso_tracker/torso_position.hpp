@@ -32,21 +32,34 @@ struct TorsoPosition
   double height = 0.0;    ///< [m]
 };
 
-/// [m] the camera sees the front of the torso; its centre lies about this far behind the median depth of
-/// the front (0.15: tuned on the generator's training seeds 1-10 with scripts/evaluate_depth; the torso is
-/// 0.2 m deep facing the camera, 0.35 m wide in profile).
-constexpr double kTorsoSurfaceToCentre = 0.15;
-/// The torso centre's row in the tracker's torso box, from its top (0.42: tuned on the training seeds; the
-/// box reaches a little below the hip line, so its middle is ~4 cm low).
-constexpr double kTorsoCentreRow = 0.42;
+/// How the torso centre is found in a depth image (tuned on the generator's training seeds 1-10 with
+/// scripts/evaluate_depth).
+struct TorsoPositionParams
+{
+  /// [m] the camera sees the front of the torso; its centre lies this far behind the front's median depth
+  /// (the torso is 0.2 m deep facing the camera, 0.35 m wide in profile).
+  double surface_to_centre = 0.15;
+  /// The box row (from its top, in box heights) of the centre (the box reaches a little below the hip line).
+  double centre_row = 0.42;
+  /// Weight of the torso pixels' mean row against the box row (0 = the box row: on the training seeds the
+  /// blend moved the error from the tail to the median, 0.5 with centre_row 0.36: p95 -0.1 cm, median +0.1).
+  double centroid_weight = 0.0;
+  /// [m] depth samples farther than this behind the front (the 20th percentile of the samples) are the
+  /// background seen through or beside the torso: rejected.
+  double depth_band = 0.5;
+};
 
-/// The torso centre: the box's point (centre column, centre_row of its height) deprojected at the median depth of the valid pixels of the torso's
-/// segment (`polygon`, input pixels; the box when it has fewer than 3 points) that are also foreground in
-/// `silhouette` (CV_8UC1, same size as depth; empty = every pixel), plus `surface_to_centre`.
-/// Invalid when there is no such pixel or the intrinsics are degenerate.
+/// The median of the front cluster of depth samples [m]: the samples within `band` behind their 20th
+/// percentile (the background behind the torso rejected); 0 when `values` is empty. Reorders `values`.
+double frontDepth(std::vector<float>& values, double band);
+
+/// The torso centre. Its depth: frontDepth of the valid pixels of the torso's segment (`polygon`, input
+/// pixels; the box when it has fewer than 3 points) that are also foreground in `silhouette` (CV_8UC1,
+/// same size as depth; empty = every pixel), plus surface_to_centre. Its pixel: the mean column of the
+/// box's foreground pixels within depth_band of that front, and the centroid_weight blend of their mean
+/// row with the box's centre_row. Invalid when there is no such pixel or the intrinsics are degenerate.
 TorsoPosition torsoPosition(const cv::Mat& depth, const cv::Mat& silhouette, const std::vector<cv::Point2f>& polygon,
                             const cv::Rect& box, const PinholeIntrinsics& k,
-                            double surface_to_centre = kTorsoSurfaceToCentre,
-                            double centre_row = kTorsoCentreRow);
+                            const TorsoPositionParams& params = TorsoPositionParams());
 
 }  // namespace torso_tracker

@@ -248,7 +248,7 @@ namespace torso_tracker
 {
 namespace
 {
-TEST(TorsoPosition, CentreIsTheBoxCentreAtTheSegmentsMedianDepthPlusTheOffset)
+TEST(TorsoPosition, CentreIsTheTorsoPixelsMeanColumnAtTheSegmentsDepthPlusTheOffset)
 {
   const PinholeIntrinsics k{200.0, 200.0, 159.5, 119.5};
   cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(6000));
@@ -258,12 +258,28 @@ TEST(TorsoPosition, CentreIsTheBoxCentreAtTheSegmentsMedianDepthPlusTheOffset)
   cv::Mat silhouette = cv::Mat::zeros(depth.size(), CV_8UC1);
   silhouette(box).setTo(255);
   const std::vector<cv::Point2f> polygon{{139, 79}, {180, 79}, {180, 140}, {139, 140}};
-  const TorsoPosition p = torsoPosition(depth, silhouette, polygon, box, k, 0.1, 0.5);
+  const TorsoPosition p = torsoPosition(depth, silhouette, polygon, box, k, TorsoPositionParams{0.1, 0.5, 0.0, 0.5});
   ASSERT_TRUE(p.valid);
   EXPECT_NEAR(p.centre.z, 3.1, 1e-6);
   EXPECT_NEAR(p.centre.x, 0.0, 1e-9);
-  EXPECT_NEAR(p.centre.y, -10.0 * 3.1 / 200.0, 1e-6);
+  EXPECT_NEAR(p.centre.y, -10.0 * 3.1 / 200.0, 1e-6);  // centroid_weight 0: the box row alone
   EXPECT_NEAR(p.width, 41 * 3.1 / 200.0, 1e-6);
+  // centroid_weight 1: the mean row of the valid pixels (rows 89..139), below the box row.
+  const TorsoPosition q = torsoPosition(depth, silhouette, polygon, box, k, TorsoPositionParams{0.1, 0.5, 1.0, 0.5});
+  ASSERT_TRUE(q.valid);
+  EXPECT_NEAR(q.centre.y, (114.5 - 119.5) * 3.1 / 200.0, 1e-6);
+}
+
+TEST(TorsoPosition, BackgroundSeenInTheBoxIsRejectedWithoutASilhouette)
+{
+  const PinholeIntrinsics k{200.0, 200.0, 159.5, 119.5};
+  cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(6.0f));
+  const cv::Rect box(100, 80, 100, 60);
+  depth(cv::Rect(100, 80, 40, 60)).setTo(cv::Scalar(3.0f));  // the torso fills 40 % of the box, the wall the rest
+  const TorsoPosition p = torsoPosition(depth, cv::Mat(), {}, box, k, TorsoPositionParams{0.0, 0.5, 0.0, 0.5});
+  ASSERT_TRUE(p.valid);
+  EXPECT_NEAR(p.centre.z, 3.0, 1e-6);                        // the median of the box would be the wall
+  EXPECT_NEAR(p.centre.x, (120.0 - 159.5) * 3.0 / 200.0, 1e-9);  // the torso's columns, not the box's
 }
 
 TEST(TorsoPosition, InvalidWithoutValidDepthOrWithDegenerateIntrinsics)
@@ -287,8 +303,8 @@ TEST(TorsoPosition, CentreRowMovesTheDeprojectedPointDownTheBox)
   const PinholeIntrinsics k{200.0, 200.0, 159.5, 119.5};
   cv::Mat depth(240, 320, CV_32FC1, cv::Scalar(2.0f));
   const cv::Rect box(140, 80, 40, 100);
-  const TorsoPosition top = torsoPosition(depth, cv::Mat(), {}, box, k, 0.0, 0.0);
-  const TorsoPosition low = torsoPosition(depth, cv::Mat(), {}, box, k, 0.0, 1.0);
+  const TorsoPosition top = torsoPosition(depth, cv::Mat(), {}, box, k, TorsoPositionParams{0.0, 0.0, 0.0, 0.5});
+  const TorsoPosition low = torsoPosition(depth, cv::Mat(), {}, box, k, TorsoPositionParams{0.0, 1.0, 0.0, 0.5});
   ASSERT_TRUE(top.valid && low.valid);
   EXPECT_NEAR(low.centre.y - top.centre.y, 100 * 2.0 / 200.0, 1e-9);
 }

@@ -56,7 +56,7 @@ TEST(DepthPositions, EveryTorsoWithABoxGetsAPositionAndAMarker)
   ASSERT_EQ(intrinsicsFromCameraInfo(cameraInfo(200, 159.5, 119.5), &k), "");
   fillPositions(depth, silhouette, k, &torso, &torsos);
   ASSERT_TRUE(torso.has_position);
-  EXPECT_NEAR(torso.position.z, 2.5 + kTorsoSurfaceToCentre, 1e-6);
+  EXPECT_NEAR(torso.position.z, 2.5 + TorsoPositionParams().surface_to_centre, 1e-6);
   EXPECT_LT(torso.position.x, 0.0);  // left of the principal point
   EXPECT_TRUE(torsos.torsos[0].has_position);
   EXPECT_FALSE(torsos.torsos[1].has_position);
