@@ -76,7 +76,7 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/confidence_model_default.in
 # ranges and reset levels for the C++ side.
 set(TORSO_TRACKER_TABLE_HEADERS)
 foreach(table TorsoTracker:TORSO_TRACKER_PARAMS Silhouette:TORSO_TRACKER_SILHOUETTE_PARAMS
-              DepthSilhouette:TORSO_TRACKER_DEPTH_PARAMS)
+              DepthSilhouette:TORSO_TRACKER_DEPTH_PARAMS TorsoPosition:TORSO_TRACKER_POSITION_PARAMS)
   string(REPLACE ":" ";" table ${table})
   list(GET table 0 name)
   list(GET table 1 macro)

@@ -14,7 +14,8 @@ namespace torso_tracker
 namespace
 {
 template <typename Msg>
-void fillOne(const cv::Mat& depth, const cv::Mat& silhouette, const PinholeIntrinsics& k, Msg* msg)
+void fillOne(const cv::Mat& depth, const cv::Mat& silhouette, const PinholeIntrinsics& k,
+             const TorsoPositionParams& params, Msg* msg)
 {
   msg->has_position = false;
   const cv::Rect box(static_cast<int>(msg->box.x_offset), static_cast<int>(msg->box.y_offset),
@@ -25,7 +26,7 @@ void fillOne(const cv::Mat& depth, const cv::Mat& silhouette, const PinholeIntri
   if (msg->torso_segment >= 0 && msg->torso_segment < static_cast<int>(msg->segments.size()))
     for (const auto& p : msg->segments[static_cast<size_t>(msg->torso_segment)].polygon.points)
       polygon.emplace_back(p.x, p.y);
-  const TorsoPosition pos = torsoPosition(depth, silhouette, polygon, box, k);
+  const TorsoPosition pos = torsoPosition(depth, silhouette, polygon, box, k, params);
   if (!pos.valid)
     return;
   msg->has_position = true;
@@ -72,13 +73,13 @@ std::string depthImage(const sensor_msgs::ImageConstPtr& msg, cv::Mat* depth)
 }
 
 void fillPositions(const cv::Mat& depth, const cv::Mat& silhouette, const PinholeIntrinsics& k, TorsoStamped* torso,
-                   TorsoArray* torsos)
+                   TorsoArray* torsos, const TorsoPositionParams& params)
 {
   if (torso)
-    fillOne(depth, silhouette, k, torso);
+    fillOne(depth, silhouette, k, params, torso);
   if (torsos)
     for (TrackedTorso& t : torsos->torsos)
-      fillOne(depth, silhouette, k, &t);
+      fillOne(depth, silhouette, k, params, &t);
 }
 
 visualization_msgs::MarkerArray torsoMarkers(const TorsoArray& torsos, const std::string& frame_id)

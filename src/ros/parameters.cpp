@@ -2,6 +2,7 @@
 
 #include <torso_tracker/DepthSilhouetteParams.h>
 #include <torso_tracker/SilhouetteParams.h>
+#include <torso_tracker/TorsoPositionParams.h>
 #include <torso_tracker/TorsoTrackerParams.h>
 
 #include <dynamic_reconfigure/Config.h>
@@ -194,6 +195,8 @@ std::string ruleError(const DepthSilhouetteConfig& config, std::vector<std::stri
   *involved = {"min_range", "max_range"};
   return "min_range = " + fmt(config.min_range) + " must be less than max_range = " + fmt(config.max_range);
 }
+
+std::string ruleError(const TorsoPositionConfig&, std::vector<std::string>*) { return {}; }
 
 // Sets the named fields of `config` back to their values in `from`.
 template <typename Config>
@@ -618,6 +621,22 @@ DepthSilhouetteParams toDepthSilhouetteParams(const DepthSilhouetteConfig& confi
 #define TT_DEPTH_TO_CORE(name, type, level, def, lo, hi, field) assign(config.name, &params.field);
   TORSO_TRACKER_DEPTH_PARAMS(TT_DEPTH_TO_CORE)
 #undef TT_DEPTH_TO_CORE
+  return params;
+}
+
+// ---- the torso in 3-D's table (cfg/TorsoPosition.cfg) ---------------------------------------------
+
+std::vector<std::string> readParamServer(const ros::NodeHandle& nh, TorsoPositionConfig* config)
+{
+  return readServer(nh, config);
+}
+
+TorsoPositionParams toTorsoPositionParams(const TorsoPositionConfig& config)
+{
+  TorsoPositionParams params;
+#define TT_POSITION_TO_CORE(name, type, level, def, lo, hi, field) assign(config.name, &params.field);
+  TORSO_TRACKER_POSITION_PARAMS(TT_POSITION_TO_CORE)
+#undef TT_POSITION_TO_CORE
   return params;
 }
 

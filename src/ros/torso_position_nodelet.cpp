@@ -3,6 +3,7 @@
 // Thin: the 3-D fields come from fillPositions (src/ros/depth_positions.cpp -> core torsoPosition).
 #include <torso_tracker/ros/depth_positions.hpp>
 #include <torso_tracker/ros/exceptions.hpp>
+#include <torso_tracker/ros/parameters.hpp>
 
 #include <message_filters/subscriber.h>
 #include <message_filters/sync_policies/approximate_time.h>
@@ -35,6 +36,10 @@ private:
       int queue_size = 10;
       getPrivateNodeHandle().param("queue_size", queue_size, 10);
       queue_size = std::max(1, queue_size);
+      TorsoPositionConfig config = TorsoPositionConfig::__getDefault__();
+      for (const std::string& e : readParamServer(getPrivateNodeHandle(), &config))
+        NODELET_ERROR("torso_position: parameter rejected: %s", e.c_str());
+      params_ = toTorsoPositionParams(config);
       torso_sub_.subscribe(nh, "torso", static_cast<uint32_t>(queue_size));
       torsos_sub_.subscribe(nh, "torsos", static_cast<uint32_t>(queue_size));
       depth_sub_.subscribe(nh, "depth", static_cast<uint32_t>(queue_size));
@@ -74,7 +79,7 @@ private:
       }
       TorsoStamped out_torso = *torso;
       TorsoArray out_torsos = *torsos;
-      fillPositions(depth, cv::Mat(), k, &out_torso, &out_torsos);
+      fillPositions(depth, cv::Mat(), k, &out_torso, &out_torsos, params_);
       torso_pub_.publish(out_torso);
       torsos_pub_.publish(out_torsos);
       markers_pub_.publish(torsoMarkers(out_torsos, depth_msg->header.frame_id));
@@ -93,6 +98,7 @@ private:
   std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;
   ros::Publisher torso_pub_, torsos_pub_, markers_pub_;
   std::string depth_topic_;
+  TorsoPositionParams params_;
 };
 
 }  // namespace torso_tracker

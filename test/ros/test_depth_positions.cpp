@@ -1,5 +1,6 @@
 // The torso in 3-D on the messages: camera_info intrinsics, positions filled from a depth image, markers.
 #include <torso_tracker/ros/depth_positions.hpp>
+#include <torso_tracker/ros/parameters.hpp>
 
 #include <gtest/gtest.h>
 
@@ -66,6 +67,32 @@ TEST(DepthPositions, EveryTorsoWithABoxGetsAPositionAndAMarker)
   EXPECT_EQ(markers.markers[1].header.frame_id, "camera_depth_optical_frame");
   EXPECT_EQ(markers.markers[1].id, 7);
   EXPECT_EQ(markers.markers[2].text, "7");
+}
+}  // namespace
+}  // namespace torso_tracker
+
+namespace torso_tracker
+{
+namespace
+{
+TEST(DepthPositions, TheTableRowsReachTheCoreAndItsDefaultsAreTheCores)
+{
+  const TorsoPositionParams core;
+  const TorsoPositionParams from_defaults = toTorsoPositionParams(TorsoPositionConfig::__getDefault__());
+  EXPECT_DOUBLE_EQ(from_defaults.surface_to_centre, core.surface_to_centre);
+  EXPECT_DOUBLE_EQ(from_defaults.centre_row, core.centre_row);
+  EXPECT_DOUBLE_EQ(from_defaults.centroid_weight, core.centroid_weight);
+  EXPECT_DOUBLE_EQ(from_defaults.depth_band, core.depth_band);
+  TorsoPositionConfig config = TorsoPositionConfig::__getDefault__();
+  config.surface_to_centre = 0.3;
+  config.centre_row = 0.25;
+  config.centroid_weight = 0.75;
+  config.depth_band = 1.5;
+  const TorsoPositionParams p = toTorsoPositionParams(config);
+  EXPECT_DOUBLE_EQ(p.surface_to_centre, 0.3);
+  EXPECT_DOUBLE_EQ(p.centre_row, 0.25);
+  EXPECT_DOUBLE_EQ(p.centroid_weight, 0.75);
+  EXPECT_DOUBLE_EQ(p.depth_band, 1.5);
 }
 }  // namespace
 }  // namespace torso_tracker

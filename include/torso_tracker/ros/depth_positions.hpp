@@ -25,7 +25,7 @@ std::string depthImage(const sensor_msgs::ImageConstPtr& msg, cv::Mat* depth);
 /// Sets has_position, position and size of `torso` and of every entry of `torsos` that has a torso box,
 /// from `depth` (same size as the silhouette the boxes are in) and the silhouette made from it.
 void fillPositions(const cv::Mat& depth, const cv::Mat& silhouette, const PinholeIntrinsics& k, TorsoStamped* torso,
-                   TorsoArray* torsos);
+                   TorsoArray* torsos, const TorsoPositionParams& params = TorsoPositionParams());
 
 /// A box (CUBE, torso size, depth = width) and an id text per torso with a position, in frame_id; a
 /// DELETEALL first, so torsos that are gone disappear.

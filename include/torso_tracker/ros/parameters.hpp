@@ -4,6 +4,8 @@
 #pragma once
 
 #include <torso_tracker/DepthSilhouetteConfig.h>
+#include <torso_tracker/TorsoPositionConfig.h>
+#include <torso_tracker/torso_position.hpp>
 #include <torso_tracker/SilhouetteConfig.h>
 #include <torso_tracker/TorsoTrackerConfig.h>
 #include <torso_tracker/background_subtraction.hpp>
@@ -83,5 +85,9 @@ std::string setChecked(const std::string& key, const RawParam& value, DepthSilho
 std::vector<std::string> readParamServer(const ros::NodeHandle& nh, DepthSilhouetteConfig* config);
 std::vector<std::string> acceptChanges(const DepthSilhouetteConfig& current, DepthSilhouetteConfig* requested);
 DepthSilhouetteParams toDepthSilhouetteParams(const DepthSilhouetteConfig& config);
+
+/// The torso in 3-D's table (cfg/TorsoPosition.cfg), read once at the start of torso_position.
+std::vector<std::string> readParamServer(const ros::NodeHandle& nh, TorsoPositionConfig* config);
+TorsoPositionParams toTorsoPositionParams(const TorsoPositionConfig& config);
 
 }  // namespace torso_tracker
