@@ -32,6 +32,11 @@ struct DepthSilhouetteParams
   bool unknown_is_foreground = true;
   int open_size = 3;   ///< opening against speckle [px]; 0 or 1 = none
   int close_size = 5;  ///< closing after the opening, fills missing returns on the figure [px]; 0 or 1 = none
+  /// Pixels without a return next to the cleaned silhouette (4-neighbours) become foreground: sensors lose
+  /// returns at depth edges, so the outline of a figure is mostly holes, and the opening then takes it away.
+  /// Off by default: issue 18 asks that invalid pixels are never foreground (held-out 1000-1013 with it on:
+  /// box IoU gap 0.064 -> 0.054, 3-D p95 13.6 -> 14.2 cm).
+  bool fill_edge_holes = false;
 };
 
 /// Empty when the parameters are usable; otherwise what is wrong with them.
@@ -88,7 +93,9 @@ private:
   cv::Mat background_;  ///< CV_32FC1 [m], 0 = unknown
   cv::Mat mask_;        ///< CV_8UC1 raw classification
   cv::Mat morph_;       ///< CV_8UC1 scratch of the opening
+  cv::Mat invalid_;     ///< CV_8UC1 255 where the depth has no return
   cv::Mat open_kernel_, close_kernel_;
+  cv::Mat cross_kernel_;  ///< 3x3 cross: the 4-neighbours of fill_edge_holes
 };
 
 }  // namespace torso_tracker

@@ -61,6 +61,7 @@ std::string DepthSilhouette::setParams(const DepthSilhouetteParams& params)
   params_ = params;
   open_kernel_ = kernelOf(params_.open_size);
   close_kernel_ = kernelOf(params_.close_size);
+  cross_kernel_ = cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3));
   if (relearn)
     reset();
   return std::string();
@@ -88,6 +89,7 @@ void DepthSilhouette::apply(const cv::Mat& depth, cv::Mat& silhouette)
     background_.setTo(0);
     samples_.create(params_.init_frames, size_.area(), CV_32FC1);
     mask_.create(size_, CV_8UC1);
+    invalid_.create(size_, CV_8UC1);
   }
   const bool u16 = depth.type() == CV_16UC1;
   if (!initialised_ && frames_ % static_cast<uint64_t>(params_.init_stride) == 0)
@@ -168,11 +170,13 @@ void DepthSilhouette::classify(const cv::Mat& depth, float scale)
     const T* in = depth.ptr<T>(r);
     float* bg = background_.ptr<float>(r);
     uint8_t* out = mask_.ptr<uint8_t>(r);
+    uint8_t* hole = invalid_.ptr<uint8_t>(r);
     for (int c = 0; c < size_.width; ++c)
     {
       const float z = toMetres(in[c], scale);
       const float margin = a + b * z * z;
       uint8_t fg = 0;
+      hole[c] = z <= 0.0f ? 255 : 0;
       if (z <= 0.0f)
         fg = 0;  // no return: never foreground, the background keeps its value
       else if (bg[c] <= 0.0f)
@@ -200,6 +204,12 @@ void DepthSilhouette::clean(cv::Mat& silhouette)
                      cv::Scalar(0));
   else
     morph_.copyTo(silhouette);
+  if (params_.fill_edge_holes)
+  {
+    cv::dilate(silhouette, morph_, cross_kernel_, anchor, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::bitwise_and(morph_, invalid_, morph_);
+    cv::bitwise_or(silhouette, morph_, silhouette);
+  }
 }
 
 }  // namespace torso_tracker

@@ -82,6 +82,32 @@ TEST(DepthSilhouette, PersonShapedCloserRegionBecomesForeground)
   EXPECT_GT(iou(silhouette, truth), 0.95);
 }
 
+TEST(DepthSilhouette, HolesOnTheFiguresOutlineAreFilledOnlyWhenAskedAndOnlyThere)
+{
+  const cv::Mat truth = personMask(60);
+  cv::Mat frame = withPerson(wallFrame(4.0, 99), truth, 2.5);
+  cv::Mat ring;
+  cv::dilate(truth, ring, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
+  ring = ring & ~truth;  // the 4-neighbours just outside the figure: no return, as at a depth edge
+  frame.setTo(0.0f, ring);
+  frame(cv::Rect(2, 2, 6, 6)).setTo(0.0f);  // holes far from the figure
+  for (const bool fill : {true, false})
+  {
+    DepthSilhouetteParams p = quickParams();
+    p.fill_edge_holes = fill;
+    DepthSilhouette model(p);
+    learnWall(model, 4.0);
+    cv::Mat silhouette;
+    model.apply(frame, silhouette);
+    const int on_ring = cv::countNonZero(silhouette & ring);
+    if (fill)
+      EXPECT_GT(on_ring, cv::countNonZero(ring) / 2);
+    else
+      EXPECT_EQ(on_ring, 0);
+    EXPECT_EQ(cv::countNonZero(silhouette(cv::Rect(2, 2, 6, 6))), 0);
+  }
+}
+
 TEST(DepthSilhouette, HolesAreNeverForeground)
 {
   DepthSilhouette model(quickParams());
