@@ -94,6 +94,7 @@ TEST(DepthSilhouette, HolesOnTheFiguresOutlineAreFilledOnlyWhenAskedAndOnlyThere
   for (const bool fill : {true, false})
   {
     DepthSilhouetteParams p = quickParams();
+    p.close_size = 0;  // the closing fills the ring's concave corners by itself
     p.fill_edge_holes = fill;
     DepthSilhouette model(p);
     learnWall(model, 4.0);
