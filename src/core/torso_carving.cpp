@@ -28,6 +28,13 @@ cv::Rect2f carvingBox(const cv::Rect2f& b)
   return {b.x + kInset * b.width, b.y, (1.f - 2.f * kInset) * b.width, (1.f + kPelvis) * b.height};
 }
 
+// Where a leg segment's pixels are the torso's: the box's full width (a wedge reaches the hips' flanks), as deep
+// as the cut (training seeds 1-3: deeper takes squatting thighs, 0.15 costs squat 14 points of torso isolated).
+cv::Rect2f pelvisBox(const cv::Rect2f& b)
+{
+  return {b.x, b.y, b.width, (1.f + kPelvis) * b.height};
+}
+
 enum Side : uint8_t
 {
   kInside = 1,
@@ -441,6 +448,57 @@ void trimRaisedArms(Segmentation& seg, const cv::Rect2f& box, int min_px, int mi
     }
   }
 }
+// One segment of the pixels of a and b (they touch): a's label, both its samples.
+Segment united(const Segment& a, const Segment& b)
+{
+  const cv::Rect2f f = pointBounds(a.outline) | pointBounds(b.outline);
+  const cv::Rect roi(cv::Point(static_cast<int>(std::floor(f.x)) - 1, static_cast<int>(std::floor(f.y)) - 1),
+                     cv::Point(static_cast<int>(std::ceil(f.br().x)) + 2, static_cast<int>(std::ceil(f.br().y)) + 2));
+  cv::Mat mask = cv::Mat::zeros(roi.size(), CV_8U);
+  for (const Segment* s : {&a, &b})
+  {
+    std::vector<cv::Point> pts;
+    for (const cv::Point2f& p : s->outline)
+      pts.emplace_back(cvRound((p.x - static_cast<float>(roi.x)) * 16.f), cvRound((p.y - static_cast<float>(roi.y)) * 16.f));
+    cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, 4);
+  }
+  Segment out = segmentOf(mask, cv::boundingRect(mask), roi.tl());
+  out.label = a.label;
+  out.samples = a.samples;
+  out.samples.insert(out.samples.end(), b.samples.begin(), b.samples.end());
+  return out;
+}
+
+// The narrowing cut at the crotch runs from the hips' flanks down to it, so a leg segment carries a wedge of the
+// pelvis: what of a leg lies in pelvis_box (pelvisBox) belongs to the torso. Training seeds 1-3, clean: pelvis
+// pixels given to a leg 41 -> 24 % on genie, 39 -> 33 % on tharp; torso IoU 0.667 -> 0.679 pooled.
+void claimPelvis(Segmentation& seg, const cv::Rect2f& pelvis_box, int min_px, int* torso_index)
+{
+  auto side = [&](int x, int y) {
+    return sideOf(static_cast<float>(x), static_cast<float>(y), pelvis_box) == kInside ? kAbove : kInside;
+  };
+  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)
+  {
+    const Segment& s = seg.segments[static_cast<size_t>(i)];
+    if (i == *torso_index || s.label != "leg" || s.outline.size() < 3 || !(s.box.y < pelvis_box.br().y) ||
+        !(s.box.br().y > pelvis_box.br().y))
+      continue;
+    Cut cut = cutSegment(s, side, imageColumn, min_px, 1);
+    if (cut.segments.size() < 2 ||
+        std::any_of(cut.sides.begin() + 1, cut.sides.end(), [](Side d) { return d != kAbove; }))
+      continue;  // nothing in the box, or the rest of the leg falls apart: leave it as the flow cut it
+    Segment torso = seg.segments[static_cast<size_t>(*torso_index)];
+    for (size_t j = 1; j < cut.segments.size(); ++j)
+      torso = united(torso, cut.segments[j]);
+    cut.segments[0].label = s.label;
+    seg.segments[static_cast<size_t>(i)] = std::move(cut.segments[0]);
+    Cut whole;
+    whole.segments.push_back(std::move(torso));
+    whole.sides.push_back(kInside);
+    splice(seg, *torso_index, std::move(whole), torso_index);
+    i = -1;  // the splice sorted the segments again
+  }
+}
 }  // namespace
 
 CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const cv::Rect2f& box, double min_fraction,
@@ -468,7 +526,10 @@ CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const 
   if (!cut.segments.empty())
     splice(out.segmentation, torso_index, std::move(cut), &out.torso_index);
   if (labels && lean == 0.f)
+  {
     trimRaisedArms(out.segmentation, box, min_px, min_side, &out.torso_index);
+    claimPelvis(out.segmentation, pelvisBox(box), min_px, &out.torso_index);
+  }
   return out;
 }
 

@@ -212,3 +212,29 @@ TEST(TorsoCarving, ALeaningBodyIsCarvedInItsOwnFrameSoItsLegsAreLegs)
     }
   EXPECT_EQ(out.segmentation.segments[static_cast<size_t>(out.torso_index)].label, "torso");
 }
+
+TEST(TorsoCarving, ThePelvisWedgeACrotchCutGaveALegGoesBackToTheTorso)
+{
+  // The flow cut the left leg from the hip's flank (row 100) while the box, lowered by a tenth, reaches row 106:
+  // the leg's rows 100-105 are pelvis.
+  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), leg = torso.clone(), other = torso.clone();
+  cv::rectangle(torso, cv::Rect(80, 40, 40, 60), 255, cv::FILLED);
+  cv::rectangle(torso, cv::Rect(100, 100, 20, 6), 255, cv::FILLED);
+  cv::rectangle(leg, cv::Rect(80, 100, 18, 50), 255, cv::FILLED);
+  cv::rectangle(other, cv::Rect(102, 106, 18, 44), 255, cv::FILLED);
+  Segmentation seg;
+  seg.segments = {outlineOf(torso, "torso"), outlineOf(leg, "leg"), outlineOf(other, "leg")};
+  seg.segments[0].ball_radius = 20.f;
+  seg.figure_area = seg.segments[0].area + seg.segments[1].area + seg.segments[2].area;
+  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, true);
+  const Segment& t = c.segmentation.segments[static_cast<size_t>(c.torso_index)];
+  EXPECT_EQ(t.label, "torso");
+  EXPECT_GT(t.area, seg.segments[0].area + 80.0);  // the 18 x 6 px wedge
+  ASSERT_EQ(countLabel(c.segmentation, "leg"), 2);
+  for (const Segment& s : c.segmentation.segments)
+    if (s.label == "leg")
+      EXPECT_GE(s.box.y, 105.f);  // each leg starts below the pelvis
+  // Without labels (the thesis's segments) nothing is moved between segments.
+  const CarvedTorso plain = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, false);
+  EXPECT_NEAR(plain.segmentation.segments[static_cast<size_t>(plain.torso_index)].area, seg.segments[0].area, 1.0);
+}
