@@ -50,6 +50,7 @@ catkin_package(
 # ---- ROS-free core: OpenCV and CGAL only ----------------------------------------------------------
 add_library(torso_tracker_core
   src/core/preprocessing.cpp
+  src/core/fixed_gaussian.cpp     # pre-processing's Gaussian + threshold on the edge band only (issue 16)
   src/core/contour_sampling.cpp
   src/core/curve_reconstruction.cpp
   src/core/flow_segmentation.cpp

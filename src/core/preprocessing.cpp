@@ -1,5 +1,6 @@
 #include <torso_tracker/preprocessing.hpp>
 
+#include <torso_tracker/fixed_gaussian.hpp>
 #include <torso_tracker/work_buffers.hpp>
 
 #include <opencv2/imgproc.hpp>
@@ -21,10 +22,11 @@ cv::Rect grow(const cv::Rect& r, int margin, const cv::Size& bounds)
 struct WorkBuffers
 {
   cv::Mat a, b;
+  cv::Mat band;  ///< gaussianThreshold's mask of the pixels whose window is not uniform
   cv::Mat element;
   int element_size = -1;
   BufferShrinkPolicy shrink;
-  std::size_t bytes() const { return a.total() * a.elemSize() + b.total() * b.elemSize(); }
+  std::size_t bytes() const { return a.total() * a.elemSize() + b.total() * b.elemSize() + band.total() * band.elemSize(); }
   void fit(const cv::Size& size)
   {
     if (shrink.release(bytes(), 2 * static_cast<std::size_t>(size.area())))
@@ -40,6 +42,7 @@ struct WorkBuffers
   {
     a.release();
     b.release();
+    band.release();
   }
   cv::Mat view(cv::Mat& buf, const cv::Size& size)
   {
@@ -75,10 +78,12 @@ cv::Mat cleanRoi(const cv::Mat& silhouette, const cv::Rect& roi, const Preproces
   }
   if (p.sigma > 0.0)
   {
+    // Blur and threshold as cv::GaussianBlur + cv::threshold, bit for bit, the blur only in the band along
+    // the edges (fixed_gaussian.hpp): inside and outside the figure the window is uniform.
     const int w = 1 + 2 * static_cast<int>(2.5 * p.sigma);  // kernel width, eq. 4.2
     cv::Mat& out = work.data == a.data ? b : a;
-    cv::GaussianBlur(work, out, cv::Size(w, w), p.sigma, p.sigma, cv::BORDER_CONSTANT | cv::BORDER_ISOLATED);
-    work = out;
+    gaussianThreshold(work, out, w, p.sigma, p.threshold, buf.band);
+    return out;
   }
   cv::Mat& out = work.data == a.data ? a : (work.data == b.data ? b : a);
   cv::threshold(work, out, p.threshold, 255, cv::THRESH_BINARY);
