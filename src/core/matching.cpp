@@ -149,40 +149,23 @@ double partialHausdorff(const DistanceMap& map, const std::vector<cv::Point2f>& 
   return values[k - 1];
 }
 
-MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point predicted,
-                              int radius, double fraction, double accept_distance, bool early_accept)
+namespace
 {
-  MatchResult result;
-  result.shift = predicted;
-  if (model.empty() || map.empty())
-    return result;
-
-  thread_local std::vector<cv::Point> points;
-  thread_local std::vector<float> values;
-  points.clear();
-  int unusable = 0;  // non-finite model points are misses at every translation
-  for (const auto& p : model)
-  {
-    if (usable(p))
-      points.emplace_back(cvRound(p.x), cvRound(p.y));
-    else
-      ++unusable;
-  }
-  const std::size_t n = model.size();
-  const std::size_t k = hausdorffRank(fraction, n);
-  const long max_misses = static_cast<long>(n - k);
-  if (unusable > max_misses)
-  {
-    result.distance = std::numeric_limits<double>::infinity();
-    return result;
-  }
-
-  const Lookup lookup{map.distances(), map.roi()};
+// One translation search: the model's usable points in pixels, the rank K and the best distance so far.
+struct TranslationSearch
+{
+  const Lookup lookup;
+  const std::vector<cv::Point>& points;
+  std::vector<float>& values;
+  const std::size_t k;
+  const long max_misses;  ///< n - K: more points above the best and a translation cannot win
+  const long unusable;    ///< non-finite model points are misses at every translation
+  MatchResult& result;
   float best = kInf;
-  cv::Point best_shift = predicted;
-  values.reserve(points.size());
+
   // Scores translation s against the best so far; false when rejected early (it cannot beat `best`).
-  auto evaluate = [&](const cv::Point& s, float& d) {
+  bool evaluate(const cv::Point& s, float& d)
+  {
     values.clear();
     long misses = unusable;
     for (const cv::Point& p : points)
@@ -205,57 +188,109 @@ MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Poin
     std::nth_element(values.begin(), values.begin() + static_cast<long>(k - 1), values.end());
     d = values[k - 1];
     return true;
-  };
+  }
+};
 
-  const int r = std::max(0, radius);
-  const std::vector<cv::Point>& offsets = spiralOffsets(r);
+// The model's usable points rounded to pixels; returns how many were not usable.
+long usablePoints(const std::vector<cv::Point2f>& model, std::vector<cv::Point>& points)
+{
+  points.clear();
+  long unusable = 0;
+  for (const auto& p : model)
+  {
+    if (usable(p))
+      points.emplace_back(cvRound(p.x), cvRound(p.y));
+    else
+      ++unusable;
+  }
+  return unusable;
+}
+
+// Translations nearest `predicted` first; with early_accept the first within accept_distance ends it.
+cv::Point spiralSearch(TranslationSearch& search, const std::vector<cv::Point>& offsets, cv::Point predicted,
+                       double accept_distance, bool early_accept)
+{
+  cv::Point best_shift = predicted;
   for (const cv::Point& offset : offsets)
   {
     const cv::Point s = predicted + offset;
     float d;
-    if (!evaluate(s, d))
+    if (!search.evaluate(s, d))
       continue;
-    if (d < best)  // strict: an earlier (nearer, then smaller (y, x)) candidate keeps a tie
+    if (d < search.best)  // strict: an earlier (nearer, then smaller (y, x)) candidate keeps a tie
     {
-      best = d;
+      search.best = d;
       best_shift = s;
     }
-    if (early_accept && best <= accept_distance)
+    if (early_accept && search.best <= accept_distance)
     {
-      result.early_accepted = true;
+      search.result.early_accepted = true;
       break;
     }
   }
+  return best_shift;
+}
 
-  // An accepted match is the first within accept_distance, so it sits on the side of the true shift
-  // nearer the prediction; descend over the 5x5 neighbourhood (inside the window) to remove that bias.
-  // 5x5 rather than 3x3: the distance is often flat over one pixel (a side 1 px off either way).
-  if (result.early_accepted)
+// An accepted match is the first within accept_distance, so it sits on the side of the true shift nearer the
+// prediction; descend over the 5x5 neighbourhood (inside the window) to remove that bias. 5x5 rather than
+// 3x3: the distance is often flat over one pixel (a side 1 px off either way).
+cv::Point polish(TranslationSearch& search, const std::vector<cv::Point>& offsets, cv::Point predicted, int r,
+                 cv::Point best_shift)
+{
+  const size_t neighbours = std::min<size_t>(25, offsets.size());  // offsets[1..24]: the 5x5 square
+  bool moved = true;
+  while (moved && search.best > 0.f)
   {
-    const size_t neighbours = std::min<size_t>(25, offsets.size());  // offsets[1..24]: the 5x5 square
-    bool moved = true;
-    while (moved && best > 0.f)
+    moved = false;
+    const cv::Point from = best_shift;
+    for (size_t i = 1; i < neighbours; ++i)
     {
-      moved = false;
-      const cv::Point from = best_shift;
-      for (size_t i = 1; i < neighbours; ++i)
+      const cv::Point s = from + offsets[i];
+      if (std::abs(s.x - predicted.x) > r || std::abs(s.y - predicted.y) > r)
+        continue;
+      float d;
+      if (search.evaluate(s, d) && d < search.best)
       {
-        const cv::Point s = from + offsets[i];
-        if (std::abs(s.x - predicted.x) > r || std::abs(s.y - predicted.y) > r)
-          continue;
-        float d;
-        if (evaluate(s, d) && d < best)
-        {
-          best = d;
-          best_shift = s;
-          moved = true;
-        }
+        search.best = d;
+        best_shift = s;
+        moved = true;
       }
     }
   }
+  return best_shift;
+}
+}  // namespace
+
+MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point predicted,
+                              int radius, double fraction, double accept_distance, bool early_accept)
+{
+  MatchResult result;
+  result.shift = predicted;
+  if (model.empty() || map.empty())
+    return result;
+
+  thread_local std::vector<cv::Point> points;
+  thread_local std::vector<float> values;
+  const long unusable = usablePoints(model, points);
+  const std::size_t n = model.size();
+  const std::size_t k = hausdorffRank(fraction, n);
+  const long max_misses = static_cast<long>(n - k);
+  if (unusable > max_misses)
+  {
+    result.distance = std::numeric_limits<double>::infinity();
+    return result;
+  }
+  values.reserve(points.size());
+  TranslationSearch search{Lookup{map.distances(), map.roi()}, points, values, k, max_misses, unusable, result};
+
+  const int r = std::max(0, radius);
+  const std::vector<cv::Point>& offsets = spiralOffsets(r);
+  cv::Point best_shift = spiralSearch(search, offsets, predicted, accept_distance, early_accept);
+  if (result.early_accepted)
+    best_shift = polish(search, offsets, predicted, r, best_shift);
 
   result.shift = best_shift;
-  result.distance = best;
+  result.distance = search.best;
   return result;
 }
 

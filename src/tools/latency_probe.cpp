@@ -63,12 +63,10 @@ double pct(std::vector<double> v, double q)
 }
 
 using Clock = std::chrono::steady_clock;
-}  // namespace
 
-int main(int argc, char** argv)
+// The options; 0 when they are good, else the exit status.
+int parseOptions(int argc, char** argv, Options& o)
 {
-  ros::init(argc, argv, "latency_probe", ros::init_options::AnonymousName);
-  Options o;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -107,6 +105,134 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "latency_probe: bad --rate/--width/--height\n");
     return 2;
   }
+  return 0;
+}
+
+// What the answer callback and the publishing loop share.
+struct Timing
+{
+  std::mutex m;
+  std::unordered_map<uint64_t, Clock::time_point> sent;  // stamp (ns) -> publish time
+  std::vector<double> latency_ms;
+  std::atomic<bool> timing{false};
+  std::atomic<uint64_t> answered{0}, debug_images{0};
+
+  void answer(const torso_tracker::TorsoStamped::ConstPtr& msg)
+  {
+    const auto now = Clock::now();
+    std::lock_guard<std::mutex> lock(m);
+    auto it = sent.find(msg->header.stamp.toNSec());
+    if (it == sent.end())
+      return;
+    if (timing)
+    {
+      latency_ms.push_back(std::chrono::duration<double, std::milli>(now - it->second).count());
+      ++answered;
+    }
+    sent.erase(it);
+  }
+};
+
+struct Run
+{
+  uint64_t timed_published = 0;
+  long rss_start = -1;
+  Clock::time_point t_timed;
+};
+
+// Publishes the frames at the rate until the warm-up and the timed seconds are over.
+Run publishFrames(const Options& o, const std::vector<cv::Mat>& frames, ros::Publisher& pub, Timing& t)
+{
+  Run run;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate));
+  uint64_t published = 0;
+  auto t_next = Clock::now();
+  const auto t_begin = t_next;
+  run.t_timed = t_begin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.warmup));
+  const auto t_end = run.t_timed + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
+  uint64_t stamp_ns = 1000000000ull;
+  while (ros::ok())
+  {
+    std::this_thread::sleep_until(t_next);
+    const auto now = Clock::now();
+    if (now >= t_end)
+      break;
+    if (!t.timing && now >= run.t_timed)
+    {
+      t.timing = true;
+      run.rss_start = rssKb();
+    }
+    sensor_msgs::ImagePtr img = boost::make_shared<sensor_msgs::Image>();
+    const cv::Mat& f = frames[published % frames.size()];
+    img->header.frame_id = "camera";
+    stamp_ns += static_cast<uint64_t>(1e9 / o.rate);  // increasing stamps: no tracker resets
+    img->header.stamp.fromNSec(stamp_ns);
+    img->height = static_cast<uint32_t>(f.rows);
+    img->width = static_cast<uint32_t>(f.cols);
+    img->encoding = sensor_msgs::image_encodings::MONO8;
+    img->step = static_cast<uint32_t>(f.cols);
+    img->data.assign(f.data, f.data + f.total());
+    {
+      std::lock_guard<std::mutex> lock(t.m);
+      if (t.sent.size() > 100000)
+        t.sent.clear();  // never answered (dropped by the queue): keep the bookkeeping bounded
+      t.sent[stamp_ns] = Clock::now();
+    }
+    pub.publish(img);
+    ++published;
+    if (t.timing)
+      ++run.timed_published;
+    t_next += period;
+    if (t_next < Clock::now() - period * 4)
+      t_next = Clock::now();  // the publisher itself fell behind: do not burst
+  }
+  return run;
+}
+
+void report(const Options& o, const Run& run, Timing& t)
+{
+  const double timed_s = std::chrono::duration<double>(Clock::now() - run.t_timed).count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the last answers arrive
+  t.timing = false;
+  const long rss_end = rssKb();
+  std::vector<double> lat;
+  {
+    std::lock_guard<std::mutex> lock(t.m);
+    lat = t.latency_ms;
+  }
+  const uint64_t timed_published = run.timed_published;
+  const double sent_rate = static_cast<double>(timed_published) / timed_s;
+  const double answered_rate = static_cast<double>(lat.size()) / timed_s;
+  const double dropped = timed_published > 0 ? 1.0 - static_cast<double>(lat.size()) / timed_published : 0.0;
+  const double max_ms = lat.empty() ? -1.0 : *std::max_element(lat.begin(), lat.end());
+  std::printf("latency_probe: %dx%d, rate %.0f Hz (sent %.1f/s), %s, queue_size %d, %.1f s timed\n", o.width, o.height,
+              o.rate, sent_rate, o.debug ? "debug_image subscribed" : "no debug_image subscriber", o.queue_size,
+              timed_s);
+  std::printf("  sent %lu, answered %zu (%.1f/s), dropped %.1f %%, debug images %lu\n",
+              static_cast<unsigned long>(timed_published), lat.size(), answered_rate, 100.0 * dropped,
+              static_cast<unsigned long>(t.debug_images.load()));
+  std::printf("  latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", pct(lat, 0.5), pct(lat, 0.9), pct(lat, 0.99),
+              max_ms);
+  std::printf("  RSS kB: start %ld end %ld\n", run.rss_start, rss_end);
+  if (o.json.empty())
+    return;
+  std::ofstream j(o.json);
+  j << "{\"width\": " << o.width << ", \"height\": " << o.height << ", \"rate\": " << o.rate
+    << ", \"sent_rate\": " << sent_rate << ", \"debug\": " << (o.debug ? "true" : "false")
+    << ", \"queue_size\": " << o.queue_size << ", \"seconds\": " << timed_s << ", \"sent\": " << timed_published
+    << ", \"answered\": " << lat.size() << ", \"answered_rate\": " << answered_rate << ", \"dropped_fraction\": "
+    << dropped << ", \"p50_ms\": " << pct(lat, 0.5) << ", \"p90_ms\": " << pct(lat, 0.9)
+    << ", \"p99_ms\": " << pct(lat, 0.99) << ", \"max_ms\": " << max_ms << ", \"rss_start_kb\": " << run.rss_start
+    << ", \"rss_end_kb\": " << rss_end << "}\n";
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "latency_probe", ros::init_options::AnonymousName);
+  Options o;
+  if (const int bad = parseOptions(argc, argv, o))
+    return bad;
 
   const std::string ns = "/latency_probe_" + std::to_string(getpid());
   const std::string tracker = ns + "/torso_tracker";
@@ -130,30 +256,13 @@ int main(int argc, char** argv)
   for (int i = 0; i < 64; ++i)
     frames.push_back(torso_tracker::bench::stickFigure(cv::Size(o.width, o.height), (i < 32 ? i : 64 - i) - 16));
 
-  std::mutex m;
-  std::unordered_map<uint64_t, Clock::time_point> sent;  // stamp (ns) -> publish time
-  std::vector<double> latency_ms;
-  std::atomic<bool> timing{false};
-  std::atomic<uint64_t> answered{0}, debug_images{0};
-
+  Timing t;
   ros::Subscriber torso_sub = nh.subscribe<torso_tracker::TorsoStamped>(
-      ns + "/torso", 1000, [&](const torso_tracker::TorsoStamped::ConstPtr& msg) {
-        const auto now = Clock::now();
-        std::lock_guard<std::mutex> lock(m);
-        auto it = sent.find(msg->header.stamp.toNSec());
-        if (it == sent.end())
-          return;
-        if (timing)
-        {
-          latency_ms.push_back(std::chrono::duration<double, std::milli>(now - it->second).count());
-          ++answered;
-        }
-        sent.erase(it);
-      });
+      ns + "/torso", 1000, [&](const torso_tracker::TorsoStamped::ConstPtr& msg) { t.answer(msg); });
   ros::Subscriber debug_sub;
   if (o.debug)
     debug_sub = nh.subscribe<sensor_msgs::Image>(ns + "/debug_image", 1,
-                                                 [&](const sensor_msgs::Image::ConstPtr&) { ++debug_images; });
+                                                 [&](const sensor_msgs::Image::ConstPtr&) { ++t.debug_images; });
   ros::Publisher pub = nh.advertise<sensor_msgs::Image>(ns + "/image", 1);
   ros::AsyncSpinner spinner(1);
   spinner.start();
@@ -170,82 +279,8 @@ int main(int argc, char** argv)
     return 1;
   }
 
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.rate));
-  uint64_t published = 0, timed_published = 0;
-  long rss_start = -1;
-  auto t_next = Clock::now();
-  const auto t_begin = t_next;
-  const auto t_timed = t_begin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.warmup));
-  const auto t_end = t_timed + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
-  uint64_t stamp_ns = 1000000000ull;
-  while (ros::ok())
-  {
-    std::this_thread::sleep_until(t_next);
-    const auto now = Clock::now();
-    if (now >= t_end)
-      break;
-    if (!timing && now >= t_timed)
-    {
-      timing = true;
-      rss_start = rssKb();
-    }
-    sensor_msgs::ImagePtr img = boost::make_shared<sensor_msgs::Image>();
-    const cv::Mat& f = frames[published % frames.size()];
-    img->header.frame_id = "camera";
-    stamp_ns += static_cast<uint64_t>(1e9 / o.rate);  // increasing stamps: no tracker resets
-    img->header.stamp.fromNSec(stamp_ns);
-    img->height = static_cast<uint32_t>(f.rows);
-    img->width = static_cast<uint32_t>(f.cols);
-    img->encoding = sensor_msgs::image_encodings::MONO8;
-    img->step = static_cast<uint32_t>(f.cols);
-    img->data.assign(f.data, f.data + f.total());
-    {
-      std::lock_guard<std::mutex> lock(m);
-      if (sent.size() > 100000)
-        sent.clear();  // never answered (dropped by the queue): keep the bookkeeping bounded
-      sent[stamp_ns] = Clock::now();
-    }
-    pub.publish(img);
-    ++published;
-    if (timing)
-      ++timed_published;
-    t_next += period;
-    if (t_next < Clock::now() - period * 4)
-      t_next = Clock::now();  // the publisher itself fell behind: do not burst
-  }
-  const double timed_s = std::chrono::duration<double>(Clock::now() - t_timed).count();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the last answers arrive
-  timing = false;
-  const long rss_end = rssKb();
-  std::vector<double> lat;
-  {
-    std::lock_guard<std::mutex> lock(m);
-    lat = latency_ms;
-  }
-  const double sent_rate = static_cast<double>(timed_published) / timed_s;
-  const double answered_rate = static_cast<double>(lat.size()) / timed_s;
-  const double dropped = timed_published > 0 ? 1.0 - static_cast<double>(lat.size()) / timed_published : 0.0;
-  std::printf("latency_probe: %dx%d, rate %.0f Hz (sent %.1f/s), %s, queue_size %d, %.1f s timed\n", o.width, o.height,
-              o.rate, sent_rate, o.debug ? "debug_image subscribed" : "no debug_image subscriber", o.queue_size,
-              timed_s);
-  std::printf("  sent %lu, answered %zu (%.1f/s), dropped %.1f %%, debug images %lu\n",
-              static_cast<unsigned long>(timed_published), lat.size(), answered_rate, 100.0 * dropped,
-              static_cast<unsigned long>(debug_images.load()));
-  std::printf("  latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", pct(lat, 0.5), pct(lat, 0.9), pct(lat, 0.99),
-              lat.empty() ? -1.0 : *std::max_element(lat.begin(), lat.end()));
-  std::printf("  RSS kB: start %ld end %ld\n", rss_start, rss_end);
-  if (!o.json.empty())
-  {
-    std::ofstream j(o.json);
-    j << "{\"width\": " << o.width << ", \"height\": " << o.height << ", \"rate\": " << o.rate
-      << ", \"sent_rate\": " << sent_rate << ", \"debug\": " << (o.debug ? "true" : "false")
-      << ", \"queue_size\": " << o.queue_size << ", \"seconds\": " << timed_s << ", \"sent\": " << timed_published
-      << ", \"answered\": " << lat.size() << ", \"answered_rate\": " << answered_rate << ", \"dropped_fraction\": "
-      << dropped << ", \"p50_ms\": " << pct(lat, 0.5) << ", \"p90_ms\": " << pct(lat, 0.9)
-      << ", \"p99_ms\": " << pct(lat, 0.99)
-      << ", \"max_ms\": " << (lat.empty() ? -1.0 : *std::max_element(lat.begin(), lat.end()))
-      << ", \"rss_start_kb\": " << rss_start << ", \"rss_end_kb\": " << rss_end << "}\n";
-  }
+  const Run run = publishFrames(o, frames, pub, t);
+  report(o, run, t);
   spinner.stop();
   loader.clear();
   return 0;
