@@ -52,6 +52,11 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
                                                const std::vector<cv::Point2f>& people, double max_bridge,
                                                double min_image_fraction = 0.0);
 
+/// cv::boundingRect of an 8-bit single-channel image (the box of its non-zero pixels; an empty Rect when there
+/// are none), scanning 16 bytes a step and, between the first and last non-zero rows, only the columns outside
+/// the box found so far.
+cv::Rect nonZeroBounds(const cv::Mat& image);
+
 /// Bytes held by the calling thread's preprocessing work buffers (kept from frame to frame, released after a
 /// run of much smaller frames: work_buffers.hpp).
 std::size_t preprocessWorkBufferBytes();

@@ -1,4 +1,5 @@
 #include <torso_tracker/debug_drawing.hpp>
+#include <torso_tracker/preprocessing.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -153,7 +154,7 @@ cv::Rect backdrop(const cv::Mat& silhouette, cv::Mat& small)
   small.setTo(cv::Scalar::all(0));
   if (silhouette.type() != CV_8UC1)
     return cv::Rect();
-  const cv::Rect nz = cv::boundingRect(silhouette);
+  const cv::Rect nz = nonZeroBounds(silhouette);  // = cv::boundingRect
   for (int y = nz.y; y < nz.y + nz.height; ++y)
   {
     const uchar* g = silhouette.ptr<uchar>(y);

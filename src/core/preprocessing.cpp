@@ -6,6 +6,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cstring>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace torso_tracker
 {
@@ -15,6 +20,45 @@ cv::Rect grow(const cv::Rect& r, int margin, const cv::Size& bounds)
 {
   cv::Rect g(r.x - margin, r.y - margin, r.width + 2 * margin, r.height + 2 * margin);
   return g & cv::Rect(0, 0, bounds.width, bounds.height);
+}
+
+// Index of the first non-zero byte of p[0, n), or n.
+int firstNonZero(const uchar* p, int n)
+{
+  int i = 0;
+#ifdef __SSE2__
+  const __m128i zero = _mm_setzero_si128();
+  for (; i + 16 <= n; i += 16)
+  {
+    const int eq = _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i)), zero));
+    if (eq != 0xFFFF)
+      return i + __builtin_ctz(~eq & 0xFFFF);
+  }
+#endif
+  for (; i < n; ++i)
+    if (p[i])
+      return i;
+  return n;
+}
+
+// Index of the last non-zero byte of p[0, n), or -1.
+int lastNonZero(const uchar* p, int n)
+{
+  int i = n;
+#ifdef __SSE2__
+  const __m128i zero = _mm_setzero_si128();
+  for (; i >= 16; i -= 16)
+  {
+    const int eq =
+        _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i - 16)), zero));
+    if (eq != 0xFFFF)
+      return i - 16 + 31 - __builtin_clz(~eq & 0xFFFF);
+  }
+#endif
+  for (; i > 0; --i)
+    if (p[i - 1])
+      return i - 1;
+  return -1;
 }
 
 // Per-thread work buffers: the ROI changes size every frame, views into these keep the hot path free of
@@ -189,7 +233,7 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
 
   // Work only around the non-zero pixels: everything below is local, and a margin keeps the closing and
   // the blur from being cut at the ROI edge.
-  const cv::Rect nonzero = cv::boundingRect(silhouette);
+  const cv::Rect nonzero = nonZeroBounds(silhouette);
   if (nonzero.area() == 0)
     return figures;
   const int margin = std::max(p.roi_margin, p.morph_size + static_cast<int>(3.0 * p.sigma + p.dog_delta) + 2);
@@ -235,6 +279,30 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
     figures.push_back(std::move(result));
   }
   return figures;
+}
+
+cv::Rect nonZeroBounds(const cv::Mat& image)
+{
+  CV_Assert(image.type() == CV_8UC1);
+  const int rows = image.rows, cols = image.cols;
+  int top = 0;
+  while (top < rows && firstNonZero(image.ptr<uchar>(top), cols) == cols)
+    ++top;
+  if (top == rows)
+    return cv::Rect();
+  int bottom = rows - 1;
+  while (firstNonZero(image.ptr<uchar>(bottom), cols) == cols)
+    --bottom;
+  int left = cols, right = -1;
+  for (int y = top; y <= bottom; ++y)
+  {
+    const uchar* row = image.ptr<uchar>(y);
+    left = std::min(left, firstNonZero(row, left));  // only left of the box so far
+    const int last = lastNonZero(row + right + 1, cols - right - 1);
+    if (last >= 0)
+      right += 1 + last;
+  }
+  return cv::Rect(left, top, right - left + 1, bottom - top + 1);
 }
 
 std::size_t preprocessWorkBufferBytes()

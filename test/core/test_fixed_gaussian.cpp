@@ -1,5 +1,6 @@
 // gaussianThreshold (fixed_gaussian.hpp) against cv::GaussianBlur + cv::threshold: the same bytes everywhere.
 #include <torso_tracker/fixed_gaussian.hpp>
+#include <torso_tracker/preprocessing.hpp>
 
 #include "shapes.hpp"
 
@@ -70,4 +71,22 @@ TEST(FixedGaussian, SameBytesOnTheStickFigureAndOnViews)
     EXPECT_EQ(differing(cv::Mat(37, 41, CV_8UC1, cv::Scalar(255)), 7, 1.5, t), 0) << t;  // all figure
     EXPECT_EQ(differing(cv::Mat::zeros(5, 3, CV_8UC1), 7, 1.5, t), 0) << t;
   }
+}
+
+TEST(NonZeroBounds, SameAsBoundingRect)
+{
+  cv::RNG rng(1617);
+  for (int i = 0; i < 400; ++i)
+  {
+    const cv::Size size(rng.uniform(1, 100), rng.uniform(1, 60));
+    cv::Mat m = i % 5 == 0 ? cv::Mat::zeros(size, CV_8UC1) : blobs(rng, size, i % 2 == 0);
+    if (i % 7 == 0)
+      m = m(cv::Rect(0, 0, std::max(1, size.width / 2), size.height));  // a view (row step > width)
+    ASSERT_EQ(nonZeroBounds(m), cv::boundingRect(m)) << i << " " << size;
+  }
+  const cv::Mat figure = test::stickFigure();
+  EXPECT_EQ(nonZeroBounds(figure), cv::boundingRect(figure));
+  cv::Mat one = cv::Mat::zeros(240, 320, CV_8UC1);
+  one.at<uchar>(239, 319) = 3;
+  EXPECT_EQ(nonZeroBounds(one), cv::Rect(319, 239, 1, 1));
 }
