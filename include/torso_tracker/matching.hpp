@@ -12,19 +12,30 @@
 namespace torso_tracker
 {
 
-/// Distance to the nearest contour pixel, over a region of the image.
+/// Distance to the nearest contour pixel, over a region of the image. The distances are those of
+/// cv::distanceTransform (DIST_L2, DIST_MASK_PRECISE) of the rasterised contour, i.e. the square root (float) of
+/// the exact squared distance to the nearest contour pixel of the region, but computed when first read: the
+/// matcher reads a small part of the region (issue 16: its cost follows the search, not the region's area).
 class DistanceMap
 {
 public:
   DistanceMap() = default;
-  /// Rasterises the closed contours into `roi` (image coordinates) and takes their distance transform.
+  /// Rasterises the closed contours into `roi` (image coordinates); distances are computed when read.
   void build(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Rect& roi);
   /// Distance at an image pixel; +infinity outside the region.
   float at(int x, int y) const;
+  /// The same at region pixel (c, r), inside the region.
+  float atRegion(int c, int r) const
+  {
+    float& d = dist_.ptr<float>(r)[c];
+    if (d != d)  // NaN: not computed yet
+      d = nearest(c, r);
+    return d;
+  }
   const cv::Rect& roi() const { return roi_; }
   bool empty() const { return dist_.empty(); }
-  /// The CV_32F distances over roi() (row r, column c = image pixel (roi.x + c, roi.y + r)).
-  const cv::Mat& distances() const { return dist_; }
+  /// The CV_32F distances over roi() (row r, column c = image pixel (roi.x + c, roi.y + r)), all computed.
+  const cv::Mat& distances() const;
   /// Bytes of the buffers kept from frame to frame.
   std::size_t bufferBytes() const
   {
@@ -32,13 +43,18 @@ public:
   }
 
 private:
+  float nearest(int c, int r) const;  ///< sqrt of the squared distance to the nearest contour pixel
+
   cv::Mat edges_;
-  cv::Mat dist_;
+  mutable cv::Mat dist_;              ///< NaN where not computed yet
   cv::Rect roi_;
   cv::Mat edges_buf_;                 ///< backing storage reused across frames (released when frames stay small)
   cv::Mat dist_buf_;
   BufferShrinkPolicy shrink_;
   std::vector<cv::Point> scratch_;    ///< one contour in ROI pixel coordinates
+  std::vector<int> row_start_;        ///< contour pixels of region row r: edge_cols_[row_start_[r] .. row_start_[r + 1])
+  std::vector<int> edge_cols_;        ///< their columns, ascending
+  bool no_edges_ = true;
 };
 
 /// K = ceil(fraction * n), clamped to [1, n] (0 when n == 0).

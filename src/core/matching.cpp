@@ -3,6 +3,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -50,16 +54,38 @@ const std::vector<cv::Point>& spiralOffsets(int radius)
 // Distance lookup without the per-call overhead of DistanceMap::at (same semantics).
 struct Lookup
 {
-  const cv::Mat& d;
+  const DistanceMap& map;
   cv::Rect roi;
   float operator()(int x, int y) const
   {
     const int c = x - roi.x, r = y - roi.y;
     if (c < 0 || r < 0 || c >= roi.width || r >= roi.height)
       return kInf;
-    return d.ptr<float>(r)[c];
+    return map.atRegion(c, r);
   }
 };
+
+// Columns of the zero bytes of row[0, n), appended in ascending order.
+void zeroColumns(const uchar* row, int n, std::vector<int>& out)
+{
+  int i = 0;
+#ifdef __SSE2__
+  const __m128i zero = _mm_setzero_si128();
+  for (; i + 16 <= n; i += 16)
+  {
+    unsigned bits = static_cast<unsigned>(
+        _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + i)), zero)));
+    while (bits)
+    {
+      out.push_back(i + __builtin_ctz(bits));
+      bits &= bits - 1;
+    }
+  }
+#endif
+  for (; i < n; ++i)
+    if (row[i] == 0)
+      out.push_back(i);
+}
 }  // namespace
 
 std::size_t hausdorffRank(double fraction, std::size_t n)
@@ -117,20 +143,68 @@ void DistanceMap::build(const std::vector<std::vector<cv::Point2f>>& contours, c
     else if (scratch_.size() > 1)
       cv::polylines(edges_, scratch_, true, cv::Scalar(0), 1, cv::LINE_8);
   }
-  if (cv::countNonZero(edges_) == roi.area())
+  // The contour pixels row by row (cv::distanceTransform's zero pixels). Every distance is computed when first
+  // read (NaN until then): the exact squared distance to the nearest of them, whose float square root is what
+  // cv::distanceTransform's DIST_MASK_PRECISE (Felzenszwalb's lower envelope, exact on these integer squares)
+  // gives; test_matching compares the two on random contours.
+  row_start_.assign(static_cast<size_t>(roi.height) + 1, 0);
+  edge_cols_.clear();
+  for (int r = 0; r < roi.height; ++r)
   {
-    dist_.setTo(kInf);  // no contour in the region: every distance is unknown, i.e. a miss
-    return;
+    zeroColumns(edges_.ptr<uchar>(r), roi.width, edge_cols_);
+    row_start_[static_cast<size_t>(r) + 1] = static_cast<int>(edge_cols_.size());
   }
-  // PRECISE is exact L2 and was the fastest mask on this machine (84 us vs 108 us for mask 3 at 100x164).
-  cv::distanceTransform(edges_, dist_, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  no_edges_ = edge_cols_.empty();
+  // No contour in the region: every distance is unknown, i.e. a miss.
+  dist_.setTo(no_edges_ ? kInf : std::numeric_limits<float>::quiet_NaN());
+}
+
+float DistanceMap::nearest(int c, int r) const
+{
+  if (no_edges_)
+    return kInf;
+  long best = std::numeric_limits<long>::max();
+  const int rows = roi_.height;
+  const auto scan = [&](int row, long dy2) {
+    const int* begin = edge_cols_.data() + row_start_[static_cast<size_t>(row)];
+    const int* end = edge_cols_.data() + row_start_[static_cast<size_t>(row) + 1];
+    if (begin == end)
+      return;
+    const int* it = std::lower_bound(begin, end, c);
+    if (it != end)
+      best = std::min(best, static_cast<long>(*it - c) * (*it - c) + dy2);
+    if (it != begin)
+      best = std::min(best, static_cast<long>(c - it[-1]) * (c - it[-1]) + dy2);
+  };
+  for (int dy = 0; dy < rows; ++dy)
+  {
+    const long dy2 = static_cast<long>(dy) * dy;
+    if (dy2 >= best)
+      break;
+    const bool up = r - dy >= 0, down = r + dy < rows;
+    if (!up && !down)
+      break;
+    if (up)
+      scan(r - dy, dy2);
+    if (down && dy > 0)
+      scan(r + dy, dy2);
+  }
+  return std::sqrt(static_cast<float>(best));
+}
+
+const cv::Mat& DistanceMap::distances() const
+{
+  for (int r = 0; r < dist_.rows; ++r)
+    for (int c = 0; c < dist_.cols; ++c)
+      atRegion(c, r);
+  return dist_;
 }
 
 float DistanceMap::at(int x, int y) const
 {
   if (dist_.empty())
     return kInf;
-  return Lookup{dist_, roi_}(x, y);
+  return Lookup{*this, roi_}(x, y);
 }
 
 double partialHausdorff(const DistanceMap& map, const std::vector<cv::Point2f>& model, cv::Point shift,
@@ -139,7 +213,7 @@ double partialHausdorff(const DistanceMap& map, const std::vector<cv::Point2f>& 
   // Equation 3.10: the K-th ranked distance of the shifted model points to the current contour.
   if (model.empty() || map.empty())
     return std::numeric_limits<double>::infinity();
-  const Lookup lookup{map.distances(), map.roi()};
+  const Lookup lookup{map, map.roi()};
   std::vector<float> values;
   values.reserve(model.size());
   for (const auto& p : model)
@@ -281,7 +355,7 @@ MatchResult searchTranslation(const DistanceMap& map, const std::vector<cv::Poin
     return result;
   }
   values.reserve(points.size());
-  TranslationSearch search{Lookup{map.distances(), map.roi()}, points, values, k, max_misses, unusable, result};
+  TranslationSearch search{Lookup{map, map.roi()}, points, values, k, max_misses, unusable, result};
 
   const int r = std::max(0, radius);
   const std::vector<cv::Point>& offsets = spiralOffsets(r);
