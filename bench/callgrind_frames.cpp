@@ -3,7 +3,10 @@
 //   callgrind_frames SIZE [N]      SIZE 0..3 = 160x120 .. 1280x960, the benchmark's stick figure
 //   callgrind_frames DIR/ [N]      DIR/0000.png ... (grey silhouettes)
 //   valgrind --tool=callgrind --toggle-collect='torso_tracker::Pipeline::process*' callgrind_frames 1
+//   callgrind_frames SIZE N debug  also draws the debug image of every frame (DebugDrawer, as the nodelet):
+//   valgrind --tool=callgrind --toggle-collect='torso_tracker::DebugDrawer::draw*' callgrind_frames 1 128 debug
 // Instructions per frame = callgrind's total / N. Prints a checksum of the results (same outputs, same sum).
+#include <torso_tracker/debug_drawing.hpp>
 #include <torso_tracker/pipeline.hpp>
 
 #include "stick_figure.hpp"
@@ -21,11 +24,12 @@ int main(int argc, char** argv)
 {
   if (argc < 2)
   {
-    std::fprintf(stderr, "usage: callgrind_frames SIZE(0..3)|DIR/ [N=128]\n");
+    std::fprintf(stderr, "usage: callgrind_frames SIZE(0..3)|DIR/ [N=128] [debug]\n");
     return 2;
   }
   const std::string what = argv[1];
   const int n = argc > 2 ? std::atoi(argv[2]) : 128;
+  const bool debug = argc > 3 && std::string(argv[3]) == "debug";
   std::vector<cv::Mat> frames;
   if (!what.empty() && what.back() == '/')
   {
@@ -50,11 +54,15 @@ int main(int argc, char** argv)
   }
   cv::setNumThreads(1);
   Pipeline pipeline;
+  DebugDrawer drawer;
   double sum = 0.0;
   for (int i = 0; i < n; ++i)
   {
-    const FrameResult r = pipeline.process(frames[static_cast<size_t>(i) % frames.size()], i / 30.0);
+    const cv::Mat& frame = frames[static_cast<size_t>(i) % frames.size()];
+    const FrameResult r = pipeline.process(frame, i / 30.0);
     sum += r.torso.box.x + r.torso.box.y + r.torso.box.width + static_cast<double>(r.segmentation.segments.size());
+    if (debug)
+      sum += cv::sum(drawer.draw(frame, r))[1] * 1e-6;
   }
   std::printf("%d frames, checksum %.6f\n", n, sum);
   return 0;
