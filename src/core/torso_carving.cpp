@@ -477,9 +477,11 @@ void claimPelvis(Segmentation& seg, const cv::Rect2f& pelvis_box, int min_px, in
   auto side = [&](int x, int y) {
     return sideOf(static_cast<float>(x), static_cast<float>(y), pelvis_box) == kInside ? kAbove : kInside;
   };
-  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)
+  Segment torso = seg.segments[static_cast<size_t>(*torso_index)];
+  bool claimed = false;
+  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)  // each leg once: no splice in between
   {
-    const Segment& s = seg.segments[static_cast<size_t>(i)];
+    Segment& s = seg.segments[static_cast<size_t>(i)];
     if (i == *torso_index || s.label != "leg" || s.outline.size() < 3 || !(s.box.y < pelvis_box.br().y) ||
         !(s.box.br().y > pelvis_box.br().y))
       continue;
@@ -487,17 +489,18 @@ void claimPelvis(Segmentation& seg, const cv::Rect2f& pelvis_box, int min_px, in
     if (cut.segments.size() < 2 ||
         std::any_of(cut.sides.begin() + 1, cut.sides.end(), [](Side d) { return d != kAbove; }))
       continue;  // nothing in the box, or the rest of the leg falls apart: leave it as the flow cut it
-    Segment torso = seg.segments[static_cast<size_t>(*torso_index)];
     for (size_t j = 1; j < cut.segments.size(); ++j)
       torso = united(torso, cut.segments[j]);
     cut.segments[0].label = s.label;
-    seg.segments[static_cast<size_t>(i)] = std::move(cut.segments[0]);
-    Cut whole;
-    whole.segments.push_back(std::move(torso));
-    whole.sides.push_back(kInside);
-    splice(seg, *torso_index, std::move(whole), torso_index);
-    i = -1;  // the splice sorted the segments again
+    s = std::move(cut.segments[0]);
+    claimed = true;
   }
+  if (!claimed)
+    return;
+  Cut whole;
+  whole.segments.push_back(std::move(torso));
+  whole.sides.push_back(kInside);
+  splice(seg, *torso_index, std::move(whole), torso_index);  // sorted by area again
 }
 }  // namespace
 
