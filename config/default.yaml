@@ -53,6 +53,11 @@ merge_area_ratio: 1.4
 hold_frames: 30
 confirm_frames: 3
 publish_unconfirmed: false
+appearance_weight: 1.0
+appearance_gate: 1.0
+appearance_rate: 0.1
+reid_distance: 2.0
+reid_appearance: 0.3
 # ROS layer (read once at start):
 queue_size: 1
 lazy: true

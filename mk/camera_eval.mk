@@ -1,11 +1,14 @@
 # Camera pipeline on real video (issue 15). Part of make evaluate:
 #   make evaluate-camera   scores vtest.avi frames 0-299 (opencv-doc) against test/data/vtest_labels.json through
 #                          the camera path (track_bag --camera) and the silhouette path, and the generated camera
-#                          scenes (walk_across, seeds 1-5 as tuned on, 1000-1004 held out); publishes
+#                          scenes (walk_across, seeds 1-5 as tuned on, 1000-1004 held out) and the generated
+#                          scenes of several people (cross_two, three_people, meet_part: 90 frames, seeds 1-3 tuned
+#                          on, 1000-1002 held out; per person mean IoU and id share); publishes
 #                          docs/evaluation/camera.md and remakes the
 #                          README's camera pictures (docs/images/camera_strip.png, camera.gif).
 # Frames 300 and later of vtest.avi are held out: nothing here decodes them.
 CAMERA_EVAL := $(BUILD)/eval_camera
+CAMERA_EVAL_SCENES := cross_two three_people meet_part
 .PHONY: evaluate-camera
 evaluate: evaluate-camera
 
@@ -14,11 +17,20 @@ evaluate-camera: build
 	  $(REPO)/scripts/evaluate_camera video --out $(CAMERA_EVAL) && \
 	  $(REPO)/scripts/evaluate_camera scenes --out $(CAMERA_EVAL) --seeds 1 2 3 4 5 && \
 	  $(REPO)/scripts/evaluate_camera scenes --out $(CAMERA_EVAL)/held_out --seeds 1000 1001 1002 1003 1004 && \
+	  for scene in $(CAMERA_EVAL_SCENES); do \
+	    $(REPO)/scripts/evaluate_camera scenes --motion $$scene --frames 90 --out $(CAMERA_EVAL)/$$scene --seeds 1 2 3 && \
+	    $(REPO)/scripts/evaluate_camera scenes --motion $$scene --frames 90 --out $(CAMERA_EVAL)/$$scene/held_out \
+	      --seeds 1000 1001 1002 || exit 1; done && \
 	  { printf '# Camera pipeline: measured by `make evaluate` (scripts/evaluate_camera), %s\n\n' "$$(date -u +%F)"; \
 	    printf '## Real video\n\n'; cat $(CAMERA_EVAL)/video.md; \
 	    printf '\n## Generated camera scenes (generate_camera_bag.py, 30 lead-in + 60 frames, 320x240)\n\n'; \
 	    printf 'Seeds 1-5 (changes were checked on these):\n\n'; cat $(CAMERA_EVAL)/scenes.md; \
-	    printf '\nHeld-out seeds 1000-1004:\n\n'; cat $(CAMERA_EVAL)/held_out/scenes.md; } \
+	    printf '\nHeld-out seeds 1000-1004:\n\n'; cat $(CAMERA_EVAL)/held_out/scenes.md; \
+	    printf '\n## Generated scenes of several people (generate_camera_bag.py --motion SCENE, 30 lead-in + 90 frames)\n\n'; \
+	    printf 'Id share: share of the frames a person'"'"'s torso is at least half visible (from the 5th) whose best-matching\n'; \
+	    printf 'entry (IoU >= 0.3) is on the person'"'"'s most frequent track id.\n'; \
+	    for scene in $(CAMERA_EVAL_SCENES); do printf '\n### %s, seeds 1-3 (tuned on)\n\n' $$scene; cat $(CAMERA_EVAL)/$$scene/scenes.md; \
+	      printf '\n### %s, held-out seeds 1000-1002\n\n' $$scene; cat $(CAMERA_EVAL)/$$scene/held_out/scenes.md; done; } \
 	    > $(REPO)/docs/evaluation/camera.md && \
 	  cp $(CAMERA_EVAL)/video.json $(REPO)/docs/evaluation/camera_video.json && \
 	  /usr/bin/python3 $(REPO)/scripts/make_camera_images.py --out $(REPO)/docs/images && \

@@ -3,13 +3,17 @@
 textured, slowly changing colour background with a cast shadow and sensor noise.
 
 Writes /camera/image_raw (sensor_msgs/Image, bgr8), /torso_ground_truth (torso_tracker/TorsoStamped,
-exactly as in the silhouette bags of generate_sequences.py) and /sequence_info (JSON). The first
+exactly as in the silhouette bags of generate_sequences.py) and /sequence_info (JSON). A scene of several
+people (--motion cross_two, three_people, meet_part) also writes /torsos_ground_truth (TorsoArray, track_id =
+the person's id, as generate_sequences.py does); each person wears clothes of their own colours (shirt and
+trousers drawn from the seed), nearer people are drawn over further ones. The first
 --lead-in frames show the background alone (ground truth: no torso), as a camera that sees the empty
 scene before someone walks in. Everything is drawn from random streams seeded by --seed: the same
 arguments give the same bag, byte for byte.
 
 Example:
   generate_camera_bag.py --motion walk_across --seed 1 --out /tmp/camera.bag
+  generate_camera_bag.py --motion cross_two --seed 1 --frames 90 --out /tmp/cross.bag   # two people crossing
 """
 import argparse
 import json
@@ -23,12 +27,15 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
 from torso_eval import body, rosio, sequences  # noqa: E402
-from torso_eval.motions import MOTIONS  # noqa: E402
+from torso_eval.motions import MOTIONS, SCENES  # noqa: E402
 
 IMAGE_TOPIC = '/camera/image_raw'
 # Grey level of each body part group (0..255): distinct, so the figure has internal edges like clothing.
 PART_GREY = {'torso': 175, 'pelvis': 120, 'neck': 200, 'head': 205, 'arm_r': 150, 'arm_l': 140,
              'leg_r': 95, 'leg_l': 105}
+# Scenes: which garment each part wears (head and neck stay skin/hair grey).
+GARMENT = {'torso': 'shirt', 'arm_r': 'shirt', 'arm_l': 'shirt', 'pelvis': 'trousers', 'leg_r': 'trousers',
+           'leg_l': 'trousers'}
 
 
 def background_base(width, height, seed):
@@ -60,19 +67,29 @@ def background(base, k, frames, seed):
     return base * gain + warm
 
 
-def figure_layers(pose, width, height):
-    """(grey image float32, alpha 0..1 float32) of the figure: every part filled with its group's grey,
-    edges anti-aliased."""
+def clothes(seed, person):
+    """A scene person's garment colours: {'shirt': BGR factors, 'trousers': BGR factors} that multiply the
+    parts' grey (0.35..1.35 a channel, drawn from the seed and the person)."""
+    rng = np.random.default_rng([seed, 4, person])
+    return {g: rng.uniform(0.35, 1.35, 3).astype(np.float32) for g in ('shirt', 'trousers')}
+
+
+def figure_layers(pose, width, height, colours=None):
+    """(image float32, alpha 0..1 float32, mask) of the figure: every part filled with its group's grey,
+    edges anti-aliased. With `colours` (clothes()) the image is BGR, the garments tinted; else grey."""
     fig = body.Figure(pose, width, height)
-    grey = np.zeros((height, width), np.float32)
+    grey = np.zeros((height, width, 3) if colours else (height, width), np.float32)
     mask = np.zeros((height, width), np.uint8)
     for _, group, poly in fig.parts:
         part = body.fill(np.zeros_like(mask), poly)
-        grey[part > 0] = PART_GREY.get(group, 160)
+        value = PART_GREY.get(group, 160)
+        if colours:
+            value = value * colours.get(GARMENT.get(group), np.ones(3, np.float32))
+        grey[part > 0] = value
         mask |= part
     # Shading: a little lighter at the top, as under a ceiling light.
     rows = np.linspace(1.08, 0.92, height, dtype=np.float32)[:, None]
-    grey *= rows
+    grey *= rows[:, :, None] if colours else rows
     alpha = cv2.GaussianBlur(mask.astype(np.float32) / 255.0, (0, 0), 0.6)
     return grey, alpha, mask
 
@@ -97,6 +114,8 @@ def render_frame(k, lead_in, spec, base, variation, noise_sigma, shadows):
     w, h = spec.width, spec.height
     img = background(base, k, spec.frames + lead_in, spec.seed)
     i = k - lead_in
+    if spec.motion in SCENES:
+        return render_scene_frame(k, i, spec, img, noise_sigma, shadows)
     if i < 0:
         truth = {'figure_present': False, 'torso_present': False, 'torso_box': [0, 0, 0, 0],
                  'torso_polygon': [], 'torso_area': 0, 'visible_fraction': 0.0, 'parts': {}, 'dropped': False}
@@ -107,6 +126,32 @@ def render_frame(k, lead_in, spec, base, variation, noise_sigma, shadows):
         if shadows:
             img = img * (1.0 - shadow_alpha(mask))[:, :, None]
         img = img * (1.0 - alpha[:, :, None]) + (grey * alpha)[:, :, None]
+    truth['index'] = k
+    truth['stamp_ns'] = sequences.stamp_ns(k)
+    rng = np.random.default_rng([spec.seed, k, 3])
+    img = img + rng.normal(0.0, noise_sigma, img.shape).astype(np.float32)
+    return np.clip(np.rint(img), 0, 255).astype(np.uint8), truth
+
+
+def render_scene_frame(k, i, spec, img, noise_sigma, shadows):
+    """A scene's frame k (its i-th with people; lead-in when i < 0): every person in their clothes, further ones
+    first, over the background `img`. Truth: person 1's at the top level, 'persons' every person's (ids 1..n)."""
+    people = []
+    if i >= 0:
+        func, n = SCENES[spec.motion][0], SCENES[spec.motion][2]
+        figures = func(i, spec.frames, [sequences.variation(spec.seed, p) for p in range(n)])
+        _, people = body.render_scene(figures, spec.width, spec.height)
+        for p, person in enumerate(people):
+            person['id'] = p + 1
+        for p in sorted(range(n), key=lambda q: -figures[q][1]):
+            colour, alpha, mask = figure_layers(figures[p][0], spec.width, spec.height, clothes(spec.seed, p))
+            if shadows:
+                img = img * (1.0 - shadow_alpha(mask))[:, :, None]
+            img = img * (1.0 - alpha[:, :, None]) + colour * alpha[:, :, None]
+        truth = dict(people[0], persons=people)
+    else:
+        truth = {'figure_present': False, 'torso_present': False, 'torso_box': [0, 0, 0, 0], 'torso_polygon': [],
+                 'torso_area': 0, 'visible_fraction': 0.0, 'parts': {}, 'dropped': False, 'persons': []}
     truth['index'] = k
     truth['stamp_ns'] = sequences.stamp_ns(k)
     rng = np.random.default_rng([spec.seed, k, 3])
@@ -140,6 +185,8 @@ def write_camera_bag(path, spec, lead_in=30, noise_sigma=3.0, shadows=True, comp
                 bag.write(rosio.INFO_TOPIC, String(data=json.dumps(info, sort_keys=True)), hdr.stamp)
             bag.write(IMAGE_TOPIC, bgr_msg(img, hdr), hdr.stamp)
             bag.write(rosio.TRUTH_TOPIC, rosio.truth_msg(truth, hdr), hdr.stamp)
+            if 'persons' in truth:
+                bag.write(rosio.TRUTHS_TOPIC, rosio.truth_array_msg(truth, hdr), hdr.stamp)
             if png_dir:
                 cv2.imwrite(os.path.join(png_dir, '%04d.png' % k), img)
     return total
@@ -147,7 +194,8 @@ def write_camera_bag(path, spec, lead_in=30, noise_sigma=3.0, shadows=True, comp
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument('--motion', choices=sorted(MOTIONS), default='walk_across')
+    p.add_argument('--motion', choices=sorted(MOTIONS) + sorted(SCENES), default='walk_across',
+                   help='a motion of one figure, or a scene of several people (cross_two, three_people, meet_part)')
     p.add_argument('--frames', type=int, help='frames with the figure (default: the motion\'s own length)')
     p.add_argument('--lead-in', type=int, default=30, help='background-only frames first (default 30)')
     p.add_argument('--seed', type=int, default=1)
@@ -159,7 +207,7 @@ def main(argv=None):
     p.add_argument('--png-dir', help='also write every frame as a PNG here')
     p.add_argument('--out', required=True, help='output bag')
     a = p.parse_args(argv)
-    frames = a.frames if a.frames is not None else MOTIONS[a.motion][1]
+    frames = a.frames if a.frames is not None else {**MOTIONS, **SCENES}[a.motion][1]
     if frames < 1 or a.lead_in < 0:
         p.error('--frames must be positive and --lead-in not negative')
     if a.width < 16 or a.height < 16:

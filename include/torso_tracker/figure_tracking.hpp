@@ -2,6 +2,7 @@
 // associated frame to frame by position and area, held through short occlusions and dropped.
 #pragma once
 
+#include <torso_tracker/appearance.hpp>
 #include <torso_tracker/body_labelling.hpp>
 #include <torso_tracker/torso_tracking.hpp>
 #include <torso_tracker/stamp_order.hpp>
@@ -30,6 +31,13 @@ struct FigureTrackingParams
                                      ///< first frame; unconfirmed, it is still dropped at its first miss)
   double held_confidence_decay = 0.9;///< confidence factor per unseen frame
   double merge_velocity_decay = 0.95;///< speed factor per frame inside a merge
+  // Appearance (camera path, issue 15: only when the pipeline is given the colour image).
+  double appearance_weight = 1.0;    ///< association cost per unit of colour distance (0..1, appearance.hpp); 0 = off
+  double appearance_gate = 1.0;      ///< a figure whose colour distance to a track's exceeds this cannot continue it
+  double appearance_rate = 0.1;      ///< share of a sight a track's colour model learns per frame it is seen alone
+  double reid_distance = 2.0;        ///< a lost track can continue on a figure this many heights from where it was
+                                     ///< lost (not only near its prediction) when their colours agree; 0 = off
+  double reid_appearance = 0.3;      ///< ... within this colour distance
 };
 
 /// What the association knows of a figure in the current frame.
@@ -38,6 +46,7 @@ struct FigureObservation
   cv::Point2f centroid;  ///< area-weighted centroid of the figure's segments
   double area = 0.0;     ///< figure area [px^2]
   cv::Rect2f box;        ///< figure bounding box
+  Appearance appearance; ///< its colours; invalid without a camera image
 };
 
 /// Centroid, area and bounding box of a segmented figure (its segments' area-weighted centroid).
@@ -51,6 +60,9 @@ struct TrackPrediction
   cv::Rect2f box;        ///< predicted figure box (last seen size); its height is the unit of the distance gate
   bool merged = false;   ///< its figure was merged with another's in the previous frame
   cv::Rect2f merge_box;  ///< that merged blob's box
+  Appearance appearance; ///< the track's colour model; invalid when it has none
+  int missed = 0;        ///< frames it has not been seen (0: seen last frame)
+  cv::Point2f lost_at;   ///< where it was last seen (or, inside a merge, held), while missed > 0
 };
 
 /// The gating rule: a figure can continue a track when its centroid is within gate_distance track heights of
@@ -58,7 +70,12 @@ struct TrackPrediction
 /// distance in heights + |ln(area ratio)|. A track coming out of a merge cannot trust its predicted position
 /// (people who meet may turn back or walk on): a figure overlapping the merge's box can continue it, at the
 /// cost |ln(height ratio)| + the feet's height difference in heights + a quarter of the distance to the
-/// prediction, with the height ratio gated by gate_area_ratio. Returns a negative value outside the gate.
+/// prediction, with the height ratio gated by gate_area_ratio. When both have an appearance, their colour
+/// distance d is gated by appearance_gate and adds appearance_weight * d to the cost. A lost track (missed, not
+/// in a merge) outside that gate can still continue on a figure within reid_distance heights of where it was
+/// lost whose colour distance is at most reid_appearance (people who stop behind someone do not go on along
+/// their motion): cost that distance + |ln(area ratio)| + appearance_weight * d. Returns a negative value
+/// outside the gate.
 double associationCost(const TrackPrediction& track, const FigureObservation& figure,
                        const FigureTrackingParams& params);
 
@@ -118,7 +135,9 @@ public:
 
   /// One frame: one segmentation per figure (any order) at `stamp` [s]. The primary figure is the oldest
   /// confirmed track seen (tracked or merged) this frame, else the track of the largest figure seen.
-  FigureFrame update(std::vector<Segmentation> figures, double stamp);
+  /// `appearances`: empty, or one per figure (its colours in the camera image, measureAppearance()).
+  FigureFrame update(std::vector<Segmentation> figures, double stamp,
+                     std::vector<Appearance> appearances = std::vector<Appearance>());
 
   void reset();
   size_t size() const { return tracks_.size(); }
@@ -140,6 +159,9 @@ private:
     TorsoEstimate last_torso;  ///< last valid estimate while seen
     cv::Point2f torso_offset;  ///< its box's top-left relative to the centroid then
     cv::Rect2f merge_box;      ///< the blob it is merged into (while occluded)
+    Appearance appearance;     ///< colour model, learnt while seen alone
+    cv::Point2f lost_at;       ///< where it was last seen, or held inside a merge
+    double appearance_area = 0.0;  ///< figure area when the colour model last learnt
     int age = 0, hits = 0, missed = 0, occluded = 0;
     bool confirmed = false, merged = false;
     Track(int id_, const TrackerParams& t, const LabellingParams& l) : id(id_), tracker(t), labeller(l) {}

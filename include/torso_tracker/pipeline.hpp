@@ -63,8 +63,10 @@ public:
   const PipelineParams& params() const { return params_; }
 
   /// One frame: a CV_8UC1 silhouette (non-zero = figure) taken at `stamp` seconds.
-  /// Never throws: bad input gives ok = false and an error.
-  FrameResult process(const cv::Mat& silhouette, double stamp);
+  /// `colour`: the camera image the silhouette was made from (CV_8UC3 BGR of the silhouette's size), whose
+  /// colours of each figure help keep the identities of people who cross (figure_tracking.hpp); empty (or of
+  /// another type or size): position and size only. Never throws: bad input gives ok = false and an error.
+  FrameResult process(const cv::Mat& silhouette, double stamp, const cv::Mat& colour = cv::Mat());
 
   /// Segmentation of the largest figure only (no tracking state touched).
   Segmentation segment(const cv::Mat& silhouette, PreprocessResult* preprocessed = nullptr) const;

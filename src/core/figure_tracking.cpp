@@ -19,6 +19,27 @@ bool personSized(const TrackPrediction& track, const FigureObservation& blob)
 {
   return track.box.height >= kMergeMinHeight * blob.box.height;
 }
+
+// Drops the segmentations without a figure; the observations of the others (with their appearances, when given).
+std::vector<FigureObservation> observeFigures(std::vector<Segmentation>& figures, std::vector<Appearance>& appearances)
+{
+  std::vector<FigureObservation> seen;
+  seen.reserve(figures.size());
+  size_t kept = 0;
+  for (size_t f = 0; f < figures.size(); ++f)
+  {
+    if (!figures[f].has_figure())
+      continue;
+    seen.push_back(torso_tracker::observe(figures[f]));
+    if (f < appearances.size())
+      seen.back().appearance = std::move(appearances[f]);
+    if (kept != f)
+      figures[kept] = std::move(figures[f]);
+    ++kept;
+  }
+  figures.resize(kept);
+  return seen;
+}
 }  // namespace
 
 const char* toString(TrackState state)
@@ -57,8 +78,10 @@ FigureObservation observe(const Segmentation& segmentation)
   return o;
 }
 
-double associationCost(const TrackPrediction& track, const FigureObservation& figure,
-                       const FigureTrackingParams& params)
+namespace
+{
+// The gated cost of position and size (without colours); negative outside the gate.
+double shapeCost(const TrackPrediction& track, const FigureObservation& figure, const FigureTrackingParams& params)
 {
   if (!(track.area > 0.0) || !(figure.area > 0.0))
     return -1.0;
@@ -79,6 +102,36 @@ double associationCost(const TrackPrediction& track, const FigureObservation& fi
   if (distance > params.gate_distance || log_ratio > std::log(std::max(1.0, params.gate_area_ratio)))
     return -1.0;
   return distance + log_ratio;
+}
+
+// A lost track found again by its colours near where it was lost (see associationCost); negative when not.
+double reidentificationCost(const TrackPrediction& track, const FigureObservation& figure,
+                            const FigureTrackingParams& params, double colour_distance)
+{
+  if (track.missed <= 0 || track.merged || !(params.reid_distance > 0.0) || colour_distance > params.reid_appearance)
+    return -1.0;
+  const double unit = std::max(1.0, static_cast<double>(track.box.height));
+  const double distance = std::hypot(figure.centroid.x - track.lost_at.x, figure.centroid.y - track.lost_at.y) / unit;
+  const double log_ratio = std::abs(std::log(figure.area / track.area));
+  if (distance > params.reid_distance || log_ratio > std::log(std::max(1.0, params.gate_area_ratio)))
+    return -1.0;
+  return distance + log_ratio;
+}
+}  // namespace
+
+double associationCost(const TrackPrediction& track, const FigureObservation& figure,
+                       const FigureTrackingParams& params)
+{
+  double cost = shapeCost(track, figure, params);
+  if (!(params.appearance_weight > 0.0))
+    return cost;
+  // Colours tell apart people of the same size at the same place (crossing, coming out of a merge).
+  const double d = appearanceDistance(track.appearance, figure.appearance);
+  if (d < 0.0)
+    return cost;
+  if (cost < 0.0)
+    cost = reidentificationCost(track, figure, params, d);
+  return cost < 0.0 || d > params.appearance_gate ? -1.0 : cost + params.appearance_weight * d;
 }
 
 Association associate(const std::vector<TrackPrediction>& tracks, const std::vector<FigureObservation>& figures,
@@ -192,6 +245,9 @@ TrackPrediction FigureTracker::predict(const Track& track, double stamp) const
   p.box = track.figure_box + shift;
   p.merged = track.merged;
   p.merge_box = track.merge_box;
+  p.appearance = track.appearance;
+  p.missed = track.missed;
+  p.lost_at = track.lost_at;
   return p;
 }
 
@@ -207,13 +263,25 @@ FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, co
     segmentation.segments[static_cast<size_t>(r.torso.segment_index)].label = "torso";
 
   const double dt = stamp - track.stamp;
-  if (track.hits > 0 && dt > 0.0)
+  // After a miss its centroid was a prediction (or a place held inside a merge), not where the person was: a
+  // speed from there would send the next prediction off. It keeps its speed until seen twice in a row.
+  if (track.hits > 0 && dt > 0.0 && track.missed == 0)
   {
     // Smoothed: the centroid swings with the limbs from frame to frame.
     const cv::Point2f v = (seen.centroid - track.centroid) / static_cast<float>(dt);
     track.velocity = track.hits == 1 ? v : 0.5f * (track.velocity + v);
   }
-  track.centroid = seen.centroid;
+  // The colour model learns only from a figure about the size it learnt from last: a blob that grew by a merge
+  // with someone the tracker did not see as a person would teach it the other person's colours (it learns again
+  // once the figure is back to about that size; a person who comes nearer grows slowly, and is learnt).
+  const double ratio = params_.merge_area_ratio;
+  if (!track.merged && seen.appearance.valid() &&
+      (!track.appearance.valid() || (seen.area < ratio * track.appearance_area && seen.area * ratio > track.appearance_area)))
+  {
+    learnAppearance(track.appearance, seen.appearance, track.appearance.valid() ? params_.appearance_rate : 1.0);
+    track.appearance_area = seen.area;
+  }
+  track.centroid = track.lost_at = seen.centroid;
   track.area = seen.area;
   track.figure_box = seen.box;
   track.stamp = stamp;
@@ -254,6 +322,7 @@ FigureResult FigureTracker::unseen(Track& track, const FigureObservation* merge,
     track.velocity *= static_cast<float>(params_.merge_velocity_decay);
     centroid.x = std::min(std::max(centroid.x, merge->box.x), merge->box.x + merge->box.width);
     centroid.y = std::min(std::max(centroid.y, merge->box.y), merge->box.y + merge->box.height);
+    track.lost_at = centroid;
   }
   track.figure_box += centroid - track.centroid;
   track.centroid = centroid;
@@ -285,7 +354,7 @@ bool FigureTracker::expired(const Track& track) const
                                           : track.missed - track.occluded > params_.hold_frames);
 }
 
-FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stamp)
+FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stamp, std::vector<Appearance> appearances)
 {
   FigureFrame frame;
   if (!std::isfinite(stamp))
@@ -297,12 +366,7 @@ FigureFrame FigureTracker::update(std::vector<Segmentation> figures, double stam
   }
   stamps_.wentBackwards(stamp);  // remembers it
 
-  figures.erase(std::remove_if(figures.begin(), figures.end(), [](const Segmentation& s) { return !s.has_figure(); }),
-                figures.end());
-  std::vector<FigureObservation> seen;
-  seen.reserve(figures.size());
-  for (const Segmentation& s : figures)
-    seen.push_back(observe(s));
+  const std::vector<FigureObservation> seen = observeFigures(figures, appearances);
   std::vector<TrackPrediction> predicted;
   predicted.reserve(tracks_.size());
   for (const Track& t : tracks_)

@@ -203,7 +203,7 @@ void Pipeline::carve(FigureResult& figure) const
   t.segment_index = c.torso_index;
 }
 
-FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
+FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp, const cv::Mat& colour)
 {
   FrameResult r;
   try
@@ -241,9 +241,13 @@ FrameResult Pipeline::process(const cv::Mat& silhouette, double stamp)
     segmentations.reserve(pre.size());
     for (const PreprocessResult& figure : pre)
       segmentations.push_back(segmentFigure(figure));
+    std::vector<Appearance> appearances;
+    if (fp.appearance_weight > 0.0 && colour.type() == CV_8UC3 && colour.size() == silhouette.size())
+      for (const PreprocessResult& figure : pre)
+        appearances.push_back(measureAppearance(colour, silhouette, figure.outer_contour));
     if (!pre.empty())
       r.preprocess = std::move(pre.front());
-    FigureFrame frame = figure_tracker_.update(std::move(segmentations), stamp);
+    FigureFrame frame = figure_tracker_.update(std::move(segmentations), stamp, std::move(appearances));
     if (frame.reset)
       confidence_.reset();
     r.figures = std::move(frame.figures);

@@ -51,7 +51,8 @@ std::string CameraFrontEnd::toImage(const sensor_msgs::Image& msg, cv::Mat* imag
   return std::string();
 }
 
-std::string CameraFrontEnd::apply(const sensor_msgs::Image& msg, sensor_msgs::Image* silhouette, cv::Mat* raw)
+std::string CameraFrontEnd::apply(const sensor_msgs::Image& msg, sensor_msgs::Image* silhouette, cv::Mat* raw,
+                                  cv::Mat* colour)
 {
   try
   {
@@ -61,6 +62,8 @@ std::string CameraFrontEnd::apply(const sensor_msgs::Image& msg, sensor_msgs::Im
       return error;
     model_.apply(image, mask, raw);
     cv_bridge::CvImage(msg.header, sensor_msgs::image_encodings::MONO8, mask).toImageMsg(*silhouette);
+    if (colour)
+      *colour = image;  // bgr8 input: a view of msg's data, valid while msg is
     return std::string();
   }
   catch (const std::exception& e)

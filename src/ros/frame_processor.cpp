@@ -74,7 +74,7 @@ void FrameProcessor::trimAfterLargeFrame(size_t image_bytes)
     frames_since_large_ = 0;
 }
 
-ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool want_debug)
+ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool want_debug, const cv::Mat& colour)
 {
   ProcessedFrame frame;
   ++counters_.in;
@@ -98,7 +98,7 @@ ProcessedFrame FrameProcessor::process(const sensor_msgs::Image& image, bool wan
       frame.time_reset = true;
     }
 
-    const FrameResult result = pipeline_.process(mask, image.header.stamp.toSec());
+    const FrameResult result = pipeline_.process(mask, image.header.stamp.toSec(), colour);
     if (!result.ok)
     {
       frame.error = "refused by the pipeline: " + result.error;

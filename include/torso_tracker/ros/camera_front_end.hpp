@@ -30,8 +30,10 @@ public:
   void prime(const std::vector<cv::Mat>& frames) { model_.prime(frames); }
 
   /// One frame: the mono8 0/255 silhouette with the image's header; the raw mask (0/127/255) into `raw` when
-  /// given. Empty string, or why the frame was dropped (then `silhouette` is untouched).
-  std::string apply(const sensor_msgs::Image& msg, sensor_msgs::Image* silhouette, cv::Mat* raw = nullptr);
+  /// given; the camera image as BGR (or grey for mono8, see toImage) into `colour` when given. Empty string, or
+  /// why the frame was dropped (then `silhouette` is untouched).
+  std::string apply(const sensor_msgs::Image& msg, sensor_msgs::Image* silhouette, cv::Mat* raw = nullptr,
+                    cv::Mat* colour = nullptr);
 
 private:
   BackgroundSubtraction model_;

@@ -60,7 +60,9 @@ public:
 
   /// Never throws. Converts the image (see imageToMask), resets the pipeline if the stamp is earlier than
   /// the previous frame's, runs the core and builds the message.
-  ProcessedFrame process(const sensor_msgs::Image& image, bool want_debug);
+  /// `colour`: the camera image the silhouette was made from (BGR, its size), for the figures' colours (the
+  /// camera path offline); empty: none.
+  ProcessedFrame process(const sensor_msgs::Image& image, bool want_debug, const cv::Mat& colour = cv::Mat());
 
   void reset();
   const FrameCounters& counters() const { return counters_; }

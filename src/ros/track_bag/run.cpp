@@ -206,11 +206,11 @@ void processFrame(const Options& opt, const Frame& frame, torso_tracker::CameraF
 {
   const sensor_msgs::Image* image = frame.image.get();
   sensor_msgs::Image silhouette;
-  cv::Mat depth;
+  cv::Mat depth, colour;  // colour: the camera image (BGR), whose figures' colours keep identities apart
   if (st->depth || front_end)
   {
     const std::string error = st->depth ? st->depth->apply(frame.image, &depth, &silhouette) :
-                                          front_end->apply(*frame.image, &silhouette);
+                                          front_end->apply(*frame.image, &silhouette, nullptr, &colour);
     if (!error.empty())
     {
       ++st->front_end_dropped;
@@ -222,7 +222,7 @@ void processFrame(const Options& opt, const Frame& frame, torso_tracker::CameraF
     }
     image = &silhouette;
   }
-  torso_tracker::ProcessedFrame result = processor->process(*image, opt.debug);
+  torso_tracker::ProcessedFrame result = processor->process(*image, opt.debug, colour);
   if (result.time_reset)
   {
     ++st->time_resets;
