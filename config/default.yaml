@@ -53,7 +53,7 @@ merge_area_ratio: 1.4
 hold_frames: 30
 confirm_frames: 3
 publish_unconfirmed: false
-appearance_weight: 1.0
+appearance_weight: 2.0
 appearance_gate: 1.0
 appearance_rate: 0.1
 reid_distance: 2.0

@@ -55,12 +55,17 @@ perf-camera: perf-build
 
 # In make test (test-camera-video): the camera path on vtest.avi frames 0-299 against the by-eye labels
 # (track_bag --camera with config/camera.yaml and the scoring, about 10 s), with floors below what was measured
-# (docs/camera_front_end.md: mean IoU 0.695, IoU >= 0.5 on 95 %, 0 held entries >= 0.1); without the front end's
-# vertical opening (open_vertical 0) it measured 0.676 / 93 % and fails both floors; the silhouette defaults
-# without config/camera.yaml (no early publishing, the anatomical box) measure 0.628 / 89 % and fail both floors.
+# (docs/camera_front_end.md: mean IoU 0.692, IoU >= 0.5 on 94 %, 0 held entries >= 0.1, mean id share 0.99);
+# without the front end's vertical opening (open_vertical 0) it measured 0.676 / 93 % and fails both box floors;
+# the silhouette defaults without config/camera.yaml (no early publishing, the anatomical box) measure 0.628 / 89 %
+# and fail both; without the colours (appearance_weight 0) the id share is 0.93 (B on two ids) and fails its floor.
+# Then identities on a generated scene of two people crossing (cross_two, training seed 2, 30 + 90 frames; the bag is
+# generated once into the build folder, about 20 s): mean id share 0.95 measured, 0.53 without the colours.
 TEST_HOOKS += test-camera-video
 CAMERA_VIDEO_IOU_FLOOR ?= 0.685
 CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.94
+CAMERA_VIDEO_ID_SHARE_FLOOR ?= 0.97
+CAMERA_SCENE_ID_SHARE_FLOOR ?= 0.85
 CAMERA_VIDEO_XML := $(BUILD)/test_results/torso_tracker/camera_video.xml
 .PHONY: test-camera-video
 test-camera-video:
@@ -68,10 +73,12 @@ test-camera-video:
 	@source $(DEVEL)/setup.bash && \
 	  if $(REPO)/scripts/evaluate_camera video --camera-only --out $(BUILD)/camera_video_quick \
 	      --min-mean-iou $(CAMERA_VIDEO_IOU_FLOOR) --min-success $(CAMERA_VIDEO_SUCCESS_FLOOR) --max-held-ghosts 0 \
-	      > $(BUILD)/camera_video_quick.log 2>&1; then \
-	    printf '<?xml version="1.0"?>\n<testsuite name="camera_video" tests="1">\n  <testcase classname="camera_video" name="vtest_0_299_mean_iou_at_least_$(CAMERA_VIDEO_IOU_FLOOR)_success_$(CAMERA_VIDEO_SUCCESS_FLOOR)_no_held_ghosts"/>\n</testsuite>\n' > $(CAMERA_VIDEO_XML); \
-	    echo "test-camera-video: passed; $$(grep '^floors:' $(BUILD)/camera_video_quick.log)"; \
+	      --min-id-share $(CAMERA_VIDEO_ID_SHARE_FLOOR) > $(BUILD)/camera_video_quick.log 2>&1 && \
+	    $(REPO)/scripts/evaluate_camera scenes --motion cross_two --frames 90 --seeds 2 --out $(BUILD)/camera_scene_quick \
+	      --min-id-share $(CAMERA_SCENE_ID_SHARE_FLOOR) >> $(BUILD)/camera_video_quick.log 2>&1; then \
+	    printf '<?xml version="1.0"?>\n<testsuite name="camera_video" tests="1">\n  <testcase classname="camera_video" name="vtest_0_299_mean_iou_at_least_$(CAMERA_VIDEO_IOU_FLOOR)_success_$(CAMERA_VIDEO_SUCCESS_FLOOR)_no_held_ghosts_id_share_$(CAMERA_VIDEO_ID_SHARE_FLOOR)_crossing_scene_id_share_$(CAMERA_SCENE_ID_SHARE_FLOOR)"/>\n</testsuite>\n' > $(CAMERA_VIDEO_XML); \
+	    echo "test-camera-video: passed; $$(grep '^floors:' $(BUILD)/camera_video_quick.log | paste -sd ';')"; \
 	  else \
 	    tail -8 $(BUILD)/camera_video_quick.log; \
-	    $(REPO)/scripts/junit_fail.sh $(CAMERA_VIDEO_XML) camera_video "vtest.avi 0-299 camera path below mean IoU $(CAMERA_VIDEO_IOU_FLOOR) or IoU >= 0.5 share $(CAMERA_VIDEO_SUCCESS_FLOOR), held entries >= 0.1, or the run failed: $(BUILD)/camera_video_quick.log"; \
+	    $(REPO)/scripts/junit_fail.sh $(CAMERA_VIDEO_XML) camera_video "vtest.avi 0-299 camera path below mean IoU $(CAMERA_VIDEO_IOU_FLOOR), IoU >= 0.5 share $(CAMERA_VIDEO_SUCCESS_FLOOR) or id share $(CAMERA_VIDEO_ID_SHARE_FLOOR), held entries >= 0.1, the crossing scene below id share $(CAMERA_SCENE_ID_SHARE_FLOOR), or the run failed: $(BUILD)/camera_video_quick.log"; \
 	  fi

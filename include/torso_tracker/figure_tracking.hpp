@@ -32,7 +32,7 @@ struct FigureTrackingParams
   double held_confidence_decay = 0.9;///< confidence factor per unseen frame
   double merge_velocity_decay = 0.95;///< speed factor per frame inside a merge
   // Appearance (camera path, issue 15: only when the pipeline is given the colour image).
-  double appearance_weight = 1.0;    ///< association cost per unit of colour distance (0..1, appearance.hpp); 0 = off
+  double appearance_weight = 2.0;    ///< association cost per unit of colour distance (0..1, appearance.hpp); 0 = off
   double appearance_gate = 1.0;      ///< a figure whose colour distance to a track's exceeds this cannot continue it
   double appearance_rate = 0.1;      ///< share of a sight a track's colour model learns per frame it is seen alone
   double reid_distance = 2.0;        ///< a lost track can continue on a figure this many heights from where it was
