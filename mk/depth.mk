@@ -2,16 +2,33 @@
 #   make evaluate-depth   held-out seeds 1000-1013 (and, with DEPTH_SET=training, the tuning seeds 1-10):
 #                         median / 95th percentile 3-D torso-centre error at 1.5-5 m, torso box IoU from
 #                         depth-made beside perfect silhouettes.
+#   make bench-depth      the depth front end's time a frame at 320x240 and 640x480 (16UC1 and 32FC1) against
+#                         the 0.5 ms target at 640x480 (bench/bench_depth.cpp; printed, not asserted).
 # In make test: three held-out seeds, 60 frames each, with floors far from the recorded figures (a
 # regression guard, not the targets). Recorded (seeds 1000-1002, 60 frames): median 3.8 cm, p95 26.7 cm, box IoU
 # 0.644 depth vs 0.708 perfect silhouettes (gap 0.064). The full held-out set: README, "Depth cameras".
-TEST_HOOKS += test-depth-accuracy
+TEST_HOOKS += test-depth-accuracy test-rviz-config
+RVIZ_XML := $(BUILD)/test_results/torso_tracker/rosunit-rviz_config.xml
 DEPTH_SET ?= held-out
 DEPTH_MAX_MEDIAN_CM ?= 10
 DEPTH_MAX_P95_CM ?= 40
 DEPTH_MAX_IOU_GAP ?= 0.15
 DEPTH_XML := $(BUILD)/test_results/torso_tracker/depth_accuracy.xml
-.PHONY: evaluate-depth test-depth-accuracy
+.PHONY: evaluate-depth test-depth-accuracy bench-depth test-rviz-config
+
+# rviz/torso_tracker.rviz parses (rviz ignores a file it cannot read without a word) and shows the markers.
+test-rviz-config:
+	@rm -f $(RVIZ_XML); mkdir -p $(dir $(RVIZ_XML))
+	@/usr/bin/python3 $(REPO)/scripts/junit_unittest.py $(RVIZ_XML) rviz_config $(REPO)/test/docs/test_rviz_config.py \
+	  > $(BUILD)/test_rviz_config.log 2>&1 && echo "test-rviz-config: passed" || { \
+	  echo "test-rviz-config: FAILED (see $(BUILD)/test_rviz_config.log)"; tail -30 $(BUILD)/test_rviz_config.log; \
+	  [ -f $(RVIZ_XML) ] || $(REPO)/scripts/junit_fail.sh $(RVIZ_XML) rviz_config "test/docs/test_rviz_config.py did not run"; }
+
+bench-depth: build
+	$(MAKE) -C $(BUILD) -j$(JOBS) bench_depth
+	@echo "load before: $$(cut -d' ' -f1-3 /proc/loadavg)"
+	$(DEVEL)/lib/torso_tracker/bench_depth
+	@echo "load after: $$(cut -d' ' -f1-3 /proc/loadavg)"
 
 evaluate-depth: build
 	@source $(DEVEL)/setup.bash && rm -rf $(BUILD)/eval_depth && \
