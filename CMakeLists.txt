@@ -64,7 +64,14 @@ add_library(torso_tracker_core
   src/core/background_subtraction.cpp
   src/core/confidence.cpp
   src/core/depth_silhouette.cpp   # depth front end (issue 18): depth image -> silhouette
+  src/core/depth_classify_avx2.cpp  # its AVX2 kernel (chosen at run time)
+  src/core/binary_morphology.cpp  # its opening and closing on bit images
   src/core/torso_position.cpp)    # deprojection of the torso into 3-D (issue 18)
+# The depth front end's AVX2 kernel: only that file gets -mavx2 (no FMA, no contraction: the scalar rules'
+# rounding); elsewhere it compiles to stubs and the baseline SIMD runs.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/core/depth_classify_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+endif()
 # The frozen confidence model (config/confidence_model.yaml) compiled in as the default (issue 14).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/confidence_model.yaml)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/config/confidence_model.yaml TORSO_TRACKER_CONFIDENCE_MODEL)

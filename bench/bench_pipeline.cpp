@@ -4,6 +4,7 @@
 #include <torso_tracker/depth_silhouette.hpp>
 #include <torso_tracker/pipeline.hpp>
 
+#include "depth_frames.hpp"
 #include "stick_figure.hpp"
 
 #include <benchmark/benchmark.h>
@@ -192,20 +193,7 @@ void BM_DebugImage(benchmark::State& state)
 // the background is learnt: one frame per iteration.
 void BM_DepthSilhouette(benchmark::State& state)
 {
-  const cv::Size size = kSizes[state.range(0)];
-  cv::RNG rng(7);
-  std::vector<cv::Mat> frames;
-  for (int i = 0; i < 16; ++i)
-  {
-    cv::Mat noise(size, CV_16SC1), depth(size, CV_16UC1, cv::Scalar(4000));
-    rng.fill(noise, cv::RNG::NORMAL, cv::Scalar(0), cv::Scalar(20));
-    depth += noise;
-    depth.setTo(cv::Scalar(2500), bench::stickFigure(size, i - 8));
-    cv::Mat holes(size, CV_8UC1);
-    rng.fill(holes, cv::RNG::UNIFORM, 0, 100);
-    depth.setTo(cv::Scalar(0), holes < 2);
-    frames.push_back(depth);
-  }
+  const std::vector<cv::Mat> frames = bench::depthFrames(kSizes[state.range(0)]);
   DepthSilhouette model;
   cv::Mat silhouette;
   for (int i = 0; !model.initialised(); ++i)

@@ -2,6 +2,8 @@
 // in front of a learnt background. ROS-free: OpenCV only.
 #pragma once
 
+#include <torso_tracker/binary_morphology.hpp>
+
 #include <opencv2/core.hpp>
 
 #include <cstdint>
@@ -96,6 +98,13 @@ private:
   cv::Mat invalid_;     ///< CV_8UC1 255 where the depth has no return
   cv::Mat open_kernel_, close_kernel_;
   cv::Mat cross_kernel_;  ///< 3x3 cross: the 4-neighbours of fill_edge_holes
+  /// The cleaning on bits (binary_morphology.hpp) when every kernel row is one run (always for ellipses).
+  bool bit_cleaning_ = false;
+  KernelRuns open_runs_, close_runs_, cross_runs_;
+  BitImage bits_[2], invalid_bits_;
+  MorphScratch scratch_;
+  void cleanBits(cv::Mat& silhouette);
+  void cleanOpenCv(cv::Mat& silhouette);
 };
 
 }  // namespace torso_tracker

@@ -91,21 +91,22 @@ TEST(DepthSilhouette, HolesOnTheFiguresOutlineAreFilledOnlyWhenAskedAndOnlyThere
   ring = ring & ~truth;  // the 4-neighbours just outside the figure: no return, as at a depth edge
   frame.setTo(0.0f, ring);
   frame(cv::Rect(2, 2, 6, 6)).setTo(0.0f);  // holes far from the figure
-  for (const bool fill : {true, false})
+  cv::Mat silhouettes[2];  // fill_edge_holes off, on
+  for (const bool fill : {false, true})
   {
     DepthSilhouetteParams p = quickParams();
     p.fill_edge_holes = fill;
     DepthSilhouette model(p);
     learnWall(model, 4.0);
-    cv::Mat silhouette;
-    model.apply(frame, silhouette);
-    const int on_ring = cv::countNonZero(silhouette & ring);
-    if (fill)
-      EXPECT_GT(on_ring, cv::countNonZero(ring) / 2);
-    else
-      EXPECT_EQ(on_ring, 0);
-    EXPECT_EQ(cv::countNonZero(silhouette(cv::Rect(2, 2, 6, 6))), 0);
+    model.apply(frame, silhouettes[fill]);
+    EXPECT_EQ(cv::countNonZero(silhouettes[fill](cv::Rect(2, 2, 6, 6))), 0);
   }
+  // Off, only the closing reaches the ring (where it bridges the figure's concave corners); on, most of it
+  // is foreground, and nothing else is added.
+  EXPECT_LT(cv::countNonZero(silhouettes[0] & ring), cv::countNonZero(ring) / 5);
+  EXPECT_GT(cv::countNonZero(silhouettes[1] & ring), cv::countNonZero(ring) / 2);
+  EXPECT_EQ(cv::countNonZero(silhouettes[0] & ~silhouettes[1]), 0);
+  EXPECT_EQ(cv::countNonZero(silhouettes[1] & ~silhouettes[0] & ~ring), 0);
 }
 
 TEST(DepthSilhouette, HolesAreNeverForeground)

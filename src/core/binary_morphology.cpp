@@ -1,0 +1,197 @@
+// Binary erosion and dilation on bit rows: a horizontal run is an OR / AND of shifted words, the kernel's
+// rows an OR / AND of those rows.
+#include <torso_tracker/binary_morphology.hpp>
+
+#include "depth_classify.hpp"
+
+#include <opencv2/core/hal/intrin.hpp>
+
+#include <algorithm>
+#include <cstring>
+
+namespace torso_tracker
+{
+bool kernelRuns(const cv::Mat& kernel, KernelRuns* out)
+{
+  out->runs.clear();
+  const int ax = kernel.cols / 2, ay = kernel.rows / 2;
+  for (int r = 0; r < kernel.rows; ++r)
+  {
+    const uint8_t* k = kernel.ptr<uint8_t>(r);
+    int first = -1, last = -1, cells = 0;
+    for (int c = 0; c < kernel.cols; ++c)
+      if (k[c])
+      {
+        first = first < 0 ? c : first;
+        last = c;
+        ++cells;
+      }
+    if (cells == 0)
+      continue;
+    if (cells != last - first + 1)
+      return false;
+    out->runs.push_back({r - ay, first - ax, last - ax});
+  }
+  return true;
+}
+
+void BitImage::create(cv::Size size)
+{
+  size_ = size;
+  words_ = (size.width + 63) / 64;
+  bits_.assign(static_cast<size_t>(words_) * static_cast<size_t>(size.height), 0);
+}
+
+void BitImage::clearTail()
+{
+  const int spare = words_ * 64 - size_.width;
+  if (spare == 0)
+    return;
+  const uint64_t keep = ~uint64_t(0) >> spare;
+  for (int r = 0; r < size_.height; ++r)
+    row(r)[words_ - 1] &= keep;
+}
+
+void BitImage::fromMask(const cv::Mat& mask)
+{
+  const bool avx2 = depth_detail::avx2Available();
+  for (int r = 0; r < size_.height; ++r)
+  {
+    const uint8_t* m = mask.ptr<uint8_t>(r);
+    uint64_t* out = row(r);
+    std::fill(out, out + words_, 0);
+    int c = avx2 ? depth_detail::packRowAvx2(m, out, size_.width) : 0;
+#if CV_SIMD128
+    const cv::v_uint8x16 zero = cv::v_setzero_u8();
+    for (; c + 16 <= size_.width; c += 16)
+      out[c / 64] |= static_cast<uint64_t>(cv::v_signmask(cv::v_load(m + c) != zero)) << (c % 64);
+#endif
+    for (; c < size_.width; ++c)
+      if (m[c])
+        out[c / 64] |= uint64_t(1) << (c % 64);
+  }
+}
+
+namespace
+{
+// 8 mask bytes (0 / 255) per value of a byte of bits.
+struct ByteTable
+{
+  ByteTable()
+  {
+    for (int v = 0; v < 256; ++v)
+    {
+      uint8_t b[8];
+      for (int i = 0; i < 8; ++i)
+        b[i] = (v >> i) & 1 ? 255 : 0;
+      std::memcpy(&bytes[v], b, 8);
+    }
+  }
+  uint64_t bytes[256];
+};
+const ByteTable kByteTable;
+}  // namespace
+
+void BitImage::toMask(cv::Mat& mask) const
+{
+  const bool avx2 = depth_detail::avx2Available();
+  for (int r = 0; r < size_.height; ++r)
+  {
+    const uint64_t* in = row(r);
+    uint8_t* m = mask.ptr<uint8_t>(r);
+    int c = avx2 ? depth_detail::unpackRowAvx2(in, m, size_.width) : 0;
+    for (; c + 8 <= size_.width; c += 8)
+      std::memcpy(m + c, &kByteTable.bytes[(in[c / 64] >> (c % 64)) & 0xff], 8);
+    for (; c < size_.width; ++c)
+      m[c] = (in[c / 64] >> (c % 64)) & 1 ? 255 : 0;
+  }
+}
+
+namespace
+{
+// Word w of a row shifted so that bit c holds bit c + x (|x| < 64); p[-1] and p[n] are 0 guard words.
+inline uint64_t shifted(const uint64_t* p, int w, int x)
+{
+  if (x > 0)
+    return (p[w] >> x) | (p[w + 1] << (64 - x));
+  if (x < 0)
+    return (p[w] << -x) | (p[w - 1] >> (64 + x));
+  return p[w];
+}
+
+// dst row = OR (Dilate) or AND over x in x0..x1 of the src row shifted by x; `pad` holds n + 2 words.
+template <bool Dilate>
+void horizontalRow(const uint64_t* src, uint64_t* dst, int n, int x0, int x1, uint64_t* pad)
+{
+  pad[0] = pad[n + 1] = 0;
+  std::memcpy(pad + 1, src, static_cast<size_t>(n) * sizeof(uint64_t));
+  const uint64_t* p = pad + 1;
+  for (int w = 0; w < n; ++w)
+    dst[w] = shifted(p, w, x0);
+  for (int x = x0 + 1; x <= x1; ++x)
+    for (int w = 0; w < n; ++w)
+      dst[w] = Dilate ? dst[w] | shifted(p, w, x) : dst[w] & shifted(p, w, x);
+}
+
+template <bool Dilate>
+void verticalRow(uint64_t* out, const uint64_t* in, int n)
+{
+  for (int w = 0; w < n; ++w)
+    out[w] = Dilate ? out[w] | in[w] : out[w] & in[w];
+}
+}  // namespace
+
+void morphBits(const BitImage& src, BitImage& dst, const KernelRuns& kernel, bool dilate, MorphScratch& scratch)
+{
+  const cv::Size size = src.size();
+  const int n = src.words();
+  if (dst.size() != size)
+    dst.create(size);
+  // One horizontally filtered image per run (the run (0, 0) is src itself).
+  std::vector<const BitImage*> rows_of(kernel.runs.size(), &src);
+  if (scratch.horizontal.size() < kernel.runs.size())
+    scratch.horizontal.resize(kernel.runs.size());  // before any pointer into it is taken
+  size_t used = 0;
+  for (size_t i = 0; i < kernel.runs.size(); ++i)
+  {
+    const KernelRuns::Run& run = kernel.runs[i];
+    if (run.x0 == 0 && run.x1 == 0)
+      continue;
+    bool done = false;  // the same run on an earlier kernel row: its image is reused
+    for (size_t j = 0; j < i && !done; ++j)
+      if (kernel.runs[j].x0 == run.x0 && kernel.runs[j].x1 == run.x1)
+      {
+        rows_of[i] = rows_of[j];
+        done = true;
+      }
+    if (done)
+      continue;
+    BitImage& h = scratch.horizontal[used++];
+    if (h.size() != size)
+      h.create(size);
+    scratch.pad.resize(static_cast<size_t>(n) + 2);
+    for (int r = 0; r < size.height; ++r)
+      (dilate ? horizontalRow<true> : horizontalRow<false>)(src.row(r), h.row(r), n, run.x0, run.x1,
+                                                             scratch.pad.data());
+    h.clearTail();
+    rows_of[i] = &h;
+  }
+  for (int r = 0; r < size.height; ++r)
+  {
+    uint64_t* out = dst.row(r);
+    std::fill(out, out + n, dilate ? uint64_t(0) : ~uint64_t(0));
+    for (size_t i = 0; i < kernel.runs.size(); ++i)
+    {
+      const int sr = r + kernel.runs[i].dy;
+      if (sr < 0 || sr >= size.height)
+      {
+        if (!dilate)
+          std::fill(out, out + n, uint64_t(0));  // the border (0) is in the minimum
+        continue;
+      }
+      (dilate ? verticalRow<true> : verticalRow<false>)(out, rows_of[i]->row(sr), n);
+    }
+  }
+  dst.clearTail();
+}
+}  // namespace torso_tracker
