@@ -50,6 +50,7 @@ struct MorphScratch
 {
   std::vector<BitImage> horizontal;
   std::vector<uint64_t> pad;  ///< one row with a zero guard word on either side
+  std::vector<const BitImage*> rows_of;  ///< per kernel run, the image its rows come from
 };
 
 /// dst = the dilation (or, dilate false, the erosion) of src by the kernel, the border constant 0 (as

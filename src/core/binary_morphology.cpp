@@ -148,7 +148,8 @@ void morphBits(const BitImage& src, BitImage& dst, const KernelRuns& kernel, boo
   if (dst.size() != size)
     dst.create(size);
   // One horizontally filtered image per run (the run (0, 0) is src itself).
-  std::vector<const BitImage*> rows_of(kernel.runs.size(), &src);
+  std::vector<const BitImage*>& rows_of = scratch.rows_of;  // kept: no allocation per call
+  rows_of.assign(kernel.runs.size(), &src);
   if (scratch.horizontal.size() < kernel.runs.size())
     scratch.horizontal.resize(kernel.runs.size());  // before any pointer into it is taken
   size_t used = 0;
