@@ -13,8 +13,8 @@ namespace torso_tracker
 namespace bench
 {
 /// `n` CV_16UC1 (millimetre) frames at `size` (2 % of the pixels without a return), or the same in metres
-/// as CV_32FC1 (holes: 0 in even frames, NaN in odd ones) when `metres`.
-inline std::vector<cv::Mat> depthFrames(cv::Size size, int n = 16, bool metres = false)
+/// as CV_32FC1 (holes: 0 in even frames, NaN in odd ones) when `metres`; the empty wall without `figure`.
+inline std::vector<cv::Mat> depthFrames(cv::Size size, int n = 16, bool metres = false, bool figure = true)
 {
   cv::RNG rng(7);
   std::vector<cv::Mat> frames;
@@ -23,7 +23,8 @@ inline std::vector<cv::Mat> depthFrames(cv::Size size, int n = 16, bool metres =
     cv::Mat noise(size, CV_16SC1), depth(size, CV_16UC1, cv::Scalar(4000));
     rng.fill(noise, cv::RNG::NORMAL, cv::Scalar(0), cv::Scalar(20));
     depth += noise;
-    depth.setTo(cv::Scalar(2500), stickFigure(size, i - n / 2));
+    if (figure)
+      depth.setTo(cv::Scalar(2500), stickFigure(size, i - n / 2));
     cv::Mat holes(size, CV_8UC1);
     rng.fill(holes, cv::RNG::UNIFORM, 0, 100);
     holes = holes < 2;

@@ -4,6 +4,9 @@
 #                         depth-made beside perfect silhouettes.
 #   make bench-depth      the depth front end's time a frame at 320x240 and 640x480 (16UC1 and 32FC1) against
 #                         the 0.5 ms target at 640x480 (bench/bench_depth.cpp; printed, not asserted).
+#   make perf-latency-depth   the nodelet pipeline depth -> depth_silhouette -> torso_tracker -> torso_position
+#                         in one process (latency_probe --depth) at 30 Hz, 320x240 and 640x480: p50/p99 of
+#                         publish -> torso and -> torso_3d, into $(PERF_OUT)/latency_depth_<size>/.
 # In make test: three held-out seeds, 60 frames each, with floors far from the recorded figures (a
 # regression guard, not the targets). Recorded (seeds 1000-1002, 60 frames): median 3.8 cm, p95 26.7 cm, box IoU
 # 0.644 depth vs 0.708 perfect silhouettes (gap 0.064). The full held-out set: README, "Depth cameras".
@@ -14,7 +17,13 @@ DEPTH_MAX_MEDIAN_CM ?= 10
 DEPTH_MAX_P95_CM ?= 40
 DEPTH_MAX_IOU_GAP ?= 0.15
 DEPTH_XML := $(BUILD)/test_results/torso_tracker/depth_accuracy.xml
-.PHONY: evaluate-depth test-depth-accuracy bench-depth test-rviz-config
+.PHONY: evaluate-depth test-depth-accuracy bench-depth test-rviz-config perf-latency-depth
+
+perf-latency-depth: perf-build
+	$(REPO)/scripts/perf/run_latency.sh $(PERF_LIB)/latency_probe $(PERF_OUT)/latency_depth_320x240 "30" \
+	  $(PERF_SECONDS) $(DEVEL) --depth
+	$(REPO)/scripts/perf/run_latency.sh $(PERF_LIB)/latency_probe $(PERF_OUT)/latency_depth_640x480 "30" \
+	  $(PERF_SECONDS) $(DEVEL) "--depth --width 640 --height 480"
 
 # rviz/torso_tracker.rviz parses (rviz ignores a file it cannot read without a word) and shows the markers.
 test-rviz-config:

@@ -1,10 +1,11 @@
 #!/bin/bash
-# run_latency.sh PROBE OUTDIR "RATES" SECONDS DEVEL: starts its own roscore on a free port, runs
+# run_latency.sh PROBE OUTDIR "RATES" SECONDS DEVEL [FLAGS]: starts its own roscore on a free port, runs
 # latency_probe at each rate without and with a debug_image subscriber, writes OUTDIR/r<rate>_<dbg>.json
-# and OUTDIR/latency.md, stops the roscore (by its PID).
+# and OUTDIR/latency.md, stops the roscore (by its PID). FLAGS go to every probe run (--depth: the depth
+# pipeline, make perf-latency-depth).
 set -eo pipefail
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
-probe=$1 out=$2 rates=$3 seconds=$4 devel=$5
+probe=$1 out=$2 rates=$3 seconds=$4 devel=$5 flags=${6:-}
 source "$devel/setup.bash"
 mkdir -p "$out"
 export ROS_HOME=${ROS_HOME:-$out/ros_home}
@@ -17,7 +18,7 @@ for i in $(seq 50); do rosparam list > /dev/null 2>&1 && break; sleep 0.2; done
 for rate in $rates; do
   for dbg in nodebug debug; do
     flag=; [ $dbg = debug ] && flag=--debug
-    "$probe" --rate "$rate" --seconds "$seconds" $flag --json "$out/r${rate}_${dbg}.json" | tee -a "$out/latency.log"
+    "$probe" --rate "$rate" --seconds "$seconds" $flag $flags --json "$out/r${rate}_${dbg}.json" | tee -a "$out/latency.log"
   done
 done
 /usr/bin/python3 - "$out" <<'PY'

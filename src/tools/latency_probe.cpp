@@ -3,17 +3,25 @@
 // mono8 silhouettes at a fixed rate and times publish -> received TorsoStamped (matched by header stamp).
 //
 //   rosrun torso_tracker latency_probe --rate 30 --seconds 20 [--debug] [--width 320 --height 240]
-//                                      [--queue-size 1] [--json OUT.json]
+//                                      [--queue-size 1] [--json OUT.json] [--depth]
+//
+// --depth: the depth pipeline instead (launch/depth_pipeline.launch's nodelets in the one process):
+// 16UC1 depth frames (bench/depth_frames.hpp: a wall at 4 m, the stick figure at 2.5 m; the first 60 frames
+// the empty room, so the background is learnt) -> torso_tracker/depth_silhouette -> torso_tracker ->
+// torso_position (with a camera_info per frame). Latency: publish -> TorsoStamped on torso (silhouette and
+// tracker) and, reported beside it, -> torso_3d (after the approximate-time synchroniser and the 3-D stage).
 //
 // Prints sent / answered / dropped, latency p50/p90/p99/max [ms], the answered rate, and the process's RSS
 // at the start and end of the timed run (a growing queue would show as growing RSS and latency).
 // Needs a running roscore (ROS_MASTER_URI). Numbers are printed, nothing is asserted.
 #include <torso_tracker/ros/msgs.hpp>
 
+#include "depth_frames.hpp"
 #include "stick_figure.hpp"
 
 #include <nodelet/loader.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 
@@ -21,6 +29,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -38,9 +47,84 @@ struct Options
 {
   double rate = 30.0, seconds = 10.0, warmup = 1.0;
   int width = 320, height = 240, queue_size = 1;
-  bool debug = false;
+  bool debug = false, depth = false;
   std::string json;
 };
+
+constexpr int kEmptyRoomFrames = 60;  // --depth: the background is learnt from the first 40 (20 x stride 2)
+
+// The nodelets under test in `loader` (this process is the manager); false if one cannot be loaded. A
+// nodelet's topics resolve in its parent namespace `ns`, so remappings name /ns/<topic>.
+bool loadNodelets(nodelet::Loader& loader, const Options& o, const std::string& ns)
+{
+  nodelet::M_string remap;
+  if (o.depth)
+    remap[ns + "/image"] = ns + "/silhouette";  // the tracker reads depth_silhouette's output
+  bool ok = loader.load(ns + "/torso_tracker", "torso_tracker/torso_tracker", remap, nodelet::V_string());
+  if (o.depth)
+  {
+    ok = ok && loader.load(ns + "/depth_silhouette", "torso_tracker/depth_silhouette", nodelet::M_string(),
+                           nodelet::V_string());  // image -> silhouette
+    remap.clear();
+    remap[ns + "/depth"] = ns + "/image";
+    ok = ok && loader.load(ns + "/torso_position", "torso_tracker/torso_position", remap, nodelet::V_string());
+  }
+  return ok;
+}
+
+// The frame source: mono8 silhouettes, or (--depth) 16UC1 depth with the empty room first.
+std::vector<cv::Mat> makeFrames(const Options& o)
+{
+  const cv::Size size(o.width, o.height);
+  std::vector<cv::Mat> frames;
+  if (o.depth)
+  {
+    const std::vector<cv::Mat> room = torso_tracker::bench::depthFrames(size, 4, false, false);
+    for (int i = 0; i < kEmptyRoomFrames; ++i)
+      frames.push_back(room[i % room.size()]);
+    for (const cv::Mat& f : torso_tracker::bench::depthFrames(size, 32))
+      frames.push_back(f);
+    return frames;
+  }
+  // 64 steps of a figure walking back and forth.
+  for (int i = 0; i < 64; ++i)
+    frames.push_back(torso_tracker::bench::stickFigure(size, (i < 32 ? i : 64 - i) - 16));
+  return frames;
+}
+
+// Frame `index` of `frames` as a message (the empty room of --depth only once, then the figure cycles).
+sensor_msgs::ImagePtr frameMessage(const std::vector<cv::Mat>& frames, uint64_t index, bool depth, uint64_t stamp_ns)
+{
+  size_t k = static_cast<size_t>(index % frames.size());
+  if (depth && index >= frames.size())
+    k = kEmptyRoomFrames + static_cast<size_t>((index - kEmptyRoomFrames) % (frames.size() - kEmptyRoomFrames));
+  const cv::Mat& f = frames[k];
+  sensor_msgs::ImagePtr img = boost::make_shared<sensor_msgs::Image>();
+  img->header.frame_id = depth ? "camera_depth_optical_frame" : "camera";
+  img->header.stamp.fromNSec(stamp_ns);
+  img->height = static_cast<uint32_t>(f.rows);
+  img->width = static_cast<uint32_t>(f.cols);
+  img->encoding = depth ? sensor_msgs::image_encodings::TYPE_16UC1 : sensor_msgs::image_encodings::MONO8;
+  img->step = static_cast<uint32_t>(f.cols * f.elemSize());
+  img->data.assign(f.data, f.data + f.total() * f.elemSize());
+  return img;
+}
+
+// A pinhole camera_info for a depth image (62 degrees vertical field, as scripts/generate_depth_bag.py).
+sensor_msgs::CameraInfoPtr cameraInfo(const sensor_msgs::Image& img)
+{
+  sensor_msgs::CameraInfoPtr info = boost::make_shared<sensor_msgs::CameraInfo>();
+  info->header = img.header;
+  info->width = img.width;
+  info->height = img.height;
+  const double f = 0.5 * img.height / std::tan(0.5 * 62.0 * M_PI / 180.0);
+  info->distortion_model = "plumb_bob";
+  info->D.assign(5, 0.0);
+  info->K = {f, 0, 0.5 * img.width, 0, f, 0.5 * img.height, 0, 0, 1};
+  info->R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info->P = {f, 0, 0.5 * img.width, 0, 0, f, 0.5 * img.height, 0, 0, 0, 1, 0};
+  return info;
+}
 
 
 long rssKb()
@@ -94,6 +178,8 @@ int main(int argc, char** argv)
       o.queue_size = std::atoi(next());
     else if (a == "--debug")
       o.debug = true;
+    else if (a == "--depth")
+      o.depth = true;
     else if (a == "--json")
       o.json = next();
     else
@@ -114,21 +200,20 @@ int main(int argc, char** argv)
   nh.setParam(tracker + "/queue_size", o.queue_size);
   nh.setParam(tracker + "/lazy", false);
 
-  nodelet::Loader loader;  // this process is the manager
-  nodelet::M_string remap;
-  remap[tracker + "/image"] = ns + "/image";
-  remap[tracker + "/torso"] = ns + "/torso";
-  remap[tracker + "/debug_image"] = ns + "/debug_image";
-  if (!loader.load(tracker, "torso_tracker/torso_tracker", remap, nodelet::V_string()))
+  if (o.depth)
   {
-    std::fprintf(stderr, "latency_probe: cannot load torso_tracker/torso_tracker (devel/setup.bash sourced?)\n");
+    nh.setParam(ns + "/depth_silhouette/lazy", false);
+    o.warmup = std::max(o.warmup, (kEmptyRoomFrames + 30) / o.rate);  // the background learnt, a track found
+  }
+  nodelet::Loader loader;  // this process is the manager
+  if (!loadNodelets(loader, o, ns))
+  {
+    std::fprintf(stderr, "latency_probe: cannot load the nodelets (devel/setup.bash sourced?)\n");
     return 1;
   }
 
-  // Pre-built frames (allocation and drawing are not timed): 64 steps of a figure walking back and forth.
-  std::vector<cv::Mat> frames;
-  for (int i = 0; i < 64; ++i)
-    frames.push_back(torso_tracker::bench::stickFigure(cv::Size(o.width, o.height), (i < 32 ? i : 64 - i) - 16));
+  // Pre-built frames (allocation and drawing are not timed).
+  const std::vector<cv::Mat> frames = makeFrames(o);
 
   std::mutex m;
   std::unordered_map<uint64_t, Clock::time_point> sent;  // stamp (ns) -> publish time
@@ -150,17 +235,35 @@ int main(int argc, char** argv)
         }
         sent.erase(it);
       });
+  // --depth: publish -> torso_3d (the same stamps, kept apart).
+  std::unordered_map<uint64_t, Clock::time_point> sent_3d;
+  std::vector<double> latency_3d_ms;
+  ros::Subscriber torso_3d_sub;
+  if (o.depth)
+    torso_3d_sub = nh.subscribe<torso_tracker::TorsoStamped>(
+        ns + "/torso_3d", 1000, [&](const torso_tracker::TorsoStamped::ConstPtr& msg) {
+          const auto now = Clock::now();
+          std::lock_guard<std::mutex> lock(m);
+          auto it = sent_3d.find(msg->header.stamp.toNSec());
+          if (it == sent_3d.end())
+            return;
+          if (timing)
+            latency_3d_ms.push_back(std::chrono::duration<double, std::milli>(now - it->second).count());
+          sent_3d.erase(it);
+        });
   ros::Subscriber debug_sub;
   if (o.debug)
     debug_sub = nh.subscribe<sensor_msgs::Image>(ns + "/debug_image", 1,
                                                  [&](const sensor_msgs::Image::ConstPtr&) { ++debug_images; });
   ros::Publisher pub = nh.advertise<sensor_msgs::Image>(ns + "/image", 1);
+  ros::Publisher info_pub = nh.advertise<sensor_msgs::CameraInfo>(ns + "/camera_info", 1);
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
   // Wait for the connections (intra-process, but discovery goes through the master).
   const auto deadline = Clock::now() + std::chrono::seconds(10);
-  while ((pub.getNumSubscribers() == 0 || torso_sub.getNumPublishers() == 0 ||
+  while ((pub.getNumSubscribers() < (o.depth ? 2u : 1u) || torso_sub.getNumPublishers() == 0 ||
+          (o.depth && (info_pub.getNumSubscribers() == 0 || torso_3d_sub.getNumPublishers() == 0)) ||
           (o.debug && debug_sub.getNumPublishers() == 0)) &&
          Clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -189,21 +292,19 @@ int main(int argc, char** argv)
       timing = true;
       rss_start = rssKb();
     }
-    sensor_msgs::ImagePtr img = boost::make_shared<sensor_msgs::Image>();
-    const cv::Mat& f = frames[published % frames.size()];
-    img->header.frame_id = "camera";
     stamp_ns += static_cast<uint64_t>(1e9 / o.rate);  // increasing stamps: no tracker resets
-    img->header.stamp.fromNSec(stamp_ns);
-    img->height = static_cast<uint32_t>(f.rows);
-    img->width = static_cast<uint32_t>(f.cols);
-    img->encoding = sensor_msgs::image_encodings::MONO8;
-    img->step = static_cast<uint32_t>(f.cols);
-    img->data.assign(f.data, f.data + f.total());
+    const sensor_msgs::ImagePtr img = frameMessage(frames, published, o.depth, stamp_ns);
+    if (o.depth)
+      info_pub.publish(cameraInfo(*img));  // first: the synchroniser has it when the torso arrives
     {
       std::lock_guard<std::mutex> lock(m);
       if (sent.size() > 100000)
         sent.clear();  // never answered (dropped by the queue): keep the bookkeeping bounded
+      if (sent_3d.size() > 100000)
+        sent_3d.clear();
       sent[stamp_ns] = Clock::now();
+      if (o.depth)
+        sent_3d[stamp_ns] = sent[stamp_ns];
     }
     pub.publish(img);
     ++published;
@@ -217,10 +318,11 @@ int main(int argc, char** argv)
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the last answers arrive
   timing = false;
   const long rss_end = rssKb();
-  std::vector<double> lat;
+  std::vector<double> lat, lat_3d;
   {
     std::lock_guard<std::mutex> lock(m);
     lat = latency_ms;
+    lat_3d = latency_3d_ms;
   }
   const double sent_rate = static_cast<double>(timed_published) / timed_s;
   const double answered_rate = static_cast<double>(lat.size()) / timed_s;
@@ -233,6 +335,11 @@ int main(int argc, char** argv)
               static_cast<unsigned long>(debug_images.load()));
   std::printf("  latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n", pct(lat, 0.5), pct(lat, 0.9), pct(lat, 0.99),
               lat.empty() ? -1.0 : *std::max_element(lat.begin(), lat.end()));
+  if (o.depth)
+    std::printf("  depth pipeline (depth_silhouette -> torso_tracker; torso_3d after torso_position), answered 3-D "
+                "%zu: torso_3d latency ms: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n",
+                lat_3d.size(), pct(lat_3d, 0.5), pct(lat_3d, 0.9), pct(lat_3d, 0.99),
+                lat_3d.empty() ? -1.0 : *std::max_element(lat_3d.begin(), lat_3d.end()));
   std::printf("  RSS kB: start %ld end %ld\n", rss_start, rss_end);
   if (!o.json.empty())
   {
@@ -244,6 +351,8 @@ int main(int argc, char** argv)
       << dropped << ", \"p50_ms\": " << pct(lat, 0.5) << ", \"p90_ms\": " << pct(lat, 0.9)
       << ", \"p99_ms\": " << pct(lat, 0.99)
       << ", \"max_ms\": " << (lat.empty() ? -1.0 : *std::max_element(lat.begin(), lat.end()))
+      << ", \"depth\": " << (o.depth ? "true" : "false") << ", \"answered_3d\": " << lat_3d.size()
+      << ", \"p50_3d_ms\": " << pct(lat_3d, 0.5) << ", \"p99_3d_ms\": " << pct(lat_3d, 0.99)
       << ", \"rss_start_kb\": " << rss_start << ", \"rss_end_kb\": " << rss_end << "}\n";
   }
   spinner.stop();
