@@ -8,8 +8,9 @@
 #                         in one process (latency_probe --depth) at 30 Hz, 320x240 and 640x480: p50/p99 of
 #                         publish -> torso and -> torso_3d, into $(PERF_OUT)/latency_depth_<size>/.
 # In make test: three held-out seeds, 60 frames each, with floors far from the recorded figures (a
-# regression guard, not the targets). Recorded (seeds 1000-1002, 60 frames): median 3.8 cm, p95 26.7 cm, box IoU
-# 0.644 depth vs 0.708 perfect silhouettes (gap 0.064). The full held-out set: README, "Depth cameras".
+# regression guard, not the targets). Recorded (seeds 1000-1002, 60 frames, cluster_width 0.15):
+# median 3.4 cm, p95 15.6 cm, box IoU 0.687 depth vs 0.736 perfect silhouettes (gap 0.049). The full
+# held-out set: README, "Depth cameras".
 TEST_HOOKS += test-depth-accuracy test-rviz-config
 RVIZ_XML := $(BUILD)/test_results/torso_tracker/rosunit-rviz_config.xml
 DEPTH_SET ?= held-out

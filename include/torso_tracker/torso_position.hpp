@@ -47,13 +47,24 @@ struct TorsoPositionParams
   /// [m] depth samples farther than this behind the front (the 20th percentile of the samples) are the
   /// background seen through or beside the torso: rejected.
   double depth_band = 0.5;
+  /// [m] > 0: the surface is the median of the densest window of this width among the samples within
+  /// 2 depth_band of the front (the 20th percentile): the torso has the most of them, so an arm held in
+  /// front (up to 2 depth_band nearer) is not taken for it, and the background stays rejected; 0: the median
+  /// of the front cluster (frontDepth with depth_band). Tuned on training seeds 1-10 (0.08-0.2 all helped):
+  /// 3-D p95 12.6 -> 12.0 cm, median 4.6 -> 4.5; held out 1000-1013: p95 13.5 -> 13.1, median 4.0.
+  double cluster_width = 0.15;
 };
 
 /// The median of the front cluster of depth samples [m]: the samples within `band` behind their 20th
 /// percentile (the background behind the torso rejected); 0 when `values` is empty. Reorders `values`.
 double frontDepth(std::vector<float>& values, double band);
 
-/// The torso centre. Its depth: frontDepth of the valid pixels of the torso's segment (`polygon`, input
+/// The median of the samples in the densest window `width` wide [m] (the first of equally dense ones); 0
+/// when `values` is empty. Sorts `values`.
+double densestDepth(std::vector<float>& values, double width);
+
+/// The torso centre. Its depth: densestDepth (cluster_width > 0, within 2 depth_band of the front) or
+/// frontDepth of the valid pixels of the torso's segment (`polygon`, input
 /// pixels; the box when it has fewer than 3 points) that are also foreground in `silhouette` (CV_8UC1,
 /// same size as depth; empty = every pixel), plus surface_to_centre. Its pixel: the mean column of the
 /// box's foreground pixels within depth_band of that front, and the centroid_weight blend of their mean

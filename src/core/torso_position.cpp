@@ -114,6 +114,27 @@ double frontDepth(std::vector<float>& values, double band)
   return medianOf(front);
 }
 
+double densestDepth(std::vector<float>& values, double width)
+{
+  if (values.empty())
+    return 0.0;
+  std::sort(values.begin(), values.end());
+  const float w = static_cast<float>(width);
+  size_t best_first = 0, best_count = 0, last = 0;
+  for (size_t first = 0; first < values.size(); ++first)
+  {
+    last = std::max(last, first);
+    while (last + 1 < values.size() && values[last + 1] <= values[first] + w)
+      ++last;
+    if (last - first + 1 > best_count)
+    {
+      best_count = last - first + 1;
+      best_first = first;
+    }
+  }
+  return values[best_first + best_count / 2];
+}
+
 TorsoPosition torsoPosition(const cv::Mat& depth, const cv::Mat& silhouette, const std::vector<cv::Point2f>& polygon,
                             const cv::Rect& box, const PinholeIntrinsics& k, const TorsoPositionParams& params)
 {
@@ -126,7 +147,18 @@ TorsoPosition torsoPosition(const cv::Mat& depth, const cv::Mat& silhouette, con
   if (roi.area() <= 0)
     return out;
   std::vector<float> values = maskedDepths(depth, segmentMask(silhouette, polygon, roi, depth.size()), roi);
-  const double surface = frontDepth(values, params.depth_band);
+  double surface = 0.0;
+  if (params.cluster_width > 0.0 && !values.empty())
+  {
+    // The densest window among the samples within 2 depth_band of the front (the background is farther).
+    const auto q20 = values.begin() + static_cast<long>(values.size() / 5);
+    std::nth_element(values.begin(), q20, values.end());
+    const float reach = *q20 + 2.0f * static_cast<float>(params.depth_band);
+    values.erase(std::partition(values.begin(), values.end(), [reach](float z) { return z <= reach; }), values.end());
+    surface = densestDepth(values, params.cluster_width);
+  }
+  else
+    surface = frontDepth(values, params.depth_band);
   if (surface <= 0.0)
     return out;
   const double box_row = box.y + params.centre_row * box.height;

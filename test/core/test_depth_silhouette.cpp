@@ -297,6 +297,33 @@ TEST(TorsoPosition, CentreIsTheTorsoPixelsMeanColumnAtTheSegmentsDepthPlusTheOff
   EXPECT_NEAR(q.centre.y, (114.5 - 119.5) * 3.1 / 200.0, 1e-6);
 }
 
+TEST(TorsoPosition, AnArmHeldInFrontDoesNotTakeTheTorsosDepth)
+{
+  const PinholeIntrinsics k{200.0, 200.0, 159.5, 119.5};
+  cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(6000));
+  const cv::Rect box(139, 79, 40, 60);
+  depth(box).setTo(cv::Scalar(3000));
+  depth(cv::Rect(139, 99, 40, 18)).setTo(cv::Scalar(2400));  // a forearm across the torso: 30 % of it, 0.6 m nearer
+  const std::vector<cv::Point2f> polygon{{139, 79}, {179, 79}, {179, 139}, {139, 139}};
+  TorsoPositionParams params;
+  params.surface_to_centre = 0.1;
+  const TorsoPosition densest = torsoPosition(depth, cv::Mat(), polygon, box, k, params);
+  ASSERT_TRUE(densest.valid);
+  EXPECT_NEAR(densest.centre.z, 3.1, 1e-6);
+  params.cluster_width = 0.0;  // the front cluster: the arm (>= 20 % of the samples, the torso beyond depth_band)
+  const TorsoPosition front = torsoPosition(depth, cv::Mat(), polygon, box, k, params);
+  ASSERT_TRUE(front.valid);
+  EXPECT_NEAR(front.centre.z, 2.5, 1e-6);
+}
+
+TEST(DensestDepth, MedianOfTheFullestWindowAndZeroWithoutSamples)
+{
+  std::vector<float> none;
+  EXPECT_EQ(densestDepth(none, 0.15), 0.0);
+  std::vector<float> v{1.0f, 1.05f, 2.0f, 2.02f, 2.04f, 2.06f, 6.5f, 6.6f};
+  EXPECT_FLOAT_EQ(static_cast<float>(densestDepth(v, 0.15)), 2.04f);  // window 2.0..2.06: 4 samples
+}
+
 TEST(TorsoPosition, BackgroundSeenInTheBoxIsRejectedWithoutASilhouette)
 {
   const PinholeIntrinsics k{200.0, 200.0, 159.5, 119.5};

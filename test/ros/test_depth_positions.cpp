@@ -83,16 +83,19 @@ TEST(DepthPositions, TheTableRowsReachTheCoreAndItsDefaultsAreTheCores)
   EXPECT_DOUBLE_EQ(from_defaults.centre_row, core.centre_row);
   EXPECT_DOUBLE_EQ(from_defaults.centroid_weight, core.centroid_weight);
   EXPECT_DOUBLE_EQ(from_defaults.depth_band, core.depth_band);
+  EXPECT_DOUBLE_EQ(from_defaults.cluster_width, core.cluster_width);
   TorsoPositionConfig config = TorsoPositionConfig::__getDefault__();
   config.surface_to_centre = 0.3;
   config.centre_row = 0.25;
   config.centroid_weight = 0.75;
   config.depth_band = 1.5;
+  config.cluster_width = 0.3;
   const TorsoPositionParams p = toTorsoPositionParams(config);
   EXPECT_DOUBLE_EQ(p.surface_to_centre, 0.3);
   EXPECT_DOUBLE_EQ(p.centre_row, 0.25);
   EXPECT_DOUBLE_EQ(p.centroid_weight, 0.75);
   EXPECT_DOUBLE_EQ(p.depth_band, 1.5);
+  EXPECT_DOUBLE_EQ(p.cluster_width, 0.3);
 }
 }  // namespace
 }  // namespace torso_tracker
