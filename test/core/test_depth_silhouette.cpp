@@ -91,22 +91,23 @@ TEST(DepthSilhouette, HolesOnTheFiguresOutlineAreFilledOnlyWhenAskedAndOnlyThere
   ring = ring & ~truth;  // the 4-neighbours just outside the figure: no return, as at a depth edge
   frame.setTo(0.0f, ring);
   frame(cv::Rect(2, 2, 6, 6)).setTo(0.0f);  // holes far from the figure
-  for (const bool fill : {true, false})
+  cv::Mat silhouettes[2];  // fill_edge_holes off, on
+  for (const bool fill : {false, true})
   {
     DepthSilhouetteParams p = quickParams();
     p.close_size = 0;  // the closing fills the ring's concave corners by itself
     p.fill_edge_holes = fill;
     DepthSilhouette model(p);
     learnWall(model, 4.0);
-    cv::Mat silhouette;
-    model.apply(frame, silhouette);
-    const int on_ring = cv::countNonZero(silhouette & ring);
-    if (fill)
-      EXPECT_GT(on_ring, cv::countNonZero(ring) / 2);
-    else
-      EXPECT_EQ(on_ring, 0);
-    EXPECT_EQ(cv::countNonZero(silhouette(cv::Rect(2, 2, 6, 6))), 0);
+    model.apply(frame, silhouettes[fill]);
+    EXPECT_EQ(cv::countNonZero(silhouettes[fill](cv::Rect(2, 2, 6, 6))), 0);
   }
+  // Off, only the closing reaches the ring (where it bridges the figure's concave corners); on, most of it
+  // is foreground, and nothing else is added.
+  EXPECT_LT(cv::countNonZero(silhouettes[0] & ring), cv::countNonZero(ring) / 5);
+  EXPECT_GT(cv::countNonZero(silhouettes[1] & ring), cv::countNonZero(ring) / 2);
+  EXPECT_EQ(cv::countNonZero(silhouettes[0] & ~silhouettes[1]), 0);
+  EXPECT_EQ(cv::countNonZero(silhouettes[1] & ~silhouettes[0] & ~ring), 0);
 }
 
 TEST(DepthSilhouette, HolesAreNeverForeground)
@@ -295,6 +296,33 @@ TEST(TorsoPosition, CentreIsTheTorsoPixelsMeanColumnAtTheSegmentsDepthPlusTheOff
   const TorsoPosition q = torsoPosition(depth, silhouette, polygon, box, k, TorsoPositionParams{0.1, 0.5, 1.0, 0.5});
   ASSERT_TRUE(q.valid);
   EXPECT_NEAR(q.centre.y, (114.5 - 119.5) * 3.1 / 200.0, 1e-6);
+}
+
+TEST(TorsoPosition, AnArmHeldInFrontDoesNotTakeTheTorsosDepth)
+{
+  const PinholeIntrinsics k{200.0, 200.0, 159.5, 119.5};
+  cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(6000));
+  const cv::Rect box(139, 79, 40, 60);
+  depth(box).setTo(cv::Scalar(3000));
+  depth(cv::Rect(139, 99, 40, 18)).setTo(cv::Scalar(2400));  // a forearm across the torso: 30 % of it, 0.6 m nearer
+  const std::vector<cv::Point2f> polygon{{139, 79}, {179, 79}, {179, 139}, {139, 139}};
+  TorsoPositionParams params;
+  params.surface_to_centre = 0.1;
+  const TorsoPosition densest = torsoPosition(depth, cv::Mat(), polygon, box, k, params);
+  ASSERT_TRUE(densest.valid);
+  EXPECT_NEAR(densest.centre.z, 3.1, 1e-6);
+  params.cluster_width = 0.0;  // the front cluster: the arm (>= 20 % of the samples, the torso beyond depth_band)
+  const TorsoPosition front = torsoPosition(depth, cv::Mat(), polygon, box, k, params);
+  ASSERT_TRUE(front.valid);
+  EXPECT_NEAR(front.centre.z, 2.5, 1e-6);
+}
+
+TEST(DensestDepth, MedianOfTheFullestWindowAndZeroWithoutSamples)
+{
+  std::vector<float> none;
+  EXPECT_EQ(densestDepth(none, 0.15), 0.0);
+  std::vector<float> v{1.0f, 1.05f, 2.0f, 2.02f, 2.04f, 2.06f, 6.5f, 6.6f};
+  EXPECT_FLOAT_EQ(static_cast<float>(densestDepth(v, 0.15)), 2.04f);  // window 2.0..2.06: 4 samples
 }
 
 TEST(TorsoPosition, BackgroundSeenInTheBoxIsRejectedWithoutASilhouette)
