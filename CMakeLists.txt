@@ -170,6 +170,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/silhouette_nodelet.test)
   # camera_pipeline.launch on a generated camera bag: one TorsoStamped per frame, torso IoU floor.
   add_rostest(test/ros/camera_pipeline.test)
+  # Two people in other clothes crossing, live: ids held by the colours the tracker reads from the camera
+  # (measured mean id share 0.94; 0.51 when no camera image reaches the tracker).
+  add_rostest(test/ros/camera_pipeline.test ARGS motion:=cross_two seed:=2 frames:=90 min_mean_iou:=0.5 min_id_share:=0.8)
   # track_bag --camera on generated camera videos, PNG folders and bags.
   add_rostest(test/ros/track_bag_camera.test)
   # Depth (issue 18): the 3-D positions, and the depth nodelet on its own (encodings, malformed images, header).

@@ -19,12 +19,11 @@ cmp -s "$OUT/generated/confidence_model_default.inc.tmp" "$OUT/generated/confide
   mv "$OUT/generated/confidence_model_default.inc.tmp" "$OUT/generated/confidence_model_default.inc"
 # The parameter tables of cfg/*.cfg as pipeline.cpp and parameters.cpp include them (CMake does the same).
 mkdir -p "$OUT/generated/torso_tracker"
-/usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/TorsoTracker.cfg" \
-  "$OUT/generated/torso_tracker/TorsoTrackerParams.h" TORSO_TRACKER_PARAMS
-/usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/Silhouette.cfg" \
-  "$OUT/generated/torso_tracker/SilhouetteParams.h" TORSO_TRACKER_SILHOUETTE_PARAMS
-/usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/DepthSilhouette.cfg" \
-  "$OUT/generated/torso_tracker/DepthSilhouetteParams.h" TORSO_TRACKER_DEPTH_PARAMS
+for table in TorsoTracker:TORSO_TRACKER_PARAMS Silhouette:TORSO_TRACKER_SILHOUETTE_PARAMS \
+             DepthSilhouette:TORSO_TRACKER_DEPTH_PARAMS TorsoPosition:TORSO_TRACKER_POSITION_PARAMS; do
+  /usr/bin/python3 "$ROOT/scripts/gen_param_table.py" "$ROOT/cfg/${table%%:*}.cfg" \
+    "$OUT/generated/torso_tracker/${table%%:*}Params.h" "${table##*:}"
+done
 FLAGS="-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -frounding-math -I$ROOT/include -I$OUT/generated -I/usr/include/opencv4"
 CORE=$(cd "$ROOT/src/core" && ls *.cpp | sed "s/\.cpp$//")  # every core stage
 objs=()

@@ -13,6 +13,7 @@
        doc="the camera path's calibrated confidence (scripts/fit_camera_confidence); empty = the silhouette path's"/>
   <arg name="queue_size" default="" doc="input queue of both nodelets; empty = the values in the params files"/>
   <arg name="respawn" default="false" doc="restart the nodelets (and the own manager) when they die"/>
+  <arg name="use_colour" default="true" doc="the tracker also reads the camera images for the figures' colours"/>
 
   <arg name="own_manager" value="$(eval arg('manager') == '')"/>
   <arg name="manager_name" value="/camera_pipeline_manager" if="$(arg own_manager)"/>
@@ -40,5 +41,6 @@
     <arg name="confidence_model" value="$(arg confidence_model)"/>
     <arg name="respawn" value="$(arg respawn)"/>
     <arg name="queue_size" value="$(arg queue_size)"/>
+    <arg name="colour_image" value="$(arg image)" if="$(arg use_colour)"/>
   </include>
 </launch>

@@ -8,6 +8,8 @@
   <arg name="queue_size" default="" doc="input queue; empty = the value in params (1: always the newest frame)"/>
   <arg name="overlay_params" default="" doc="a second YAML file loaded after params (its keys win); empty = none"/>
   <arg name="confidence_model" default="" doc="calibrated-confidence model (~confidence_model); empty = the built-in one"/>
+  <arg name="colour_image" default=""
+       doc="camera images the silhouettes were made from (same stamps), for the figures' colours; empty = none"/>
 
   <arg name="own_manager" value="$(eval arg('manager') == '')"/>
   <arg name="manager_name" value="$(arg node_name)_manager" if="$(arg own_manager)"/>
@@ -26,5 +28,7 @@
     <rosparam if="$(eval arg('overlay_params') != '')" command="load" file="$(arg overlay_params)"/>
     <param if="$(eval arg('confidence_model') != '')" name="confidence_model" value="$(arg confidence_model)"/>
     <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)" type="int"/>
+    <param if="$(eval arg('colour_image') != '')" name="use_colour" value="true"/>
+    <remap if="$(eval arg('colour_image') != '')" from="colour_image" to="$(arg colour_image)"/>
   </node>
 </launch>

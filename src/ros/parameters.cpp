@@ -60,7 +60,7 @@ TorsoTrackerConfig defaultConfig()
 
 const std::set<std::string>& rosLayerKeys()
 {
-  static const std::set<std::string> keys = {"queue_size", "lazy", "confidence_model", "image_transport"};
+  static const std::set<std::string> keys = {"queue_size", "lazy", "confidence_model", "image_transport", "use_colour"};
   return keys;
 }
 

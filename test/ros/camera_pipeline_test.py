@@ -2,7 +2,10 @@
 """rostest: camera_pipeline.launch (silhouette -> torso_tracker in one manager) on a generated camera bag.
 
 Checks one /torso per camera frame with the frame's header, and, once the background model has warmed
-up, the mean torso-box IoU with /torso_ground_truth over the frames whose torso is visible."""
+up, the mean torso-box IoU with /torso_ground_truth over the frames whose torso is visible. With
+~min_id_share (scenes of several people), also each person's id share on /torsos: the share of the frames
+its torso is half visible (from the 5th) whose best-matching entry (IoU >= 0.3) is on its most frequent id."""
+import collections
 import os
 import subprocess
 import sys
@@ -15,7 +18,7 @@ import rosbag
 import rospkg
 import rospy
 import rostest
-from torso_tracker.msg import TorsoStamped
+from torso_tracker.msg import TorsoArray, TorsoStamped
 
 PKG = 'torso_tracker'
 SCRIPTS = os.path.join(rospkg.RosPack().get_path(PKG), 'scripts')
@@ -35,10 +38,39 @@ class CameraPipeline(unittest.TestCase):
         self.received = []
         self.lock = threading.Lock()
         self.sub = rospy.Subscriber('/torso', TorsoStamped, self._on_torso, queue_size=1000)
+        self.arrays = {}
+        self.sub_all = rospy.Subscriber('/torsos', TorsoArray, self._on_torsos, queue_size=1000)
         self.tmp = tempfile.mkdtemp(prefix='torso_tracker_camera_')
 
     def tearDown(self):
         self.sub.unregister()
+        self.sub_all.unregister()
+
+    def _on_torsos(self, msg):
+        with self.lock:
+            self.arrays[msg.header.stamp.to_nsec()] = [(t.track_id, box(t.box)) for t in msg.torsos]
+
+    def _id_shares(self, path):
+        # As scripts/evaluate_camera's score_people, matched by stamp (a live run renumbers nothing else).
+        with rosbag.Bag(path) as bag:
+            truths = [m for _, m, _ in bag.read_messages(topics=['/torsos_ground_truth'])]
+        per = collections.defaultdict(list)
+        for m in truths:
+            for t in m.torsos:
+                if t.box.width > 0 and t.confidence >= 0.5:
+                    per[t.track_id].append((m.header.stamp.to_nsec(), box(t.box)))
+        with self.lock:
+            arrays = dict(self.arrays)
+        shares = {}
+        for person, frames in per.items():
+            ids = []
+            for stamp, want in frames[5:]:
+                scored = [(metrics.iou(b, want), tid) for tid, b in arrays.get(stamp, []) if not metrics.is_empty(b)]
+                best = max(scored, default=(0.0, None))
+                ids.append(best[1] if best[0] >= 0.3 else None)
+            counted = collections.Counter(t for t in ids if t is not None)
+            shares[person] = counted.most_common(1)[0][1] / len(ids) if counted and ids else 0.0
+        return shares
 
     def _on_torso(self, msg):
         with self.lock:
@@ -105,6 +137,13 @@ class CameraPipeline(unittest.TestCase):
         # The empty scene before the figure walks in must not produce a confident torso.
         self.assertGreaterEqual(sum(absent_ok) / len(absent_ok), 0.9)
         self.assertGreaterEqual(mean, floor)
+        min_share = float(rospy.get_param('~min_id_share', -1.0))
+        if min_share >= 0.0:
+            shares = self._id_shares(path)
+            self.assertTrue(shares, 'no person in /torsos_ground_truth (not a scene bag?)')
+            sys.stdout.write('RESULT id shares %s\n' % ', '.join('%d: %.3f' % kv for kv in sorted(shares.items())))
+            mean_share = sum(shares.values()) / len(shares)
+            self.assertGreaterEqual(mean_share, min_share, 'id shares %s' % shares)
 
 
 if __name__ == '__main__':

@@ -288,6 +288,47 @@ TEST_F(NodeletTest, TwoPeopleGetTwoTracksOnTorsosAndTorsoIsThePrimary)
   EXPECT_EQ(answer.box, array.torsos[static_cast<size_t>(array.primary)].box);
 }
 
+// ~use_colour: the camera image with a silhouette's stamp gives the figures' colours. A camera image that is
+// malformed, of another size or of no colour encoding is not used, and the silhouette is answered all the same;
+// the camera topic is subscribed only while the silhouettes are.
+TEST_F(NodeletTest, ColourImagesThatCannotBeUsedLeaveEverySilhouetteAnswered)
+{
+  ros::Publisher silhouette_pub = nh_.advertise<sensor_msgs::Image>("/colour_test/silhouette", 100);
+  ros::Publisher camera_pub = nh_.advertise<sensor_msgs::Image>("/colour_test/camera", 100);
+  {
+    Collector<TorsoStamped> torso("/colour_test/torso");
+    ASSERT_TRUE(waitFor([&] { return silhouette_pub.getNumSubscribers() > 0 && camera_pub.getNumSubscribers() > 0; }))
+        << "the camera topic was not subscribed with the silhouettes";
+    std::vector<sensor_msgs::Image> cameras;
+    cameras.push_back(figure(enc::BGR8, 400.0));  // usable
+    cameras.push_back(figure(enc::BGR8, 400.0));
+    cameras.back().data.resize(cameras.back().data.size() / 2);  // data shorter than step * height
+    cameras.push_back(figure(enc::BGR8, 400.0));
+    cameras.back().step = 3;
+    cameras.push_back(figure(enc::TYPE_32FC1, 400.0));  // no colours
+    cameras.push_back(toImageMsg(cv::Mat(60, 80, CV_8UC1, cv::Scalar(255)), enc::BGR8));  // another size
+    for (sensor_msgs::Image& camera : cameras)
+    {
+      bool answered = false;
+      const ros::WallTime deadline = ros::WallTime::now() + kTimeout;
+      while (!answered && ros::WallTime::now() < deadline)
+      {
+        sensor_msgs::Image silhouette = figure(enc::MONO8, 400.0);
+        uniqueStamp(&silhouette);
+        camera.header = silhouette.header;
+        camera_pub.publish(camera);
+        ros::WallDuration(0.01).sleep();
+        silhouette_pub.publish(silhouette);
+        answered = waitFor([&] { return torso.find(silhouette.header.stamp); }, ros::WallDuration(0.5));
+      }
+      EXPECT_TRUE(answered) << "no answer with a " << camera.encoding << " " << camera.width << "x" << camera.height
+                            << " camera image of " << camera.data.size() << " bytes";
+    }
+  }
+  EXPECT_TRUE(waitFor([&] { return camera_pub.getNumSubscribers() == 0; }))
+      << "the camera topic stayed subscribed after the last output subscriber left";
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);

@@ -73,6 +73,9 @@ protected:
 
   /// Shuts the nodelet's own publishers down (from shutdownImageNodelet, in the nodelet's destructor).
   virtual void shutdownOutputs() = 0;
+  /// A second input that opens and closes with the image input (the tracker's camera images, for the figures'
+  /// colours); called with the connect mutex held after every change of the input. None by default.
+  virtual void followInput(bool /*open*/, image_transport::ImageTransport& /*it*/) {}
 
   // ---- What the skeleton gives a nodelet -------------------------------------------------------
   /// The first thing of every nodelet's destructor. Members go in reverse order: the input, the publishers and the
@@ -131,6 +134,7 @@ private:
                        [this](const sensor_msgs::ImageConstPtr& msg) { imageCb(msg); });
       const std::vector<std::string> outputs = advertiseOutputs(nh, *it_);
       input_.update(false);  // opens the input now unless lazy
+      followInput(input_.subscribed(), *it_);
       NODELET_INFO("%s: input %s, outputs %s, %s", name_.c_str(), input_topic_.c_str(), joinTopics(outputs).c_str(),
                    lazy ? "lazy (subscribes when an output has a subscriber)" : "always subscribed");
     }
@@ -168,6 +172,7 @@ private:
       const std::string change = input_.update(outputsWanted());
       if (!change.empty())
         NODELET_DEBUG("%s: %s", name_.c_str(), change.c_str());
+      followInput(input_.subscribed(), *it_);
     }
     catch (...)
     {
