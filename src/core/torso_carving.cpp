@@ -114,19 +114,30 @@ cv::Rect2f pointBounds(const std::vector<cv::Point2f>& pts)
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
+// The pixels over bounds b, with a margin: where an outline inside b is rasterised.
+cv::Rect pixelRoi(const cv::Rect2f& b)
+{
+  return cv::Rect(cv::Point(static_cast<int>(std::floor(b.x)) - 1, static_cast<int>(std::floor(b.y)) - 1),
+                  cv::Point(static_cast<int>(std::ceil(b.br().x)) + 2, static_cast<int>(std::ceil(b.br().y)) + 2));
+}
+
+// Fills `outline` (image pixels) with 255 into img, whose pixel (0, 0) is image pixel `origin`.
+void fillOutline(cv::Mat& img, const std::vector<cv::Point2f>& outline, const cv::Point& origin)
+{
+  std::vector<cv::Point> pts;
+  pts.reserve(outline.size());
+  for (const cv::Point2f& p : outline)
+    pts.emplace_back(cvRound((p.x - static_cast<float>(origin.x)) * 16.f), cvRound((p.y - static_cast<float>(origin.y)) * 16.f));
+  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, 4);
+}
+
 // The segment's pixels, each marked with side(x, y), over roi (the outline's bounds plus a margin).
 template <typename SideFn>
 cv::Mat sideImage(const std::vector<cv::Point2f>& outline, SideFn side, cv::Rect* roi)
 {
-  const cv::Rect2f b = pointBounds(outline);
-  *roi = cv::Rect(cv::Point(static_cast<int>(std::floor(b.x)) - 1, static_cast<int>(std::floor(b.y)) - 1),
-                  cv::Point(static_cast<int>(std::ceil(b.br().x)) + 2, static_cast<int>(std::ceil(b.br().y)) + 2));
+  *roi = pixelRoi(pointBounds(outline));
   cv::Mat img = cv::Mat::zeros(roi->size(), CV_8U);
-  std::vector<cv::Point> pts;
-  pts.reserve(outline.size());
-  for (const cv::Point2f& p : outline)
-    pts.emplace_back(cvRound((p.x - static_cast<float>(roi->x)) * 16.f), cvRound((p.y - static_cast<float>(roi->y)) * 16.f));
-  cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, 4);
+  fillOutline(img, outline, roi->tl());
   for (int y = 0; y < img.rows; ++y)
   {
     uint8_t* row = img.ptr<uint8_t>(y);
@@ -451,17 +462,10 @@ void trimRaisedArms(Segmentation& seg, const cv::Rect2f& box, int min_px, int mi
 // One segment of the pixels of a and b (they touch): a's label, both its samples.
 Segment united(const Segment& a, const Segment& b)
 {
-  const cv::Rect2f f = pointBounds(a.outline) | pointBounds(b.outline);
-  const cv::Rect roi(cv::Point(static_cast<int>(std::floor(f.x)) - 1, static_cast<int>(std::floor(f.y)) - 1),
-                     cv::Point(static_cast<int>(std::ceil(f.br().x)) + 2, static_cast<int>(std::ceil(f.br().y)) + 2));
+  const cv::Rect roi = pixelRoi(pointBounds(a.outline) | pointBounds(b.outline));
   cv::Mat mask = cv::Mat::zeros(roi.size(), CV_8U);
-  for (const Segment* s : {&a, &b})
-  {
-    std::vector<cv::Point> pts;
-    for (const cv::Point2f& p : s->outline)
-      pts.emplace_back(cvRound((p.x - static_cast<float>(roi.x)) * 16.f), cvRound((p.y - static_cast<float>(roi.y)) * 16.f));
-    cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, 4);
-  }
+  fillOutline(mask, a.outline, roi.tl());
+  fillOutline(mask, b.outline, roi.tl());
   Segment out = segmentOf(mask, cv::boundingRect(mask), roi.tl());
   out.label = a.label;
   out.samples = a.samples;
