@@ -16,7 +16,7 @@ struct CarvedTorso
 };
 
 /// Cuts segmentation.segments[torso_index] along `box` (pixels) narrowed by a tenth of its width on each side
-/// and lowered by a tenth of its height (the torso's own columns, the pelvis). Pieces smaller than min_fraction of the figure
+/// and lowered by 0.133 of its height (the torso's own columns, the pelvis). Pieces smaller than min_fraction of the figure
 /// stay with the torso. With `labels`, the pieces are labelled "head" (above), "arm" (beside) or "leg"
 /// (below), and the torso piece "torso"; without, only the torso. An invalid index or an empty box returns
 /// the input unchanged. With lean != 0 [rad], box is in the frame of the image turned by -lean about pivot (a

@@ -15,9 +15,10 @@ namespace
 constexpr double kMinArmWidth = 0.3;  // of the torso segment's ball radius
 // The torso's own columns are narrower than the box, whose sides are read from the silhouette's rows (an arm
 // against the body widens them), and the pelvis reaches below it: the cut runs kInset of the box's width
-// inside each side and kPelvis of its height below it (chosen on training seeds 1-3 of the generator).
+// inside each side and kPelvis of its height below it (chosen on training seeds 1-3 of the generator: 0.1 of a
+// 0.18-0.49 box; 0.133 of the 0.18-0.48 one ends the cut at the same 0.52 of the figure height).
 constexpr float kInset = 0.1f;
-constexpr float kPelvis = 0.1f;
+constexpr float kPelvis = 0.133f;
 constexpr double kOutlineTolerance = 0.5;  // px: a piece's outline simplified from its pixel contour
 // A head with raised arms joined to it is wide; the head itself lies over the central columns of the torso.
 constexpr float kWideHead = 0.7f;

@@ -138,7 +138,7 @@ TEST(TorsoCarving, LegsInOneColumnWithTheTorsoAreCutOffAtThePelvisThroughThePipe
   EXPECT_EQ(torso.label, "torso");
   EXPECT_EQ(countLabel(r.segmentation, "torso"), 1);
   const cv::Rect2f& b = r.torso.box;
-  EXPECT_LE(torso.box.br().y, b.y + 1.1f * b.height + 1.f) << "box " << b << ", torso segment " << torso.box;
+  EXPECT_LE(torso.box.br().y, b.y + 1.133f * b.height + 1.f) << "box " << b << ", torso segment " << torso.box;
   for (const Segment& s : r.segmentation.segments)
     if (s.box.y >= b.br().y)
       EXPECT_EQ(s.label, "leg") << s.box;
@@ -215,8 +215,8 @@ TEST(TorsoCarving, ALeaningBodyIsCarvedInItsOwnFrameSoItsLegsAreLegs)
 
 TEST(TorsoCarving, ThePelvisWedgeACrotchCutGaveALegGoesBackToTheTorso)
 {
-  // The flow cut the left leg from the hip's flank (row 100) while the box, lowered by a tenth, reaches row 106:
-  // the leg's rows 100-105 are pelvis.
+  // The flow cut the left leg from the hip's flank (row 100) while the box, lowered by 0.133, reaches row 108:
+  // the leg's rows 100-107 are pelvis.
   cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), leg = torso.clone(), other = torso.clone();
   cv::rectangle(torso, cv::Rect(80, 40, 40, 60), 255, cv::FILLED);
   cv::rectangle(torso, cv::Rect(100, 100, 20, 6), 255, cv::FILLED);

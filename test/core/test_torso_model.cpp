@@ -299,13 +299,13 @@ Segmentation proportionFigure()
 
 TEST(TorsoModelProportion, SpansTheFigureHeightFractionsAndCapsTheWidthAtTheBall)
 {
-  TrackerParams p;  // half width 1.05 r, top 0.18 H, bottom 0.49 H
+  TrackerParams p;  // half width 1.05 r, top 0.18 H, bottom 0.48 H
   p.run_weight = 0.0;
   int index = -1;
   const cv::Rect2f b = bodyProportionBox(proportionFigure(), p, &index);
   EXPECT_EQ(index, 0);
   EXPECT_NEAR(b.y, 18.f, 1e-4);
-  EXPECT_NEAR(b.y + b.height, 49.f, 1e-4);
+  EXPECT_NEAR(b.y + b.height, 48.f, 1e-4);
   EXPECT_NEAR(b.width, 21.f, 1e-4);  // 2 * 1.05 * 10 < the core's 40
   EXPECT_NEAR(b.x + 0.5f * b.width, 50.f, 1e-4);  // centred on the core box
 }
@@ -334,15 +334,15 @@ TEST(TorsoModelProportion, ALeaningBodyIsBoxedAlongItsAxis)
 {
   TrackerParams p;  // lean_min_angle 25
   p.run_weight = 0.0;
-  // Upright frame: x 50 -+ 10.5 (centred on the ball, the cap), y 18..49; its corners turned by 40 degrees
-  // about (50, 30): (49.67, 14.06), (65.76, 27.56), (29.74, 37.81), (45.83, 51.30).
+  // Upright frame: x 50 -+ 10.5 (centred on the ball, the cap), y 18..48; its corners turned by 40 degrees
+  // about (50, 30): (49.67, 14.06), (65.76, 27.56), (30.39, 37.04), (46.47, 50.54).
   int index = -1;
   const cv::Rect2f b = bodyProportionBox(leaningProportionFigure(40.f), p, &index);
   EXPECT_EQ(index, 0);
-  EXPECT_NEAR(b.x, 29.74f, 0.02f);
+  EXPECT_NEAR(b.x, 30.39f, 0.02f);
   EXPECT_NEAR(b.y, 14.06f, 0.02f);
   EXPECT_NEAR(b.x + b.width, 65.76f, 0.02f);
-  EXPECT_NEAR(b.y + b.height, 51.30f, 0.02f);
+  EXPECT_NEAR(b.y + b.height, 50.54f, 0.02f);
 }
 
 TEST(TorsoModelProportion, ASlightLeanOrARoundThickPartKeepsTheUprightBox)

@@ -844,7 +844,7 @@ TEST(ParameterFile, NanAndInfinityAreRejectedForEveryDoubleParameter)
 TEST(ParameterFile, TorsoTopMustBeAboveTorsoBottom)
 {
   expectRejected("torso_top: 0.6\ntorso_bottom: 0.3\n", {"torso_top = 0.6 must be below torso_bottom = 0.3"});
-  expectRejected("torso_top: 0.5\n", {"torso_top = 0.5 must be below torso_bottom = 0.49"});
+  expectRejected("torso_top: 0.5\n", {"torso_top = 0.5 must be below torso_bottom = 0.48"});
   EXPECT_EQ(loadError("torso_top: 0.3\ntorso_bottom: 0.6\n"), "");
 }
 
@@ -978,7 +978,7 @@ TEST(Reconfigure, TorsoTopBelowTorsoBottomIsKeptAndABrokenPairSetBack)
   requested.torso_top = 0.8;
   const std::vector<std::string> errors = acceptChanges(current, &requested);
   ASSERT_EQ(errors.size(), 1u);
-  EXPECT_NE(errors[0].find("torso_top = 0.8 must be below torso_bottom = 0.49"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[0].find("torso_top = 0.8 must be below torso_bottom = 0.48"), std::string::npos) << errors[0];
   EXPECT_DOUBLE_EQ(requested.torso_top, current.torso_top);
   requested.torso_top = 0.3;
   EXPECT_TRUE(acceptChanges(current, &requested).empty());

@@ -5,6 +5,6 @@ num_segments: 2.5
 max_figures: -4
 no_such_parameter: 1
 run_quantile: .nan
-torso_top: 0.7          # not above torso_bottom (0.49): both kept
+torso_top: 0.7          # not above torso_bottom (0.48): both kept
 max_missed_frames: 5    # good
 hold_frames: 12         # good
