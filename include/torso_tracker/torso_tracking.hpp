@@ -158,8 +158,30 @@ public:
   void reset();
   const std::deque<WindowEntry>& window() const { return window_; }
 
+  /// The figure's translation found by matching this frame (update's steps, public for their helpers).
+  struct MatchStep
+  {
+    cv::Point shift;
+    double factor = 1.0;  ///< confidence factor of the match's distance
+    bool good = false;    ///< the match is within max_match_distance
+  };
+  /// This frame's entry of the back window and its area confidence (0: not measured).
+  struct Measurement
+  {
+    WindowEntry entry;
+    double confidence = 0.0;
+    bool measured = false;
+  };
+
 private:
+  using Contours = std::vector<std::vector<cv::Point2f>>;
   cv::Rect2f standingBox(const Segmentation& seg, int* index);
+  bool skipFrame(const Segmentation& segmentation, double stamp, TorsoEstimate& est);
+  MatchStep matchFigure(const Segmentation& segmentation, const Contours& contours, TorsoEstimate& est);
+  Measurement measure(const std::vector<Segment>& segs, int first, int second, double stamp, TorsoEstimate& est);
+  bool pushWindow(const WindowEntry& entry);
+  cv::Rect2f windowBox(const Contours& contours) const;
+  cv::Rect2f smoothedBox(const cv::Rect2f& aligned, double stamp);
 
   TrackerParams params_;
   StandingHeight standing_;

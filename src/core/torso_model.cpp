@@ -672,36 +672,11 @@ TorsoEstimate TorsoTracker::initialise(const Segmentation& seg, int largest, dou
   return est;
 }
 
-TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stamp)
+namespace
 {
-  TorsoEstimate est;
-  est.source = "none";
-  if (!std::isfinite(stamp))
-    return est;  // an unusable stamp: refuse the frame, keep the state
-  if (has_stamp_ && stamp < last_stamp_)
-  {
-    reset();
-    est.reset = true;
-  }
-
-  if (!segmentation.has_figure())
-  {
-    ++missed_frames_;
-    if (!window_.empty() && missed_frames_ >= params_.max_missed_frames)
-    {
-      reset();
-      est.reset = true;
-    }
-    last_stamp_ = stamp;
-    has_stamp_ = true;
-    return est;  // valid = false, confidence 0; the window is kept (unless reset just now)
-  }
-  missed_frames_ = 0;
-  last_stamp_ = stamp;
-  has_stamp_ = true;
-
-  // Largest and second-largest by area (the input is documented as sorted; do not depend on it).
-  const auto& segs = segmentation.segments;
+// The largest and second-largest segments by area (the input is documented as sorted; do not depend on it).
+std::pair<int, int> largestTwo(const std::vector<Segment>& segs)
+{
   int first = 0, second = -1;
   for (int i = 1; i < static_cast<int>(segs.size()); ++i)
   {
@@ -713,89 +688,117 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
     else if (second < 0 || segs[i].area > segs[second].area)
       second = i;
   }
+  return {first, second};
+}
 
-  if (window_.empty())
+double frameConfidence(const TorsoTracker::Measurement& m, const TorsoTracker::MatchStep& match)
+{
+  const double base = m.measured ? m.confidence : match.good ? kMatchedConfidence : kHeldConfidence;
+  return base * match.factor;
+}
+}  // namespace
+
+bool TorsoTracker::skipFrame(const Segmentation& segmentation, double stamp, TorsoEstimate& est)
+{
+  if (!std::isfinite(stamp))
+    return true;  // an unusable stamp: refuse the frame, keep the state
+  if (has_stamp_ && stamp < last_stamp_)
   {
-    TorsoEstimate init = initialise(segmentation, first, stamp);
-    init.reset = est.reset;
-    return init;
+    reset();
+    est.reset = true;
   }
-
-  std::vector<std::vector<cv::Point2f>> fallback;
-  const auto& contours = figureContours(segmentation, fallback);
-
-  // Matching (3.5.3.2, 4.4.3.2): last frame's torso vertices against this frame's contour give the
-  // figure's translation since then. It aligns the window's boxes to the current frame below, which is
-  // what removes the drift of the back-window mean (3.5.3.2) without trusting this frame's segments.
-  cv::Point shift(0, 0);
-  double factor = 1.0;
-  bool good_match = false;
-  if (params_.use_matching && !model_vertices_.empty())
+  last_stamp_ = stamp;
+  has_stamp_ = true;
+  if (segmentation.has_figure())
   {
-    const int radius = std::max(0, params_.search_radius);
-    const double k = segmentation.sample_scale > 1.0 ? segmentation.sample_scale : 1.0;
-    // A figure sampled k times sparser (taller than the sampling's reference height) is matched on a grid k
-    // times coarser: the same search as at the reference height. Distances stay in grid px.
-    const Matched matched = k == 1.0 ? match(map_, model_vertices_, last_shift_, radius, contours, segmentation.figure_box, params_)
-                                     : matchCoarse(map_, model_vertices_, last_shift_, radius, contours,
-                                                   segmentation.figure_box, params_, k);
-    const MatchResult& m = matched.result;
-    const cv::Point predicted = last_shift_;  // constant velocity
-    // The image region the model box swept over the searched translations.
-    const int reach = cvRound(radius * k);
-    est.search_window = cv::Rect(cvFloor(model_box_.x) + predicted.x - reach, cvFloor(model_box_.y) + predicted.y - reach,
-                                 cvCeil(model_box_.width) + 2 * reach + 1, cvCeil(model_box_.height) + 2 * reach + 1);
-    if (m.distance >= 0.0)
-    {
-      factor = matchFactor(m.distance, params_.max_match_distance);
-      good_match = m.distance <= params_.max_match_distance;
-    }
-    if (good_match)
-      est.match_distance = m.distance;
-    // A bad match says nothing about the motion: extrapolate this frame at constant velocity, but predict
-    // no motion for the next, so that a run of bad matches does not carry the window away.
-    shift = good_match ? matched.shift : predicted;
-    last_shift_ = good_match ? matched.shift : cv::Point();
+    missed_frames_ = 0;
+    return false;
   }
-  motion_ += cv::Point2f(static_cast<float>(shift.x), static_cast<float>(shift.y));
+  ++missed_frames_;
+  if (!window_.empty() && missed_frames_ >= params_.max_missed_frames)
+  {
+    reset();
+    est.reset = true;
+  }
+  return true;  // valid = false, confidence 0; the window is kept (unless reset just now)
+}
 
-  // Area statistics over the accepted frames of the window (3.5, 3.6); rejected frames weigh nothing.
+// Matching (3.5.3.2, 4.4.3.2): last frame's torso vertices against this frame's contour give the figure's
+// translation since then. It aligns the window's boxes to the current frame, which is what removes the drift
+// of the back-window mean (3.5.3.2) without trusting this frame's segments.
+TorsoTracker::MatchStep TorsoTracker::matchFigure(const Segmentation& segmentation, const Contours& contours,
+                                                  TorsoEstimate& est)
+{
+  MatchStep step;
+  if (!params_.use_matching || model_vertices_.empty())
+    return step;
+  const int radius = std::max(0, params_.search_radius);
+  const double k = segmentation.sample_scale > 1.0 ? segmentation.sample_scale : 1.0;
+  // A figure sampled k times sparser (taller than the sampling's reference height) is matched on a grid k
+  // times coarser: the same search as at the reference height. Distances stay in grid px.
+  const Matched matched = k == 1.0 ? match(map_, model_vertices_, last_shift_, radius, contours, segmentation.figure_box, params_)
+                                   : matchCoarse(map_, model_vertices_, last_shift_, radius, contours,
+                                                 segmentation.figure_box, params_, k);
+  const MatchResult& m = matched.result;
+  const cv::Point predicted = last_shift_;  // constant velocity
+  // The image region the model box swept over the searched translations.
+  const int reach = cvRound(radius * k);
+  est.search_window = cv::Rect(cvFloor(model_box_.x) + predicted.x - reach, cvFloor(model_box_.y) + predicted.y - reach,
+                               cvCeil(model_box_.width) + 2 * reach + 1, cvCeil(model_box_.height) + 2 * reach + 1);
+  if (m.distance >= 0.0)
+  {
+    step.factor = matchFactor(m.distance, params_.max_match_distance);
+    step.good = m.distance <= params_.max_match_distance;
+  }
+  if (step.good)
+    est.match_distance = m.distance;
+  // A bad match says nothing about the motion: extrapolate this frame at constant velocity, but predict
+  // no motion for the next, so that a run of bad matches does not carry the window away.
+  step.shift = step.good ? matched.shift : predicted;
+  last_shift_ = step.good ? matched.shift : cv::Point();
+  return step;
+}
+
+// Area statistics over the accepted frames of the window (3.5, 3.6); rejected frames weigh nothing.
+TorsoTracker::Measurement TorsoTracker::measure(const std::vector<Segment>& segs, int first, int second, double stamp,
+                                                TorsoEstimate& est)
+{
   areas_scratch_.clear();
   for (const auto& e : window_)
     if (e.confidence > 0.0)
       areas_scratch_.push_back(e.area);
-
   const Segment& largest = segs[static_cast<size_t>(first)];
-  WindowEntry entry{stamp, largest.area, 0.0, modelBox(largest)};
-  double ac = areaConfidence(largest.area, areas_scratch_, params_.tolerance, kAreaSigmaFloor);
-  bool measured = ac > 0.0;
-  if (measured)
+  Measurement m{WindowEntry{stamp, largest.area, 0.0, modelBox(largest)}, 0.0, false};
+  m.confidence = areaConfidence(largest.area, areas_scratch_, params_.tolerance, kAreaSigmaFloor);
+  m.measured = m.confidence > 0.0;
+  if (m.measured)
   {
-    entry.confidence = ac;
+    m.entry.confidence = m.confidence;
     est.source = "largest";
     est.segment_index = first;
+    return m;
   }
-  else if (second >= 0)
+  if (second >= 0)
   {
     // 4.4.3.1 / 4.6.2: the torso is often split in two; a passing combination counts half.
     const Segment combined = combineSegments(largest, segs[static_cast<size_t>(second)]);
     const double acc = areaConfidence(combined.area, areas_scratch_, params_.tolerance, kAreaSigmaFloor);
     if (acc > 0.0)
     {
-      measured = true;
-      ac = kCombinedScale * acc;
-      entry = WindowEntry{stamp, combined.area, ac, modelBox(combined)};
+      m = Measurement{WindowEntry{stamp, combined.area, kCombinedScale * acc, modelBox(combined)}, kCombinedScale * acc, true};
       est.source = "combined";
       est.segment_index = -1;
+      return m;
     }
   }
-  if (!measured)
-  {
-    // This frame's box is not trusted (confidence 0): the window's boxes, moved by matching, place it.
-    est.source = good_match ? "matched" : "held";
-    est.segment_index = -1;
-  }
+  // This frame's box is not trusted (confidence 0): the window's boxes, moved by matching, place it.
+  est.segment_index = -1;
+  return m;
+}
 
+// Appends this frame to the back window; false when the whole window is rejected frames.
+bool TorsoTracker::pushWindow(const WindowEntry& entry)
+{
   const size_t w = static_cast<size_t>(std::max(1, params_.window_size));
   window_.push_back(entry);
   motion_at_.push_back(motion_);
@@ -804,21 +807,15 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
     window_.pop_front();
     motion_at_.pop_front();
   }
-  while (aligned_.size() > w - 1)  // room for this frame's box, pushed below
+  while (aligned_.size() > w - 1)  // room for this frame's box
     aligned_.pop_front();
+  return std::any_of(window_.begin(), window_.end(), [](const WindowEntry& e) { return e.confidence > 0.0; });
+}
 
-  // A whole window of rejected frames: the old evidence is gone, so start again from this frame.
-  const bool any_accepted =
-      std::any_of(window_.begin(), window_.end(), [](const WindowEntry& e) { return e.confidence > 0.0; });
-  if (!any_accepted)
-  {
-    TorsoEstimate init = initialise(segmentation, first, stamp);
-    init.reset = true;
-    return init;
-  }
-
-  // Model update, equation 3.7, over the window's boxes each moved by the figure's translation since it
-  // was observed; then drift correction (4.6.3).
+// Model update, equation 3.7, over the window's boxes each moved by the figure's translation since it was
+// observed; then drift correction (4.6.3).
+cv::Rect2f TorsoTracker::windowBox(const Contours& contours) const
+{
   std::vector<cv::Rect2f> boxes;
   std::vector<double> weights;
   boxes.reserve(window_.size());
@@ -829,30 +826,52 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
     boxes.emplace_back(window_[i].box.x + d.x, window_[i].box.y + d.y, window_[i].box.width, window_[i].box.height);
     weights.push_back(window_[i].confidence);
   }
-  cv::Rect2f aligned = weightedBox(boxes, weights);
-  if (params_.drift_correction)
-    aligned = driftCorrection(aligned, contours);
+  const cv::Rect2f aligned = weightedBox(boxes, weights);
+  return params_.drift_correction ? driftCorrection(aligned, contours) : aligned;
+}
 
-  double confidence;
-  if (measured)
-    confidence = ac * factor;
-  else if (good_match)
-    confidence = kMatchedConfidence * factor;
-  else
-    confidence = kHeldConfidence * factor;
-
+// The window box smoothed by linear regression over the window (4.4.3.2), once three frames are in it.
+cv::Rect2f TorsoTracker::smoothedBox(const cv::Rect2f& aligned, double stamp)
+{
   aligned_.push_back(aligned);
-  cv::Rect2f out = aligned;
-  if (params_.regression && aligned_.size() >= 3)
-  {
-    // window_ and aligned_ end with the same frames (pushed together, both trimmed to w).
-    std::vector<double> stamps;
-    stamps.reserve(aligned_.size());
-    for (size_t i = window_.size() - aligned_.size(); i < window_.size(); ++i)
-      stamps.push_back(window_[i].stamp);
-    out = regressBox(stamps, std::vector<cv::Rect2f>(aligned_.begin(), aligned_.end()), stamp);
-  }
+  if (!params_.regression || aligned_.size() < 3)
+    return aligned;
+  // window_ and aligned_ end with the same frames (pushed together, both trimmed to w).
+  std::vector<double> stamps;
+  stamps.reserve(aligned_.size());
+  for (size_t i = window_.size() - aligned_.size(); i < window_.size(); ++i)
+    stamps.push_back(window_[i].stamp);
+  return regressBox(stamps, std::vector<cv::Rect2f>(aligned_.begin(), aligned_.end()), stamp);
+}
 
+TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stamp)
+{
+  TorsoEstimate est;
+  est.source = "none";
+  if (skipFrame(segmentation, stamp, est))
+    return est;
+  const auto [first, second] = largestTwo(segmentation.segments);
+  if (window_.empty())
+  {
+    TorsoEstimate init = initialise(segmentation, first, stamp);
+    init.reset = est.reset;
+    return init;
+  }
+  std::vector<std::vector<cv::Point2f>> fallback;
+  const auto& contours = figureContours(segmentation, fallback);
+  const MatchStep step = matchFigure(segmentation, contours, est);
+  motion_ += cv::Point2f(static_cast<float>(step.shift.x), static_cast<float>(step.shift.y));
+  const Measurement m = measure(segmentation.segments, first, second, stamp, est);
+  if (!m.measured)
+    est.source = step.good ? "matched" : "held";
+  if (!pushWindow(m.entry))
+  {
+    // A whole window of rejected frames: the old evidence is gone, so start again from this frame.
+    TorsoEstimate init = initialise(segmentation, first, stamp);
+    init.reset = true;
+    return init;
+  }
+  cv::Rect2f out = smoothedBox(windowBox(contours), stamp);
   if (params_.method == TrackerMethod::Improved)
   {
     // The thesis's window mean lags the figure and keeps the union boxes of combined frames; the current
@@ -866,10 +885,9 @@ TorsoEstimate TorsoTracker::update(const Segmentation& segmentation, double stam
       est.segment_index = index;
     }
   }
-
   est.valid = true;
   est.box = out;
-  est.confidence = static_cast<float>(std::clamp(confidence, 0.0, 1.0));
+  est.confidence = static_cast<float>(std::clamp(frameConfidence(m, step), 0.0, 1.0));
   est.vertices = verticesInBox(contours, out);
   model_vertices_ = templateVertices(contours, out);
   model_box_ = out;
