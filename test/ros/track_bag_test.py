@@ -586,5 +586,23 @@ class TrackBag(unittest.TestCase):
         self.assertNotIn('terminate called', r.stderr)
         self.assert_no_output(out)
 
+    def test_bag_message_whose_image_data_claims_4gb_is_named_without_allocating_it(self):
+        # Found by fuzz_track_bag_bag (issue 19, libFuzzer out-of-memory): message 1's Image.data length is
+        # 0xFFFFFFBF in a 240-byte message; ros::serialization resized the vector to it (4 GB zeroed, 11 s) before
+        # its "Buffer Overrun".
+        found = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'fuzz', 'regressions',
+                             'fuzz_track_bag_bag', 'image_data_length_claims_4gb.bag')
+        out = os.path.join(self.tmp, 'data_4gb_out.bag')
+        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe, '--input', found, '--output', out],
+                           stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=180)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("message 1 (counting from 0) on '/silhouette'", r.stderr)
+        self.assertIn('its image data claims 4294967231 bytes, beyond the end of the 240-byte message', r.stderr)
+        self.assertNotIn('terminate called', r.stderr)
+        self.assert_no_output(out)
+        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
+        self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed data was allocated' % maxrss)
+
 if __name__ == '__main__':
     rostest.rosrun(PKG, 'track_bag', TrackBag, sys.argv)

@@ -133,6 +133,26 @@ std::string bagStructureError(const std::string& path)
 
 namespace
 {
+// Whether the data length of a serialized sensor_msgs/Image (seq, stamp, frame_id, height, width, encoding,
+// is_bigendian, step, data) fits in it: "" or what is wrong. A string past the end is the deserializer's to refuse
+// (it checks before allocating).
+std::string imageDataError(const std::vector<uint8_t>& b)
+{
+  uint64_t pos = 12;
+  for (const uint64_t after : {8, 5})  // frame_id, then height and width; encoding, then is_bigendian and step
+  {
+    if (pos + 4 > b.size())
+      return std::string();
+    pos += 4 + le32(b.data() + pos) + after;
+  }
+  if (pos + 4 > b.size())
+    return std::string();
+  const uint64_t claimed = le32(b.data() + pos);
+  if (claimed > b.size() - pos - 4)
+    return "its image data claims " + std::to_string(claimed) + " bytes, beyond the end of the " +
+           std::to_string(b.size()) + "-byte message";
+  return std::string();
+}
 
 class BagSource : public Source
 {
@@ -190,9 +210,22 @@ public:
     {
       const rosbag::MessageInstance& m = *it_;
       frame->receive_time = m.getTime();
-      frame->image = m.instantiate<sensor_msgs::Image>();
-      if (!frame->image)
+      if (!m.isType<sensor_msgs::Image>())
         throw std::runtime_error("not a sensor_msgs/Image");
+      // ros::serialization resizes Image::data to the claimed length before checking it fits (fuzzed: 4 GB zeroed).
+      const uint32_t size = m.size();
+      if (size > kMaxChunkBytes)
+        throw std::runtime_error("the message claims " + std::to_string(size) + " bytes, more than a chunk holds");
+      bytes_.resize(size);
+      ros::serialization::OStream out(bytes_.data(), size);
+      m.write(out);
+      const std::string bad = imageDataError(bytes_);
+      if (!bad.empty())
+        throw std::runtime_error(bad);
+      auto image = boost::make_shared<sensor_msgs::Image>();
+      ros::serialization::IStream in(bytes_.data(), size);
+      ros::serialization::deserialize(in, *image);
+      frame->image = image;
       frame->skipped.clear();
       ++it_;
     }
@@ -224,6 +257,7 @@ private:
   std::unique_ptr<rosbag::View> view_;
   rosbag::View::iterator it_;
   uint64_t index_ = 0;
+  std::vector<uint8_t> bytes_;  // the serialized message being read
 };
 
 }  // namespace
