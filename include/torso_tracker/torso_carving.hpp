@@ -18,7 +18,8 @@ struct CarvedTorso
 /// Cuts segmentation.segments[torso_index] along `box` (pixels) narrowed by a tenth of its width on each side
 /// and lowered by 0.133 of its height (the torso's own columns, the pelvis). Pieces smaller than min_fraction of the figure
 /// stay with the torso. With `labels`, the pieces are labelled "head" (above), "arm" (beside) or "leg"
-/// (below), and the torso piece "torso"; without, only the torso. An invalid index or an empty box returns
+/// (below), and the torso piece "torso"; upright, what of a leg segment lies in the box lowered (the pelvis) and
+/// what of an arm segment lies in the narrowed box goes to the torso too; without, only the torso. An invalid index or an empty box returns
 /// the input unchanged. With lean != 0 [rad], box is in the frame of the image turned by -lean about pivot (a
 /// leaning body's box, leaningTorsoBox): above, beside and below are the body's.
 CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const cv::Rect2f& box,

@@ -474,26 +474,27 @@ Segment united(const Segment& a, const Segment& b)
   return out;
 }
 
-// The narrowing cut at the crotch runs from the hips' flanks down to it, so a leg segment carries a wedge of the
-// pelvis: what of a leg lies in pelvis_box (pelvisBox) belongs to the torso. Training seeds 1-3, clean: pelvis
-// pixels given to a leg 41 -> 24 % on genie, 39 -> 33 % on tharp; torso IoU 0.667 -> 0.679 pooled.
-void claimPelvis(Segmentation& seg, const cv::Rect2f& pelvis_box, int min_px, int* torso_index)
+// What of a `label` segment reaching out of `region` lies in it is the torso's: a leg's wedge of the pelvis (the
+// narrowing cut at the crotch runs from the hips' flanks down to it; region pelvisBox), an arm segment whose flow
+// boundary ran through the torso's columns (region the carving box). Training seeds 1-3, clean: pelvis pixels
+// given to a leg 41 -> 24 % on genie, 39 -> 33 % on tharp; the arms' claim: squat torso isolated 32 -> 39 %.
+void claimForTorso(Segmentation& seg, const char* label, const cv::Rect2f& region, int min_px, int* torso_index)
 {
   auto side = [&](int x, int y) {
-    return sideOf(static_cast<float>(x), static_cast<float>(y), pelvis_box) == kInside ? kAbove : kInside;
+    return sideOf(static_cast<float>(x), static_cast<float>(y), region) == kInside ? kAbove : kInside;
   };
   Segment torso = seg.segments[static_cast<size_t>(*torso_index)];
   bool claimed = false;
-  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)  // each leg once: no splice in between
+  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)  // each once: no splice in between
   {
     Segment& s = seg.segments[static_cast<size_t>(i)];
-    if (i == *torso_index || s.label != "leg" || s.outline.size() < 3 || !(s.box.y < pelvis_box.br().y) ||
-        !(s.box.br().y > pelvis_box.br().y))
+    const cv::Rect2f inside = s.box & region;
+    if (i == *torso_index || s.label != label || s.outline.size() < 3 || !(inside.area() > 0.f) || inside == s.box)
       continue;
     Cut cut = cutSegment(s, side, imageColumn, min_px, 1);
     if (cut.segments.size() < 2 ||
         std::any_of(cut.sides.begin() + 1, cut.sides.end(), [](Side d) { return d != kAbove; }))
-      continue;  // nothing in the box, or the rest of the leg falls apart: leave it as the flow cut it
+      continue;  // nothing in the region, or the rest falls apart: leave it as the flow cut it
     for (size_t j = 1; j < cut.segments.size(); ++j)
       torso = united(torso, cut.segments[j]);
     cut.segments[0].label = s.label;
@@ -536,7 +537,8 @@ CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const 
   if (labels && lean == 0.f)
   {
     trimRaisedArms(out.segmentation, box, min_px, min_side, &out.torso_index);
-    claimPelvis(out.segmentation, pelvisBox(box), min_px, &out.torso_index);
+    claimForTorso(out.segmentation, "leg", pelvisBox(box), min_px, &out.torso_index);
+    claimForTorso(out.segmentation, "arm", cut_box, min_px, &out.torso_index);
   }
   return out;
 }

@@ -238,3 +238,28 @@ TEST(TorsoCarving, ThePelvisWedgeACrotchCutGaveALegGoesBackToTheTorso)
   const CarvedTorso plain = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, false);
   EXPECT_NEAR(plain.segmentation.segments[static_cast<size_t>(plain.torso_index)].area, seg.segments[0].area, 1.0);
 }
+
+TEST(TorsoCarving, TheTorsosColumnsAnArmSegmentReachedIntoGoBackToTheTorso)
+{
+  // The flow's boundary between the torso and the right arm ran through the torso's columns: the arm segment
+  // holds x 110-115 of rows 40-69, inside the carving box (x 84-116, the box narrowed by a tenth a side).
+  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), arm = torso.clone();
+  cv::rectangle(torso, cv::Rect(84, 40, 26, 60), 255, cv::FILLED);
+  cv::rectangle(torso, cv::Rect(110, 70, 6, 30), 255, cv::FILLED);
+  cv::rectangle(arm, cv::Rect(110, 40, 20, 30), 255, cv::FILLED);
+  Segmentation seg;
+  seg.segments = {outlineOf(torso, "torso"), outlineOf(arm, "arm")};
+  seg.segments[0].ball_radius = 13.f;
+  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
+  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, true);
+  const Segment& t = c.segmentation.segments[static_cast<size_t>(c.torso_index)];
+  EXPECT_EQ(t.label, "torso");
+  EXPECT_GT(t.area, seg.segments[0].area + 150.0);  // the 6 x 30 px strip
+  ASSERT_EQ(countLabel(c.segmentation, "arm"), 1);
+  for (const Segment& s : c.segmentation.segments)
+    if (s.label == "arm")
+      EXPECT_GE(s.box.x, 115.f);  // the arm starts at the carving box's side
+  // Without labels (the thesis's segments) nothing is moved between segments.
+  const CarvedTorso plain = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, false);
+  EXPECT_NEAR(plain.segmentation.segments[static_cast<size_t>(plain.torso_index)].area, seg.segments[0].area, 1.0);
+}
