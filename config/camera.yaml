@@ -6,3 +6,7 @@ publish_unconfirmed: true  # a person's first frames are published (vtest A-F me
 # generator's anatomy (the silhouette default 0.18-0.49) stays the package default (docs/camera_front_end.md).
 torso_top: 0.17
 torso_bottom: 0.53
+# A box edge that jumps for a frame or two (a head seen forward of the trunk is outside the column the top is read
+# in): put back at the track's median over 5 frames when it moved more than 0.08 figure heights
+# (docs/camera_front_end.md: vtest 0-299 mean IoU 0.692 -> 0.700, IoU >= 0.5 94 -> 96 %).
+box_median_frames: 5

@@ -58,6 +58,8 @@ appearance_gate: 1.0
 appearance_rate: 0.1
 reid_distance: 2.0
 reid_appearance: 0.3
+box_median_frames: 0
+box_median_tolerance: 0.08
 # ROS layer (read once at start):
 queue_size: 1
 lazy: true

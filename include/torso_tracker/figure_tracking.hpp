@@ -38,6 +38,13 @@ struct FigureTrackingParams
   double reid_distance = 2.0;        ///< a lost track can continue on a figure this many heights from where it was
                                      ///< lost (not only near its prediction) when their colours agree; 0 = off
   double reid_appearance = 0.3;      ///< ... within this colour distance
+  /// A torso box edge that jumps (camera path, issue 15): per track seen alone, the last this many frames' box edges
+  /// relative to the figure (left and right from its centroid, top and bottom from its top, in figure heights) are
+  /// kept; an edge of this frame's box further than box_median_tolerance from their median is put at the median (a
+  /// head outside the column the top is read in moved the box down by a sixth of the figure for a frame or two),
+  /// the others stay this frame's. Restarts after a miss or a merge. 0 or 1 = off.
+  int box_median_frames = 0;
+  double box_median_tolerance = 0.08;  ///< ... in figure heights
 };
 
 /// What the association knows of a figure in the current frame.
@@ -162,6 +169,7 @@ private:
     Appearance appearance;     ///< colour model, learnt while seen alone
     cv::Point2f lost_at;       ///< where it was last seen, or held inside a merge
     double appearance_area = 0.0;  ///< figure area when the colour model last learnt
+    std::vector<cv::Vec4f> relative_boxes;  ///< box_median_frames: the last boxes' edges relative to the figure
     int age = 0, hits = 0, missed = 0, occluded = 0;
     bool confirmed = false, merged = false;
     Track(int id_, const TrackerParams& t, const LabellingParams& l) : id(id_), tracker(t), labeller(l) {}
@@ -169,6 +177,7 @@ private:
   TrackPrediction predict(const Track& track, double stamp) const;
   FigureResult observed(Track& track, Segmentation segmentation, const FigureObservation& seen, double stamp);
   FigureResult unseen(Track& track, const FigureObservation* merge, double stamp);
+  void medianBox(Track& track, const FigureObservation& seen, cv::Rect2f& box) const;
   /// Drop the track after this frame's ageing: unconfirmed and missed, or missed / occluded too long.
   bool expired(const Track& track) const;
 

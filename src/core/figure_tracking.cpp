@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <tuple>
+#include <vector>
 
 namespace torso_tracker
 {
@@ -251,6 +253,42 @@ TrackPrediction FigureTracker::predict(const Track& track, double stamp) const
   return p;
 }
 
+// box_median_frames: each edge of `box` (this frame's) relative to the figure (x from its centroid, y from its top,
+// in its heights) is kept when it is within box_median_tolerance of the median of the track's last frames, else it
+// is that median: an edge that jumped for a frame or two (the head outside the column the top is read in, an arm
+// taken for the trunk) is put back where the figure's last frames had it; the others are this frame's own.
+void FigureTracker::medianBox(Track& track, const FigureObservation& seen, cv::Rect2f& box) const
+{
+  const size_t n = static_cast<size_t>(std::max(0, params_.box_median_frames));
+  const float h = seen.box.height;
+  if (n <= 1 || !(h > 0.f) || !(box.area() > 0.f))
+  {
+    track.relative_boxes.clear();
+    return;
+  }
+  const float cx = seen.centroid.x, top = seen.box.y;
+  const cv::Vec4f own((box.x - cx) / h, (box.y - top) / h, (box.x + box.width - cx) / h,
+                      (box.y + box.height - top) / h);
+  track.relative_boxes.push_back(own);
+  if (track.relative_boxes.size() > n)
+    track.relative_boxes.erase(track.relative_boxes.begin(),
+                               track.relative_boxes.end() - static_cast<std::ptrdiff_t>(n));
+  std::vector<float> v(track.relative_boxes.size());
+  cv::Vec4f m;
+  for (int k = 0; k < 4; ++k)
+  {
+    for (size_t i = 0; i < v.size(); ++i)
+      v[i] = track.relative_boxes[i][k];
+    std::sort(v.begin(), v.end());
+    const size_t mid = v.size() / 2;
+    m[k] = v.size() % 2 ? v[mid] : 0.5f * (v[mid - 1] + v[mid]);
+    if (std::abs(own[k] - m[k]) <= static_cast<float>(params_.box_median_tolerance))
+      m[k] = own[k];
+  }
+  if (m[2] > m[0] && m[3] > m[1])
+    box = cv::Rect2f(cx + m[0] * h, top + m[1] * h, (m[2] - m[0]) * h, (m[3] - m[1]) * h);
+}
+
 FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, const FigureObservation& seen,
                                      double stamp)
 {
@@ -262,6 +300,8 @@ FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, co
            r.torso.segment_index < static_cast<int>(segmentation.segments.size()))
     segmentation.segments[static_cast<size_t>(r.torso.segment_index)].label = "torso";
 
+  if (track.missed > 0 || track.merged)
+    track.relative_boxes.clear();  // after a miss or a merge the figure is another shape: start again
   const double dt = stamp - track.stamp;
   // After a miss its centroid was a prediction (or a place held inside a merge), not where the person was: a
   // speed from there would send the next prediction off. It keeps its speed until seen twice in a row.
@@ -293,6 +333,8 @@ FigureResult FigureTracker::observed(Track& track, Segmentation segmentation, co
   // reported, if at all, with a confidence below what a steady track gets.
   if (!track.confirmed)
     r.torso.confidence *= static_cast<float>(track.hits) / static_cast<float>(std::max(1, params_.confirm_frames));
+  if (r.torso.valid)
+    medianBox(track, seen, r.torso.box);
   if (r.torso.valid)
   {
     track.last_torso = r.torso;

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -445,6 +446,60 @@ TEST(FigureSelection, HeldTrackWhoseBlobIsGoneIsPublishedBelowConfidenceOneTenth
     EXPECT_EQ(r.figures[0].state, TrackState::Held);
     EXPECT_LT(r.figures[0].torso.confidence, 0.1f) << "frame " << i;
   }
+}
+
+// vtest G at 265, H at 225 and 275 (issue 15): a walker's head seen forward of the trunk for a frame or two is
+// outside the column the figure's top is read in, the top is read at the shoulders and the box drops by a sixth of
+// the figure. With box_median_frames the box's edges that jump are put back at the track's median.
+namespace
+{
+cv::Mat walkerHeadForward(int cx, bool forward)
+{
+  cv::Mat m = test::stickFigure(cx, 110, cv::Size(640, 240));
+  if (forward)
+  {
+    cv::circle(m, cv::Point(cx, 50), 15, 0, cv::FILLED);  // the head and neck leave the column ...
+    cv::line(m, cv::Point(cx, 60), cv::Point(cx, 70), 0, 11);
+    cv::circle(m, cv::Point(cx - 40, 50), 14, 255, cv::FILLED);  // ... and are seen forward, as high
+    cv::line(m, cv::Point(cx - 12, 68), cv::Point(cx - 32, 58), 255, 10);
+  }
+  return m;
+}
+}  // namespace
+
+TEST(FigureTracking, ATorsoBoxEdgeThatJumpsForAFrameIsPutBackAtTheTracksMedian)
+{
+  float jump[2] = {0.f, 0.f};  // the box top's largest move in the two frames, without and with the median
+  for (int on = 0; on < 2; ++on)
+  {
+    PipelineParams params;
+    params.figures.box_median_frames = on ? 5 : 0;
+    Pipeline pipeline(params);
+    float top = 0.f, height = 0.f;
+    for (int i = 0; i < 12; ++i)
+    {
+      const bool forward = i == 8 || i == 9;
+      const FrameResult r = pipeline.process(walkerHeadForward(150 + 4 * i, forward), i * kDt);
+      ASSERT_EQ(r.figures.size(), 1u);
+      const cv::Rect2f& box = r.figures[0].torso.box;
+      ASSERT_GT(box.area(), 0.f);
+      if (i == 7)
+      {
+        top = box.y;
+        height = box.height;
+      }
+      if (forward)
+        jump[on] = std::max(jump[on], std::abs(box.y - top));
+      if (i == 11)
+      {
+        EXPECT_NEAR(box.y, top, 0.5f) << "the head back in its column: the frame's own box again";
+        EXPECT_NEAR(box.height, height, 0.5f);
+      }
+    }
+  }
+  // The figure is 188 px tall: the top moves 0.11 of it (over box_median_tolerance 0.08), the bottom 0.07 (kept).
+  EXPECT_GT(jump[0], 15.f) << "without the median the box top drops to the shoulders";
+  EXPECT_LT(jump[1], 1.f) << "with it the top stays where the track's last frames had it";
 }
 
 }  // namespace torso_tracker
