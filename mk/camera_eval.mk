@@ -55,15 +55,16 @@ perf-camera: perf-build
 
 # In make test (test-camera-video): the camera path on vtest.avi frames 0-299 against the by-eye labels
 # (track_bag --camera with config/camera.yaml and the scoring, about 10 s), with floors below what was measured
-# (docs/camera_front_end.md: mean IoU 0.692, IoU >= 0.5 on 94 %, 0 held entries >= 0.1, mean id share 0.99);
+# (docs/camera_front_end.md: mean IoU 0.700, IoU >= 0.5 on 96 %, 0 held entries >= 0.1, mean id share 0.99);
+# without box_median_frames (config/camera.yaml) it measured 0.692 / 94 % and fails both box floors;
 # without the front end's vertical opening (open_vertical 0) it measured 0.676 / 93 % and fails both box floors;
 # the silhouette defaults without config/camera.yaml (no early publishing, the anatomical box) measure 0.628 / 89 %
 # and fail both; without the colours (appearance_weight 0) the id share is 0.93 (B on two ids) and fails its floor.
 # Then identities on a generated scene of two people crossing (cross_two, training seed 2, 30 + 90 frames; the bag is
 # generated once into the build folder, about 20 s): mean id share 0.95 measured, 0.53 without the colours.
 TEST_HOOKS += test-camera-video
-CAMERA_VIDEO_IOU_FLOOR ?= 0.685
-CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.94
+CAMERA_VIDEO_IOU_FLOOR ?= 0.695
+CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.95
 CAMERA_VIDEO_ID_SHARE_FLOOR ?= 0.97
 CAMERA_SCENE_ID_SHARE_FLOOR ?= 0.85
 CAMERA_VIDEO_XML := $(BUILD)/test_results/torso_tracker/camera_video.xml
