@@ -1,4 +1,5 @@
 #include <torso_tracker/torso_carving.hpp>
+#include <torso_tracker/inscribed_ball.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -97,9 +98,9 @@ const char* partOf(Side s, const cv::Point2f& centroid, const cv::Rect2f& box)
 
 struct Piece
 {
-  cv::Mat mask;  ///< CV_8U over the region of interest, 255 inside
+  cv::Mat mask;  ///< CV_8U over `at`, 255 inside
   Side side;
-  cv::Rect bounds;  ///< of the mask's pixels
+  cv::Rect at;  ///< in the region of interest: the piece's bounds with a margin (withMargin)
 };
 
 cv::Rect2f pointBounds(const std::vector<cv::Point2f>& pts)
@@ -120,6 +121,12 @@ cv::Rect pixelRoi(const cv::Rect2f& b)
 {
   return cv::Rect(cv::Point(static_cast<int>(std::floor(b.x)) - 1, static_cast<int>(std::floor(b.y)) - 1),
                   cv::Point(static_cast<int>(std::ceil(b.br().x)) + 2, static_cast<int>(std::ceil(b.br().y)) + 2));
+}
+
+// The rectangle of bounds with a one-pixel margin, inside an image of `size`: where a piece's mask is cut out.
+cv::Rect withMargin(const cv::Rect& bounds, const cv::Size& size)
+{
+  return (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(cv::Point(), size);
 }
 
 // Fills `outline` (image pixels) with 255 into img, whose pixel (0, 0) is image pixel `origin`.
@@ -260,9 +267,10 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px
         continue;
       const bool beside = s == kLeft || s == kRight;
       const cv::Rect b = comp[k].bounds();  // the piece's pixels all lie in its bounds
-      const cv::Mat m = comp[k].area >= min_px ? cv::Mat(labels == k) : cv::Mat();
-      if (!m.empty() && (!beside || acrossSpan(m(b), at + b.tl(), across) >= static_cast<float>(min_side)))
-        out.push_back(Piece{m, s, b});
+      const cv::Rect sub = withMargin(b, labels.size());
+      const cv::Mat m = comp[k].area >= min_px ? cv::Mat(labels(sub) == k) : cv::Mat();
+      if (!m.empty() && (!beside || acrossSpan(m(b - sub.tl()), at + b.tl(), across) >= static_cast<float>(min_side)))
+        out.push_back(Piece{m, s, sub});
       else
       {
         dropped[static_cast<size_t>(k)] = 1;
@@ -281,19 +289,15 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px
   return out;
 }
 
-// A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. Works on
-// the piece's bounds (known from the labelling; the mask has a zero margin): the distance transform is the
-// costly part.
-Segment segmentOf(const cv::Mat& full_mask, const cv::Rect& bounds, const cv::Point& roi_offset)
+// A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. `mask` is
+// the piece over its bounds with a margin (withMargin), whose pixel (0, 0) is image pixel `offset`.
+Segment segmentOf(const cv::Mat& mask, const cv::Point& offset)
 {
   Segment s;
-  if (bounds.area() == 0)
+  if (mask.empty())
     return s;
-  const cv::Rect sub = (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(cv::Point(), full_mask.size());
-  const cv::Mat mask = full_mask(sub);
-  const cv::Point offset = roi_offset + sub.tl();
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);  // reads a bordered copy
   if (contours.empty())
     return s;
   const auto& c = *std::max_element(contours.begin(), contours.end(),
@@ -310,13 +314,9 @@ Segment segmentOf(const cv::Mat& full_mask, const cv::Rect& bounds, const cv::Po
   const float hx = static_cast<float>(std::sqrt(3.0 * m.mu20 / m.m00)), hy = static_cast<float>(std::sqrt(3.0 * m.mu02 / m.m00));
   s.core_box = cv::Rect2f(s.centroid.x - hx, s.centroid.y - hy, 2.f * hx, 2.f * hy);
   s.box = pointBounds(s.outline);
-  cv::Mat dist;
-  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_5);
-  double radius = 0.0;
-  cv::Point at;
-  cv::minMaxLoc(dist, nullptr, &radius, nullptr, &at);
-  s.ball_center = cv::Point2f(at + offset);
-  s.ball_radius = static_cast<float>(radius);
+  const InscribedBall ball = inscribedBall(mask);  // cv::distanceTransform's maximum, without its image
+  s.ball_center = cv::Point2f(ball.at + offset);
+  s.ball_radius = ball.radius;
   return s;
 }
 
@@ -352,6 +352,13 @@ struct Cut
   std::vector<Side> sides;
 };
 
+// Component k of the labels of the inside pixels, over its bounds with a margin.
+Piece insidePiece(const cv::Mat& labels, int k, const cv::Rect& bounds)
+{
+  const cv::Rect sub = withMargin(bounds, labels.size());
+  return Piece{labels(sub) == k, kInside, sub};
+}
+
 // Cuts `segment` by side(x, y): pieces off kInside of at least min_px pixels (beside: min_side px wide) are
 // cut off, the largest inside piece is kept, other inside pieces of min_px are unlabelled pieces. Empty when
 // nothing is cut.
@@ -372,14 +379,15 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
       main = i;
   for (int i = 1; i < k; ++i)
     if (i != main && comp[i].area >= min_px)
-      pieces.push_back(Piece{inside == i, kInside, comp[i].bounds()});  // cut off from the kept piece by the others
+      pieces.push_back(insidePiece(inside, i, comp[i].bounds()));  // cut off from the kept piece by the others
   Cut cut;
-  cut.segments.push_back(segmentOf(inside == main, comp[main].bounds(), roi.tl()));
+  const Piece kept = insidePiece(inside, main, comp[main].bounds());
+  cut.segments.push_back(segmentOf(kept.mask, roi.tl() + kept.at.tl()));
   cut.segments.back().label = segment.label;
   cut.sides.push_back(kInside);
   for (const Piece& p : pieces)
   {
-    cut.segments.push_back(segmentOf(p.mask, p.bounds, roi.tl()));
+    cut.segments.push_back(segmentOf(p.mask, roi.tl() + p.at.tl()));
     cut.sides.push_back(p.side);
   }
   // The contour samples go to the piece that covers them, the rest stay with the kept piece.
@@ -387,10 +395,9 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
   {
     const cv::Point at(cvRound(q.x) - roi.x, cvRound(q.y) - roi.y);
     size_t owner = 0;
-    if (at.inside(cv::Rect(cv::Point(), sides.size())))
-      for (size_t j = 0; j < pieces.size(); ++j)
-        if (pieces[j].mask.at<uint8_t>(at))
-          owner = j + 1;
+    for (size_t j = 0; j < pieces.size(); ++j)
+      if (at.inside(pieces[j].at) && pieces[j].mask.at<uint8_t>(at - pieces[j].at.tl()))
+        owner = j + 1;
     cut.segments[owner].samples.push_back(q);
   }
   return cut;
@@ -467,7 +474,9 @@ Segment united(const Segment& a, const Segment& b)
   cv::Mat mask = cv::Mat::zeros(roi.size(), CV_8U);
   fillOutline(mask, a.outline, roi.tl());
   fillOutline(mask, b.outline, roi.tl());
-  Segment out = segmentOf(mask, cv::boundingRect(mask), roi.tl());
+  const cv::Rect bounds = cv::boundingRect(mask);
+  const cv::Rect sub = withMargin(bounds, mask.size());
+  Segment out = bounds.area() > 0 ? segmentOf(mask(sub), roi.tl() + sub.tl()) : Segment();
   out.label = a.label;
   out.samples = a.samples;
   out.samples.insert(out.samples.end(), b.samples.begin(), b.samples.end());
