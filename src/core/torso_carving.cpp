@@ -101,6 +101,7 @@ struct Piece
   cv::Mat mask;  ///< CV_8U over `at`, 255 inside
   Side side;
   cv::Rect at;  ///< in the region of interest: the piece's bounds with a margin (withMargin)
+  cv::Moments moments;  ///< of the mask, as cv::moments(mask, true)
 };
 
 cv::Rect2f pointBounds(const std::vector<cv::Point2f>& pts)
@@ -156,12 +157,40 @@ cv::Mat sideImage(const std::vector<cv::Point2f>& outline, SideFn side, cv::Rect
   return img;
 }
 
+// A component's raw moments up to the second order without m11, summed from its runs in exact integers:
+// cv::moments of a binary mask sums integers too, so moments() equals it bit for bit (its central moments
+// come from the same cv::Moments formulas) without another pass over the pixels.
+struct RunSums
+{
+  int64_t n = 0, sx = 0, sy = 0, sxx = 0, syy = 0;
+  void add(int y, int x0, int x1)
+  {
+    const int64_t len = x1 - x0 + 1, a = x0, b = x1;
+    n += len;
+    sx += (a + b) * len / 2;
+    sxx += (b * (b + 1) * (2 * b + 1) - (a - 1) * a * (2 * a - 1)) / 6;
+    sy += len * y;
+    syy += len * y * y;
+  }
+  /// cv::moments(mask, true) of these pixels in a mask whose pixel (0, 0) is `origin` (m11 and the third
+  /// order, which the carving does not read, are 0).
+  cv::Moments moments(const cv::Point& origin) const
+  {
+    const int64_t ox = origin.x, oy = origin.y;
+    const int64_t m10 = sx - ox * n, m01 = sy - oy * n;
+    const int64_t m20 = sxx - 2 * ox * sx + ox * ox * n, m02 = syy - 2 * oy * sy + oy * oy * n;
+    return cv::Moments(static_cast<double>(n), static_cast<double>(m10), static_cast<double>(m01),
+                       static_cast<double>(m20), 0.0, static_cast<double>(m02), 0.0, 0.0, 0.0, 0.0);
+  }
+};
+
 struct Component
 {
   int area = 0;
   int x0 = 0, x1 = 0;  ///< columns it spans, inclusive
   uint8_t value = 0;
   int y0 = 0, y1 = 0;  ///< rows it spans, inclusive
+  RunSums sums;
   cv::Rect bounds() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
 };
 
@@ -219,7 +248,7 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
     if (root == static_cast<int>(r))
     {
       label_of[r] = static_cast<int>(out.size());
-      out.push_back(Component{0, run.x0, run.x1, run.value, run.y, run.y});
+      out.push_back(Component{0, run.x0, run.x1, run.value, run.y, run.y, RunSums()});
     }
     const int k = label_of[static_cast<size_t>(root)];
     Component& c = out[static_cast<size_t>(k)];
@@ -227,6 +256,7 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
     c.x0 = std::min(c.x0, run.x0);
     c.x1 = std::max(c.x1, run.x1);
     c.y1 = run.y;  // runs come in raster order
+    c.sums.add(run.y, run.x0, run.x1);
     std::fill(labels.ptr<int>(run.y) + run.x0, labels.ptr<int>(run.y) + run.x1 + 1, k);
   }
   return out;
@@ -270,7 +300,7 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px
       const cv::Rect sub = withMargin(b, labels.size());
       const cv::Mat m = comp[k].area >= min_px ? cv::Mat(labels(sub) == k) : cv::Mat();
       if (!m.empty() && (!beside || acrossSpan(m(b - sub.tl()), at + b.tl(), across) >= static_cast<float>(min_side)))
-        out.push_back(Piece{m, s, sub});
+        out.push_back(Piece{m, s, sub, comp[k].sums.moments(sub.tl())});
       else
       {
         dropped[static_cast<size_t>(k)] = 1;
@@ -290,8 +320,8 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px
 }
 
 // A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. `mask` is
-// the piece over its bounds with a margin (withMargin), whose pixel (0, 0) is image pixel `offset`.
-Segment segmentOf(const cv::Mat& mask, const cv::Point& offset)
+// the piece over its bounds with a margin (withMargin), whose pixel (0, 0) is image pixel `offset`; m its moments.
+Segment segmentOf(const cv::Mat& mask, const cv::Point& offset, const cv::Moments& m)
 {
   Segment s;
   if (mask.empty())
@@ -306,7 +336,6 @@ Segment segmentOf(const cv::Mat& mask, const cv::Point& offset)
   cv::approxPolyDP(c, simple, kOutlineTolerance, true);  // the pixel staircase is not the shape
   for (const cv::Point& p : simple.size() >= 3 ? simple : c)
     s.outline.emplace_back(static_cast<float>(p.x + offset.x), static_cast<float>(p.y + offset.y));
-  const cv::Moments m = cv::moments(mask, true);
   s.area = m.m00;
   const cv::Point2f g(static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00));
   s.centroid = g + cv::Point2f(offset);
@@ -353,10 +382,10 @@ struct Cut
 };
 
 // Component k of the labels of the inside pixels, over its bounds with a margin.
-Piece insidePiece(const cv::Mat& labels, int k, const cv::Rect& bounds)
+Piece insidePiece(const cv::Mat& labels, int k, const Component& comp)
 {
-  const cv::Rect sub = withMargin(bounds, labels.size());
-  return Piece{labels(sub) == k, kInside, sub};
+  const cv::Rect sub = withMargin(comp.bounds(), labels.size());
+  return Piece{labels(sub) == k, kInside, sub, comp.sums.moments(sub.tl())};
 }
 
 // Cuts `segment` by side(x, y): pieces off kInside of at least min_px pixels (beside: min_side px wide) are
@@ -379,15 +408,15 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
       main = i;
   for (int i = 1; i < k; ++i)
     if (i != main && comp[i].area >= min_px)
-      pieces.push_back(insidePiece(inside, i, comp[i].bounds()));  // cut off from the kept piece by the others
+      pieces.push_back(insidePiece(inside, i, comp[i]));  // cut off from the kept piece by the others
   Cut cut;
-  const Piece kept = insidePiece(inside, main, comp[main].bounds());
-  cut.segments.push_back(segmentOf(kept.mask, roi.tl() + kept.at.tl()));
+  const Piece kept = insidePiece(inside, main, comp[main]);
+  cut.segments.push_back(segmentOf(kept.mask, roi.tl() + kept.at.tl(), kept.moments));
   cut.segments.back().label = segment.label;
   cut.sides.push_back(kInside);
   for (const Piece& p : pieces)
   {
-    cut.segments.push_back(segmentOf(p.mask, roi.tl() + p.at.tl()));
+    cut.segments.push_back(segmentOf(p.mask, roi.tl() + p.at.tl(), p.moments));
     cut.sides.push_back(p.side);
   }
   // The contour samples go to the piece that covers them, the rest stay with the kept piece.
@@ -476,7 +505,7 @@ Segment united(const Segment& a, const Segment& b)
   fillOutline(mask, b.outline, roi.tl());
   const cv::Rect bounds = cv::boundingRect(mask);
   const cv::Rect sub = withMargin(bounds, mask.size());
-  Segment out = bounds.area() > 0 ? segmentOf(mask(sub), roi.tl() + sub.tl()) : Segment();
+  Segment out = bounds.area() > 0 ? segmentOf(mask(sub), roi.tl() + sub.tl(), cv::moments(mask(sub), true)) : Segment();
   out.label = a.label;
   out.samples = a.samples;
   out.samples.insert(out.samples.end(), b.samples.begin(), b.samples.end());
