@@ -111,8 +111,10 @@ public:
   {
     // A triangle's median edge, read by widestBehind for every chord near it: computed once.
     median_edge_.reserve(f.triangles.size());
+    centroid_.reserve(f.triangles.size());
     for (const FlowTriangle& tr : f.triangles)
     {
+      centroid_.push_back(centroid(tr));
       std::array<double, 3> e{cv::norm(tr.p[1] - tr.p[2]), cv::norm(tr.p[2] - tr.p[0]), cv::norm(tr.p[0] - tr.p[1])};
       std::sort(e.begin(), e.end());
       median_edge_.push_back(e[1]);
@@ -156,6 +158,8 @@ private:
   int hip_cut_ = -1;
   std::vector<char> cut_, suppressed_;  // per child triangle: its parent edge is cut / may not be cut
   std::vector<double> median_edge_;     // per triangle
+  std::vector<cv::Point2f> centroid_;   // per triangle, read by every search from a chord: computed once
+  mutable std::vector<std::pair<int, int>> stack_;  // (triangle, where from) of reaches and widestBehind
 
   int edgeIndex(int a, int b) const
   {
@@ -196,16 +200,16 @@ private:
   bool reaches(int u, int c, int side, double target) const
   {
     const cv::Point2f m = midpoint(u, c);
-    std::vector<std::pair<int, int>> stack{{side, side == c ? u : c}};
-    while (!stack.empty())
+    stack_.assign(1, {side, side == c ? u : c});
+    while (!stack_.empty())
     {
-      const auto [t, prev] = stack.back();
-      stack.pop_back();
-      if (static_cast<double>(cv::norm(centroid(f_.triangles[t]) - m)) >= target)
+      const auto [t, prev] = stack_.back();
+      stack_.pop_back();
+      if (static_cast<double>(cv::norm(centroid_[t] - m)) >= target)
         return true;
       for (int j : f_.triangles[t].neighbor)
         if (j >= 0 && j != prev && (tree_.parent[j] == t || tree_.parent[t] == j))
-          stack.emplace_back(j, t);
+          stack_.emplace_back(j, t);
     }
     return false;
   }
@@ -220,8 +224,9 @@ private:
         (width_test && len > max_width_))
       return false;
     // Cheap bound first: the longest centroid path is at least the straight distance.
-    const double m = cv::norm(midpoint(u, c) - centroid(f_.triangles[side]));
-    const double path = m + (side == c ? tree_.down[c] : tree_.up[c] - hop(f_, u, c));
+    const double m = cv::norm(midpoint(u, c) - centroid_[side]);
+    const double hop_uc = cv::norm(centroid_[u] - centroid_[c]);  // hop(f_, u, c)
+    const double path = m + (side == c ? tree_.down[c] : tree_.up[c] - hop_uc);
     return path >= p_.elongation * len && reaches(u, c, side, p_.elongation * len);
   }
 
@@ -232,16 +237,16 @@ private:
   {
     double widest = 0.0;
     const double radius = std::max(1.0, p_.behind * len);
-    std::vector<std::pair<int, int>> stack{{start, from}};
-    while (!stack.empty())
+    stack_.assign(1, {start, from});
+    while (!stack_.empty())
     {
-      const auto [t, prev] = stack.back();
-      stack.pop_back();
+      const auto [t, prev] = stack_.back();
+      stack_.pop_back();
       widest = std::max(widest, median_edge_[static_cast<size_t>(t)]);
       for (int j : f_.triangles[t].neighbor)
         if (j >= 0 && j != prev && j != from && (tree_.parent[j] == t || tree_.parent[t] == j) &&
-            cv::norm(centroid(f_.triangles[j]) - m) <= radius)
-          stack.emplace_back(j, t);
+            cv::norm(centroid_[j] - m) <= radius)
+          stack_.emplace_back(j, t);
     }
     return widest;
   }
@@ -251,7 +256,7 @@ private:
   bool siblingLimb(int start, int from, const cv::Point2f& m, double len) const
   {
     int prev = from, cur = start;
-    while (degree(cur) == 2 && cv::norm(centroid(f_.triangles[cur]) - m) <= 2.0 * p_.behind * len)
+    while (degree(cur) == 2 && cv::norm(centroid_[cur] - m) <= 2.0 * p_.behind * len)
     {
       const int nxt = nextInSleeve(cur, prev);
       prev = cur;
@@ -348,7 +353,7 @@ private:
     for (const int start : {c.parent, c.child})
     {
       int prev = start == c.parent ? c.child : c.parent, cur = start;
-      while (degree(cur) == 2 && cv::norm(centroid(f_.triangles[cur]) - m) <= reach)
+      while (degree(cur) == 2 && cv::norm(centroid_[cur] - m) <= reach)
       {
         const int nxt = nextInSleeve(cur, prev);
         const int child = tree_.parent[nxt] == cur ? nxt : cur;
@@ -375,11 +380,11 @@ private:
         top = std::min(top, p.y);
         bottom = std::max(bottom, p.y);
       }
-      if (region[i] == region[root] && centroid(f_.triangles[i]).y > centroid(f_.triangles[lowest]).y)
+      if (region[i] == region[root] && centroid_[i].y > centroid_[lowest].y)
         lowest = i;
     }
     const float h = bottom - top;
-    if (!(h > 0.f) || centroid(f_.triangles[lowest]).y < bottom - p_.hip_reach * h)
+    if (!(h > 0.f) || centroid_[lowest].y < bottom - p_.hip_reach * h)
       return;
     const float y_cut = bottom - static_cast<float>(p_.hip_height) * h;
     int best = -1;
@@ -426,7 +431,7 @@ private:
       const int r = region[i], c = top[r];
       if (c < 0)
         continue;
-      const cv::Point2f g = centroid(f_.triangles[i]);
+      const cv::Point2f g = centroid_[i];
       reach[r] = std::max(reach[r], static_cast<double>(cv::norm(g - midpoint(tree_.parent[c], c))));
       area[r] += f_.triangles[i].area;
       moment[r] += cv::Point2d(g.x, g.y) * f_.triangles[i].area;
