@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -194,6 +195,24 @@ struct Component
   cv::Rect bounds() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
 };
 
+// The end (exclusive) of the run of value v from column x of a row of `cols` bytes, eight bytes a step (the first
+// byte that differs is the lowest non-zero byte of the XOR on a little-endian machine).
+int runEnd(const uint8_t* row, int x, int cols, uint8_t v)
+{
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "runEnd reads bytes as a little-endian word");
+  const uint64_t pattern = 0x0101010101010101ull * v;
+  for (; x + 8 <= cols; x += 8)
+  {
+    uint64_t w;
+    std::memcpy(&w, row + x, sizeof w);
+    if (w != pattern)
+      return x + __builtin_ctzll(w ^ pattern) / 8;
+  }
+  while (x < cols && row[x] == v)
+    ++x;
+  return x;
+}
+
 // 8-connected components of the pixels of `img` of equal value, of `only` (or, when `only` is 0, of every value
 // but 0 and kInside): labels (CV_32S, 0 elsewhere, k >= 1 for the k-th component in raster order of its first
 // pixel) and per component its area, columns and value (index 0 unused). Written here because OpenCV's
@@ -219,14 +238,13 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
   {
     const uint8_t* row = img.ptr<uint8_t>(y);
     const size_t begin = runs.size();
-    for (int x = 0; x < img.cols; ++x)
+    for (int x0 = 0, x; x0 < img.cols; x0 = x + 1)
     {
-      const uint8_t v = row[x];
+      const uint8_t v = row[x0];
+      x = runEnd(row, x0, img.cols, v) - 1;  // the run is x0..x; a skipped value is skipped run by run too
       if (!v || (only ? v != only : v == kInside))
         continue;
-      const int x0 = x, r = static_cast<int>(runs.size());
-      while (x + 1 < img.cols && row[x + 1] == v)
-        ++x;
+      const int r = static_cast<int>(runs.size());
       runs.push_back(Run{y, x0, x, v, r});
       for (size_t q = above_begin; q < above_end; ++q)
         if (runs[q].value == v && runs[q].x0 <= x + 1 && runs[q].x1 >= x0 - 1)
