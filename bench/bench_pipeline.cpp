@@ -157,12 +157,7 @@ void BM_SegmentVsSamples(benchmark::State& state)
 // figure); max_figures = state.range(0) of them are segmented and tracked. The cost per extra figure.
 void BM_SeveralPeople(benchmark::State& state)
 {
-  cv::Mat frame = cv::Mat::zeros(480, 640, CV_8UC1);
-  for (int k = 0; k < 8; ++k)
-  {
-    cv::Mat tile = frame(cv::Rect((k % 4) * 160, (k / 4) * 240 + 60, 160, 120));
-    cv::bitwise_or(tile, bench::stickFigure(cv::Size(160, 120)), tile);
-  }
+  const cv::Mat frame = bench::severalPeople();
   PipelineParams p;
   p.figures.max_figures = static_cast<int>(state.range(0));
   Pipeline pipeline(p);

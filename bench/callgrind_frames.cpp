@@ -2,6 +2,7 @@
 // (Google Benchmark picks its iteration count by time). One thread, as bench_pipeline.
 //   callgrind_frames SIZE [N]      SIZE 0..3 = 160x120 .. 1280x960, the benchmark's stick figure
 //   callgrind_frames DIR/ [N]      DIR/0000.png ... (grey silhouettes)
+//   callgrind_frames peopleK [N]   BM_SeveralPeople's 640x480 frame of eight figures, max_figures K (1..8)
 //   valgrind --tool=callgrind --toggle-collect='torso_tracker::Pipeline::process*' callgrind_frames 1
 //   callgrind_frames SIZE N debug  also draws the debug image of every frame (DebugDrawer, as the nodelet):
 //   valgrind --tool=callgrind --toggle-collect='torso_tracker::DebugDrawer::draw*' callgrind_frames 1 128 debug
@@ -31,7 +32,13 @@ int main(int argc, char** argv)
   const int n = argc > 2 ? std::atoi(argv[2]) : 128;
   const bool debug = argc > 3 && std::string(argv[3]) == "debug";
   std::vector<cv::Mat> frames;
-  if (!what.empty() && what.back() == '/')
+  PipelineParams params;
+  if (what.rfind("people", 0) == 0)
+  {
+    frames.push_back(bench::severalPeople());
+    params.figures.max_figures = std::max(1, std::atoi(what.c_str() + 6));
+  }
+  else if (!what.empty() && what.back() == '/')
   {
     char name[32];
     for (int i = 0; i < n; ++i)
@@ -53,7 +60,7 @@ int main(int argc, char** argv)
       frames.push_back(bench::stickFigure(size, (i < 32 ? i : 64 - i) - 16));
   }
   cv::setNumThreads(1);
-  Pipeline pipeline;
+  Pipeline pipeline(params);
   DebugDrawer drawer;
   double sum = 0.0;
   for (int i = 0; i < n; ++i)

@@ -25,5 +25,17 @@ inline cv::Mat stickFigure(cv::Size size, int dx = 0)
   cv::line(m, P(172, 145), P(190, 215), 255, T(15));
   return m;
 }
+
+/// BM_SeveralPeople's frame: eight 160x120 stick figures in two rows on a 640x480 frame.
+inline cv::Mat severalPeople()
+{
+  cv::Mat frame = cv::Mat::zeros(480, 640, CV_8UC1);
+  for (int k = 0; k < 8; ++k)
+  {
+    cv::Mat tile = frame(cv::Rect((k % 4) * 160, (k / 4) * 240 + 60, 160, 120));
+    cv::bitwise_or(tile, stickFigure(cv::Size(160, 120)), tile);
+  }
+  return frame;
+}
 }  // namespace bench
 }  // namespace torso_tracker
