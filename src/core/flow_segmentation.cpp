@@ -552,7 +552,7 @@ void traceSegments(const FlowDiscretization& flow, const std::vector<int>& tri_s
   for (size_t s = 0; s < k; ++s)
   {
     Segment& out = seg.segments[s];
-    auto edges = next[s];
+    auto& edges = next[s];  // consumed here: not needed afterwards, so not copied
     double best_area = -1.0;
     while (!edges.empty())
     {
