@@ -67,9 +67,9 @@ TEST(InscribedBall, ViewsAndMasksWithoutAZeroPixel)
   expectSameAsOpenCv(cv::Mat::zeros(5, 4, CV_8UC1));  // all zero: the maximum 0 at the first pixel
 }
 
-TEST(InscribedBall, LargeMaskIsNotKept)
+TEST(InscribedBall, LargeMaskThenASmallOne)
 {
-  cv::Mat m = cv::Mat::zeros(1200, 1100, CV_8UC1);  // 5 MB of distances: the buffer is let go after the call
+  cv::Mat m = cv::Mat::zeros(1200, 1100, CV_8UC1);  // 5 MB of distances: over kKeepBytes, let go after the call
   cv::circle(m, cv::Point(500, 600), 480, cv::Scalar(255), cv::FILLED);
   expectSameAsOpenCv(m);
   expectSameAsOpenCv(m(cv::Rect(0, 0, 40, 30)));
