@@ -1,10 +1,12 @@
 #include <torso_tracker/torso_carving.hpp>
+#include <torso_tracker/inscribed_ball.hpp>
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -97,9 +99,10 @@ const char* partOf(Side s, const cv::Point2f& centroid, const cv::Rect2f& box)
 
 struct Piece
 {
-  cv::Mat mask;  ///< CV_8U over the region of interest, 255 inside
+  cv::Mat mask;  ///< CV_8U over `at`, 255 inside
   Side side;
-  cv::Rect bounds;  ///< of the mask's pixels
+  cv::Rect at;  ///< in the region of interest: the piece's bounds with a margin (withMargin)
+  cv::Moments moments;  ///< of the mask, as cv::moments(mask, true)
 };
 
 cv::Rect2f pointBounds(const std::vector<cv::Point2f>& pts)
@@ -120,6 +123,12 @@ cv::Rect pixelRoi(const cv::Rect2f& b)
 {
   return cv::Rect(cv::Point(static_cast<int>(std::floor(b.x)) - 1, static_cast<int>(std::floor(b.y)) - 1),
                   cv::Point(static_cast<int>(std::ceil(b.br().x)) + 2, static_cast<int>(std::ceil(b.br().y)) + 2));
+}
+
+// The rectangle of bounds with a one-pixel margin, inside an image of `size`: where a piece's mask is cut out.
+cv::Rect withMargin(const cv::Rect& bounds, const cv::Size& size)
+{
+  return (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(cv::Point(), size);
 }
 
 // Fills `outline` (image pixels) with 255 into img, whose pixel (0, 0) is image pixel `origin`.
@@ -149,14 +158,60 @@ cv::Mat sideImage(const std::vector<cv::Point2f>& outline, SideFn side, cv::Rect
   return img;
 }
 
+// A component's raw moments up to the second order without m11, summed from its runs in exact integers:
+// cv::moments of a binary mask sums integers too, so moments() equals it bit for bit (its central moments
+// come from the same cv::Moments formulas) without another pass over the pixels.
+struct RunSums
+{
+  int64_t n = 0, sx = 0, sy = 0, sxx = 0, syy = 0;
+  void add(int y, int x0, int x1)
+  {
+    const int64_t len = x1 - x0 + 1, a = x0, b = x1;
+    n += len;
+    sx += (a + b) * len / 2;
+    sxx += (b * (b + 1) * (2 * b + 1) - (a - 1) * a * (2 * a - 1)) / 6;
+    sy += len * y;
+    syy += len * y * y;
+  }
+  /// cv::moments(mask, true) of these pixels in a mask whose pixel (0, 0) is `origin` (m11 and the third
+  /// order, which the carving does not read, are 0).
+  cv::Moments moments(const cv::Point& origin) const
+  {
+    const int64_t ox = origin.x, oy = origin.y;
+    const int64_t m10 = sx - ox * n, m01 = sy - oy * n;
+    const int64_t m20 = sxx - 2 * ox * sx + ox * ox * n, m02 = syy - 2 * oy * sy + oy * oy * n;
+    return cv::Moments(static_cast<double>(n), static_cast<double>(m10), static_cast<double>(m01),
+                       static_cast<double>(m20), 0.0, static_cast<double>(m02), 0.0, 0.0, 0.0, 0.0);
+  }
+};
+
 struct Component
 {
   int area = 0;
   int x0 = 0, x1 = 0;  ///< columns it spans, inclusive
   uint8_t value = 0;
   int y0 = 0, y1 = 0;  ///< rows it spans, inclusive
+  RunSums sums;
   cv::Rect bounds() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
 };
+
+// The end (exclusive) of the run of value v from column x of a row of `cols` bytes, eight bytes a step (the first
+// byte that differs is the lowest non-zero byte of the XOR on a little-endian machine).
+int runEnd(const uint8_t* row, int x, int cols, uint8_t v)
+{
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "runEnd reads bytes as a little-endian word");
+  const uint64_t pattern = 0x0101010101010101ull * v;
+  for (; x + 8 <= cols; x += 8)
+  {
+    uint64_t w;
+    std::memcpy(&w, row + x, sizeof w);
+    if (w != pattern)
+      return x + __builtin_ctzll(w ^ pattern) / 8;
+  }
+  while (x < cols && row[x] == v)
+    ++x;
+  return x;
+}
 
 // 8-connected components of the pixels of `img` of equal value, of `only` (or, when `only` is 0, of every value
 // but 0 and kInside): labels (CV_32S, 0 elsewhere, k >= 1 for the k-th component in raster order of its first
@@ -183,14 +238,13 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
   {
     const uint8_t* row = img.ptr<uint8_t>(y);
     const size_t begin = runs.size();
-    for (int x = 0; x < img.cols; ++x)
+    for (int x0 = 0, x; x0 < img.cols; x0 = x + 1)
     {
-      const uint8_t v = row[x];
+      const uint8_t v = row[x0];
+      x = runEnd(row, x0, img.cols, v) - 1;  // the run is x0..x; a skipped value is skipped run by run too
       if (!v || (only ? v != only : v == kInside))
         continue;
-      const int x0 = x, r = static_cast<int>(runs.size());
-      while (x + 1 < img.cols && row[x + 1] == v)
-        ++x;
+      const int r = static_cast<int>(runs.size());
       runs.push_back(Run{y, x0, x, v, r});
       for (size_t q = above_begin; q < above_end; ++q)
         if (runs[q].value == v && runs[q].x0 <= x + 1 && runs[q].x1 >= x0 - 1)
@@ -212,7 +266,7 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
     if (root == static_cast<int>(r))
     {
       label_of[r] = static_cast<int>(out.size());
-      out.push_back(Component{0, run.x0, run.x1, run.value, run.y, run.y});
+      out.push_back(Component{0, run.x0, run.x1, run.value, run.y, run.y, RunSums()});
     }
     const int k = label_of[static_cast<size_t>(root)];
     Component& c = out[static_cast<size_t>(k)];
@@ -220,6 +274,7 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
     c.x0 = std::min(c.x0, run.x0);
     c.x1 = std::max(c.x1, run.x1);
     c.y1 = run.y;  // runs come in raster order
+    c.sums.add(run.y, run.x0, run.x1);
     std::fill(labels.ptr<int>(run.y) + run.x0, labels.ptr<int>(run.y) + run.x1 + 1, k);
   }
   return out;
@@ -260,9 +315,10 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px
         continue;
       const bool beside = s == kLeft || s == kRight;
       const cv::Rect b = comp[k].bounds();  // the piece's pixels all lie in its bounds
-      const cv::Mat m = comp[k].area >= min_px ? cv::Mat(labels == k) : cv::Mat();
-      if (!m.empty() && (!beside || acrossSpan(m(b), at + b.tl(), across) >= static_cast<float>(min_side)))
-        out.push_back(Piece{m, s, b});
+      const cv::Rect sub = withMargin(b, labels.size());
+      const cv::Mat m = comp[k].area >= min_px ? cv::Mat(labels(sub) == k) : cv::Mat();
+      if (!m.empty() && (!beside || acrossSpan(m(b - sub.tl()), at + b.tl(), across) >= static_cast<float>(min_side)))
+        out.push_back(Piece{m, s, sub, comp[k].sums.moments(sub.tl())});
       else
       {
         dropped[static_cast<size_t>(k)] = 1;
@@ -281,19 +337,15 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px
   return out;
 }
 
-// A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. Works on
-// the piece's bounds (known from the labelling; the mask has a zero margin): the distance transform is the
-// costly part.
-Segment segmentOf(const cv::Mat& full_mask, const cv::Rect& bounds, const cv::Point& roi_offset)
+// A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. `mask` is
+// the piece over its bounds with a margin (withMargin), whose pixel (0, 0) is image pixel `offset`; m its moments.
+Segment segmentOf(const cv::Mat& mask, const cv::Point& offset, const cv::Moments& m)
 {
   Segment s;
-  if (bounds.area() == 0)
+  if (mask.empty())
     return s;
-  const cv::Rect sub = (bounds + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(cv::Point(), full_mask.size());
-  const cv::Mat mask = full_mask(sub);
-  const cv::Point offset = roi_offset + sub.tl();
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);  // reads a bordered copy
   if (contours.empty())
     return s;
   const auto& c = *std::max_element(contours.begin(), contours.end(),
@@ -302,7 +354,6 @@ Segment segmentOf(const cv::Mat& full_mask, const cv::Rect& bounds, const cv::Po
   cv::approxPolyDP(c, simple, kOutlineTolerance, true);  // the pixel staircase is not the shape
   for (const cv::Point& p : simple.size() >= 3 ? simple : c)
     s.outline.emplace_back(static_cast<float>(p.x + offset.x), static_cast<float>(p.y + offset.y));
-  const cv::Moments m = cv::moments(mask, true);
   s.area = m.m00;
   const cv::Point2f g(static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00));
   s.centroid = g + cv::Point2f(offset);
@@ -310,13 +361,9 @@ Segment segmentOf(const cv::Mat& full_mask, const cv::Rect& bounds, const cv::Po
   const float hx = static_cast<float>(std::sqrt(3.0 * m.mu20 / m.m00)), hy = static_cast<float>(std::sqrt(3.0 * m.mu02 / m.m00));
   s.core_box = cv::Rect2f(s.centroid.x - hx, s.centroid.y - hy, 2.f * hx, 2.f * hy);
   s.box = pointBounds(s.outline);
-  cv::Mat dist;
-  cv::distanceTransform(mask, dist, cv::DIST_L2, cv::DIST_MASK_5);
-  double radius = 0.0;
-  cv::Point at;
-  cv::minMaxLoc(dist, nullptr, &radius, nullptr, &at);
-  s.ball_center = cv::Point2f(at + offset);
-  s.ball_radius = static_cast<float>(radius);
+  const InscribedBall ball = inscribedBall(mask);  // cv::distanceTransform's maximum, without its image
+  s.ball_center = cv::Point2f(ball.at + offset);
+  s.ball_radius = ball.radius;
   return s;
 }
 
@@ -352,6 +399,13 @@ struct Cut
   std::vector<Side> sides;
 };
 
+// Component k of the labels of the inside pixels, over its bounds with a margin.
+Piece insidePiece(const cv::Mat& labels, int k, const Component& comp)
+{
+  const cv::Rect sub = withMargin(comp.bounds(), labels.size());
+  return Piece{labels(sub) == k, kInside, sub, comp.sums.moments(sub.tl())};
+}
+
 // Cuts `segment` by side(x, y): pieces off kInside of at least min_px pixels (beside: min_side px wide) are
 // cut off, the largest inside piece is kept, other inside pieces of min_px are unlabelled pieces. Empty when
 // nothing is cut.
@@ -372,14 +426,15 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
       main = i;
   for (int i = 1; i < k; ++i)
     if (i != main && comp[i].area >= min_px)
-      pieces.push_back(Piece{inside == i, kInside, comp[i].bounds()});  // cut off from the kept piece by the others
+      pieces.push_back(insidePiece(inside, i, comp[i]));  // cut off from the kept piece by the others
   Cut cut;
-  cut.segments.push_back(segmentOf(inside == main, comp[main].bounds(), roi.tl()));
+  const Piece kept = insidePiece(inside, main, comp[main]);
+  cut.segments.push_back(segmentOf(kept.mask, roi.tl() + kept.at.tl(), kept.moments));
   cut.segments.back().label = segment.label;
   cut.sides.push_back(kInside);
   for (const Piece& p : pieces)
   {
-    cut.segments.push_back(segmentOf(p.mask, p.bounds, roi.tl()));
+    cut.segments.push_back(segmentOf(p.mask, roi.tl() + p.at.tl(), p.moments));
     cut.sides.push_back(p.side);
   }
   // The contour samples go to the piece that covers them, the rest stay with the kept piece.
@@ -387,10 +442,9 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
   {
     const cv::Point at(cvRound(q.x) - roi.x, cvRound(q.y) - roi.y);
     size_t owner = 0;
-    if (at.inside(cv::Rect(cv::Point(), sides.size())))
-      for (size_t j = 0; j < pieces.size(); ++j)
-        if (pieces[j].mask.at<uint8_t>(at))
-          owner = j + 1;
+    for (size_t j = 0; j < pieces.size(); ++j)
+      if (at.inside(pieces[j].at) && pieces[j].mask.at<uint8_t>(at - pieces[j].at.tl()))
+        owner = j + 1;
     cut.segments[owner].samples.push_back(q);
   }
   return cut;
@@ -467,7 +521,9 @@ Segment united(const Segment& a, const Segment& b)
   cv::Mat mask = cv::Mat::zeros(roi.size(), CV_8U);
   fillOutline(mask, a.outline, roi.tl());
   fillOutline(mask, b.outline, roi.tl());
-  Segment out = segmentOf(mask, cv::boundingRect(mask), roi.tl());
+  const cv::Rect bounds = cv::boundingRect(mask);
+  const cv::Rect sub = withMargin(bounds, mask.size());
+  Segment out = bounds.area() > 0 ? segmentOf(mask(sub), roi.tl() + sub.tl(), cv::moments(mask(sub), true)) : Segment();
   out.label = a.label;
   out.samples = a.samples;
   out.samples.insert(out.samples.end(), b.samples.begin(), b.samples.end());
