@@ -7,8 +7,8 @@
        doc="the depth image's camera_info (for the torso in 3-D)"/>
   <arg name="manager" default="" doc="globally qualified name of a running nodelet manager; empty = start one"/>
   <arg name="silhouette" default="/depth_silhouette" doc="topic between the two nodelets (mono8 silhouettes)"/>
-  <arg name="tracker_params" default="$(find torso_tracker)/config/default.yaml"
-       doc="YAML file with the torso tracker's parameters"/>
+  <arg name="tracker_params" default="$(find torso_tracker)/config/depth.yaml"
+       doc="YAML file with the torso tracker's parameters (depth.yaml: the box of depth-made figures)"/>
   <arg name="respawn" default="false" doc="restart the nodelets (and the own manager) when they die"/>
 
   <arg name="own_manager" value="$(eval arg('manager') == '')"/>

@@ -314,22 +314,25 @@ void loop(const Options& opt, Source* source, torso_tracker::CameraFrontEnd* fro
 }
 
 // With --camera, what camera_pipeline.launch loads: the package's config/camera.yaml (tracker parameters) and
-// config/camera_confidence_model.yaml, unless given; empty when not found.
-std::string cameraDefault(const Options& opt, const std::string& given, const std::string& file)
+// config/camera_confidence_model.yaml, unless given; with --depth-topic, as depth_pipeline.launch, config/depth.yaml
+// (the confidence model stays the default). Empty when not found.
+std::string frontEndDefault(const Options& opt, const std::string& given, const std::string& camera_file,
+                            const std::string& depth_file)
 {
-  if (!opt.camera || !given.empty())
+  const std::string file = opt.camera ? camera_file : !opt.depth_topic.empty() ? depth_file : std::string();
+  if (file.empty() || !given.empty())
     return given;
   const std::string pkg = ros::package::getPath("torso_tracker");
   return !pkg.empty() && fileReadable(pkg + "/config/" + file) ? pkg + "/config/" + file : std::string();
 }
 
-// --params and --confidence-model (with --camera: the camera defaults) into the processor; 0, or the exit status
+// --params and --confidence-model (with --camera or --depth-topic: their defaults) into the processor; 0, or the exit status
 // of the error (reported).
 int configureProcessor(const Options& opt, torso_tracker::FrameProcessor* processor)
 {
   torso_tracker::TorsoTrackerConfig config = torso_tracker::defaultConfig();
-  const std::string params = cameraDefault(opt, opt.params, "camera.yaml");
-  const std::string confidence_model = cameraDefault(opt, opt.confidence_model, "camera_confidence_model.yaml");
+  const std::string params = frontEndDefault(opt, opt.params, "camera.yaml", "depth.yaml");
+  const std::string confidence_model = frontEndDefault(opt, opt.confidence_model, "camera_confidence_model.yaml", "");
   if (!params.empty())
   {
     const std::string error = torso_tracker::loadConfigFile(params, &config);

@@ -1,0 +1,9 @@
+# Tracker parameters of the depth path (launch/depth_pipeline.launch, track_bag --depth-topic): the keys of
+# config/default.yaml that differ there; every other key keeps its cfg/TorsoTracker.cfg default.
+# The box: a depth camera gets no return from hair and loses pixels at the silhouette's edges, so a depth-made
+# figure's top is about 4 px (3 % of its height) below the head's. Measured with scripts/evaluate_depth on the
+# depth generator's training seeds 1-10 (top, bottom: box IoU depth / perfect silhouettes, 3-D median / p95 cm):
+# 0.18-0.48 (the silhouette default) 0.700 / 0.756, 4.4 / 12.2; 0.17-0.48 0.722, 4.5 / 12.6; 0.16-0.48 0.741,
+# 4.8 / 12.8; 0.16-0.47 0.751, 5.0 / 13.2; 0.15-0.47 0.761, 5.3 / 13.6. A higher box costs the 3-D centre a little
+# (the torso segment carved along it reaches the neck); 0.16 keeps the median within 5 cm.
+torso_top: 0.16
