@@ -9,14 +9,16 @@
 #                         publish -> torso and -> torso_3d, into $(PERF_OUT)/latency_depth_<size>/.
 # In make test: three held-out seeds, 60 frames each, with floors far from the recorded figures (a
 # regression guard, not the targets). Recorded (seeds 1000-1002, 60 frames, cluster_width 0.15):
-# median 3.4 cm, p95 15.6 cm, box IoU 0.687 depth vs 0.736 perfect silhouettes (gap 0.049). The full
+# median 3.4 cm, p95 15.6 cm, box IoU 0.687 depth vs 0.736 perfect silhouettes (gap 0.049); session 8
+# (torso_bottom 0.48, config/depth.yaml): median 3.4 cm, p95 15.9 cm, 0.736 vs 0.756 (gap 0.020; without
+# config/depth.yaml 0.056, so the gap floor 0.04 fails when track_bag --depth-topic loses its depth box). The full
 # held-out set: README, "Depth cameras".
 TEST_HOOKS += test-depth-accuracy test-rviz-config
 RVIZ_XML := $(BUILD)/test_results/torso_tracker/rosunit-rviz_config.xml
 DEPTH_SET ?= held-out
 DEPTH_MAX_MEDIAN_CM ?= 10
 DEPTH_MAX_P95_CM ?= 40
-DEPTH_MAX_IOU_GAP ?= 0.15
+DEPTH_MAX_IOU_GAP ?= 0.04
 DEPTH_XML := $(BUILD)/test_results/torso_tracker/depth_accuracy.xml
 .PHONY: evaluate-depth test-depth-accuracy bench-depth test-rviz-config perf-latency-depth
 
