@@ -213,6 +213,32 @@ TEST(TorsoCarving, ALeaningBodyIsCarvedInItsOwnFrameSoItsLegsAreLegs)
   EXPECT_EQ(out.segmentation.segments[static_cast<size_t>(out.torso_index)].label, "torso");
 }
 
+namespace
+{
+// carveTorso of `seg` (torso first) along the box (80, 40, 40, 60): the torso gains more than `gain` px and
+// `count` segments labelled `label` remain; without labels (the thesis's segments) nothing moves between segments.
+CarvedTorso carvedClaiming(const std::vector<cv::Mat>& masks, const std::vector<std::string>& labels, float ball_radius,
+                           const std::string& label, int count, double gain)
+{
+  Segmentation seg;
+  for (size_t i = 0; i < masks.size(); ++i)
+  {
+    seg.segments.push_back(outlineOf(masks[i], labels[i]));
+    seg.figure_area += seg.segments.back().area;
+  }
+  seg.segments[0].ball_radius = ball_radius;
+  const cv::Rect2f box(80, 40, 40, 60);
+  const CarvedTorso c = carveTorso(seg, 0, box, 0.01, true);
+  const Segment& t = c.segmentation.segments[static_cast<size_t>(c.torso_index)];
+  EXPECT_EQ(t.label, "torso");
+  EXPECT_GT(t.area, seg.segments[0].area + gain);
+  EXPECT_EQ(countLabel(c.segmentation, label), count);
+  const CarvedTorso plain = carveTorso(seg, 0, box, 0.01, false);
+  EXPECT_NEAR(plain.segmentation.segments[static_cast<size_t>(plain.torso_index)].area, seg.segments[0].area, 1.0);
+  return c;
+}
+}  // namespace
+
 TEST(TorsoCarving, ThePelvisWedgeACrotchCutGaveALegGoesBackToTheTorso)
 {
   // The flow cut the left leg from the hip's flank (row 100) while the box, lowered by 0.133, reaches row 108:
@@ -222,21 +248,10 @@ TEST(TorsoCarving, ThePelvisWedgeACrotchCutGaveALegGoesBackToTheTorso)
   cv::rectangle(torso, cv::Rect(100, 100, 20, 6), 255, cv::FILLED);
   cv::rectangle(leg, cv::Rect(80, 100, 18, 50), 255, cv::FILLED);
   cv::rectangle(other, cv::Rect(102, 106, 18, 44), 255, cv::FILLED);
-  Segmentation seg;
-  seg.segments = {outlineOf(torso, "torso"), outlineOf(leg, "leg"), outlineOf(other, "leg")};
-  seg.segments[0].ball_radius = 20.f;
-  seg.figure_area = seg.segments[0].area + seg.segments[1].area + seg.segments[2].area;
-  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, true);
-  const Segment& t = c.segmentation.segments[static_cast<size_t>(c.torso_index)];
-  EXPECT_EQ(t.label, "torso");
-  EXPECT_GT(t.area, seg.segments[0].area + 80.0);  // the 18 x 6 px wedge
-  ASSERT_EQ(countLabel(c.segmentation, "leg"), 2);
+  const CarvedTorso c = carvedClaiming({torso, leg, other}, {"torso", "leg", "leg"}, 20.f, "leg", 2, 80.0);  // 18 x 6 px
   for (const Segment& s : c.segmentation.segments)
     if (s.label == "leg")
       EXPECT_GE(s.box.y, 105.f);  // each leg starts below the pelvis
-  // Without labels (the thesis's segments) nothing is moved between segments.
-  const CarvedTorso plain = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, false);
-  EXPECT_NEAR(plain.segmentation.segments[static_cast<size_t>(plain.torso_index)].area, seg.segments[0].area, 1.0);
 }
 
 TEST(TorsoCarving, TheTorsosColumnsAnArmSegmentReachedIntoGoBackToTheTorso)
@@ -247,19 +262,8 @@ TEST(TorsoCarving, TheTorsosColumnsAnArmSegmentReachedIntoGoBackToTheTorso)
   cv::rectangle(torso, cv::Rect(84, 40, 26, 60), 255, cv::FILLED);
   cv::rectangle(torso, cv::Rect(110, 70, 6, 30), 255, cv::FILLED);
   cv::rectangle(arm, cv::Rect(110, 40, 20, 30), 255, cv::FILLED);
-  Segmentation seg;
-  seg.segments = {outlineOf(torso, "torso"), outlineOf(arm, "arm")};
-  seg.segments[0].ball_radius = 13.f;
-  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
-  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, true);
-  const Segment& t = c.segmentation.segments[static_cast<size_t>(c.torso_index)];
-  EXPECT_EQ(t.label, "torso");
-  EXPECT_GT(t.area, seg.segments[0].area + 150.0);  // the 6 x 30 px strip
-  ASSERT_EQ(countLabel(c.segmentation, "arm"), 1);
+  const CarvedTorso c = carvedClaiming({torso, arm}, {"torso", "arm"}, 13.f, "arm", 1, 150.0);  // the 6 x 30 px strip
   for (const Segment& s : c.segmentation.segments)
     if (s.label == "arm")
       EXPECT_GE(s.box.x, 115.f);  // the arm starts at the carving box's side
-  // Without labels (the thesis's segments) nothing is moved between segments.
-  const CarvedTorso plain = carveTorso(seg, 0, cv::Rect2f(80, 40, 40, 60), 0.01, false);
-  EXPECT_NEAR(plain.segmentation.segments[static_cast<size_t>(plain.torso_index)].area, seg.segments[0].area, 1.0);
 }
