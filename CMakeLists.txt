@@ -126,7 +126,8 @@ target_link_libraries(torso_tracker_node ${catkin_LIBRARIES})
 # track_bag: the command line, the run, one file per input source (behind track_bag/source.hpp), the output.
 add_executable(track_bag src/ros/track_bag/main.cpp src/ros/track_bag/options.cpp src/ros/track_bag/run.cpp
   src/ros/track_bag/source.cpp src/ros/track_bag/bag_source.cpp src/ros/track_bag/folder_source.cpp
-  src/ros/track_bag/video_source.cpp src/ros/track_bag/png_header.cpp src/ros/track_bag/depth_input.cpp)
+  src/ros/track_bag/video_source.cpp src/ros/track_bag/png_header.cpp src/ros/track_bag/depth_input.cpp
+  src/ros/track_bag/bag_guard.cpp)
 target_link_libraries(track_bag torso_tracker_ros ${catkin_LIBRARIES})
 
 install(TARGETS torso_tracker_core torso_tracker_ros torso_tracker_nodelet

@@ -49,8 +49,8 @@ INPUT_LIBS="-lopencv_imgcodecs -lopencv_videoio -lcv_bridge -lrosbag -lrosbag_st
 ROS_INC="-I/usr/include/xmlrpcpp -I/usr/include/pluginlib -I/usr/include/class_loader -I/usr/include/ament_index_cpp \
   -I/usr/include/rcpputils -I/usr/include/rcutils"  # rosbag's headers need these (as CMake's catkin_INCLUDE_DIRS)
 input_objs=()
-for f in track_bag/source track_bag/bag_source track_bag/folder_source track_bag/video_source track_bag/png_header \
-  image_input; do
+for f in track_bag/source track_bag/bag_guard track_bag/bag_source track_bag/folder_source track_bag/video_source \
+  track_bag/png_header image_input; do
   o="$OUT/${f//\//_}.o"
   if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/$f.cpp" "$ROOT/include" "$ROOT/src/ros/track_bag" -newer "$o" -name '*.*' | head -1)" ]; then
     clang++ $FLAGS $ROS_INC -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/$f.cpp" -o "$o" &
@@ -59,6 +59,22 @@ for f in track_bag/source track_bag/bag_source track_bag/folder_source track_bag
 done
 wait
 harnesses+=(fuzz_track_bag_png fuzz_track_bag_video fuzz_track_bag_bag)
+# track_bag --depth-topic (src/ros/track_bag/depth_input.cpp: the camera_info reader and the depth front end, and
+# src/ros/depth_positions.cpp behind it); the torso_tracker messages they include are a catkin build's.
+depth_objs=()
+if [ -f "$DEVEL/include/torso_tracker/TorsoArray.h" ]; then
+  for f in track_bag/depth_input depth_positions; do
+    o="$OUT/${f//\//_}.o"
+    if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/$f.cpp" "$ROOT/include" "$ROOT/src/ros/track_bag" -newer "$o" -name '*.*' | head -1)" ]; then
+      clang++ $FLAGS $ROS_INC -I"$DEVEL/include" -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/$f.cpp" -o "$o" &
+    fi
+    depth_objs+=("$o")
+  done
+  wait
+  harnesses+=(fuzz_track_bag_depth)
+else
+  echo "fuzz_track_bag_depth: skipped (no $DEVEL/include/torso_tracker/TorsoArray.h: build the package first)"
+fi
 if [ -f "$DEVEL/include/torso_tracker/TorsoTrackerConfig.h" ]; then
   o="$OUT/parameters.o"
   if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/parameters.cpp" "$ROOT/include" "$DEVEL/include/torso_tracker" \
@@ -75,6 +91,9 @@ build_harness() {
   if [ "$h" = fuzz_params ]; then
     extra=("$OUT/parameters.o")
     extra_libs=$ROS_LIBS
+  elif [ "$h" = fuzz_track_bag_depth ]; then
+    extra=("${input_objs[@]}" "${depth_objs[@]}")
+    extra_libs="$INPUT_LIBS -limage_geometry"
   elif [[ $h == fuzz_track_bag_* ]]; then
     extra=("${input_objs[@]}")
     extra_libs=$INPUT_LIBS
@@ -94,8 +113,9 @@ run_harness() {
     "$OUT/$h" "${cases[@]}" > "$OUT/$h.replay.log" 2>&1 || status=failed
   fi
   local leaks=1
-  if [[ $h == fuzz_track_bag_bag || $h == fuzz_track_bag_video ]]; then
+  if [[ $h == fuzz_track_bag_bag || $h == fuzz_track_bag_depth || $h == fuzz_track_bag_video ]]; then
     max_len=16384  # the seed bag is 9 KB
+    [ "$h" = fuzz_track_bag_depth ] && max_len=32768  # CameraInfo's definition: the depth seeds are 20-30 KB
     # The leak check after each input was a third of their time, and what it found was in system libraries
     # (libusb through OpenCV's camera backends).
     leaks=0

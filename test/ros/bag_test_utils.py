@@ -48,3 +48,24 @@ def write_walk_bag(path, frames=30, topic='/silhouette', rate=10.0, extra_topic=
             if extra_topic:
                 bag.write('/notes', String(data='frame %d' % i), stamp)
     return headers
+
+
+def write_depth_bag(path, frames=3, width=160, height=120, compression='none'):
+    """track_bag --depth-topic input: the figure at 2 m before a wall at 4 m as 16UC1 millimetres on
+    /camera/depth/image_raw and a plumb_bob sensor_msgs/CameraInfo (D of 5 zeros) on /camera/depth/camera_info."""
+    from sensor_msgs.msg import CameraInfo
+    t0 = rospy.Time(1600000000)
+    f = 0.9 * width
+    with rosbag.Bag(path, 'w', compression=compression) as bag:
+        for i in range(frames):
+            stamp = t0 + rospy.Duration(i / 10.0)
+            depth = np.where(figure(width, height, dx=2 * i) > 0, 2000, 4000).astype('<u2')
+            msg = Image(height=height, width=width, encoding='16UC1', is_bigendian=0, step=2 * width,
+                        data=depth.tobytes())
+            msg.header.seq, msg.header.stamp, msg.header.frame_id = i, stamp, 'camera_depth_optical_frame'
+            info = CameraInfo(width=width, height=height, distortion_model='plumb_bob', D=[0.0] * 5,
+                              K=[f, 0, width / 2.0, 0, f, height / 2.0, 0, 0, 1], R=[1, 0, 0, 0, 1, 0, 0, 0, 1],
+                              P=[f, 0, width / 2.0, 0, 0, f, height / 2.0, 0, 0, 0, 1, 0])
+            info.header = msg.header
+            bag.write('/camera/depth/image_raw', msg, stamp)
+            bag.write('/camera/depth/camera_info', info, stamp)

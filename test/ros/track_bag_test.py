@@ -604,5 +604,40 @@ class TrackBag(unittest.TestCase):
         maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
         self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed data was allocated' % maxrss)
 
+    def test_depth_bag_camera_info_whose_d_claims_4gb_is_named_without_allocating_it(self):
+        # Issue 19: depth_input.cpp read --camera-info-topic with instantiate<CameraInfo>; ros::serialization
+        # resizes D (float64[]) to its claimed length before checking the message holds it.
+        path = os.path.join(self.tmp, 'depth.bag')
+        bag_test_utils.write_depth_bag(path, frames=3)
+        out = os.path.join(self.tmp, 'depth_out.bag')
+        args = ['--input', path, '--output', out, '--depth-topic', '/camera/depth/image_raw',
+                '--camera-info-topic', '/camera/depth/camera_info']
+        r = self.run_tool(*args)
+        self.assertEqual(r.returncode, 0, r.stderr)  # the intact bag is read
+        self.assertEqual(len(self.read(out, '/torso')), 3)
+        with open(path, 'rb') as f:
+            data = bytearray(f.read())
+        # Message 1's D: after its distortion_model string comes D's length (5 values).
+        pos, marker = -1, b'\x09\x00\x00\x00plumb_bob'
+        for _ in range(2):
+            pos = data.index(marker, pos + 1)
+        at = pos + len(marker)
+        self.assertEqual(struct.unpack('<I', bytes(data[at:at + 4]))[0], 5)
+        data[at:at + 4] = struct.pack('<I', 0x1FFFFFFF)  # 4 GB of doubles (8 * it still fits in 32 bits)
+        with open(path, 'wb') as f:
+            f.write(bytes(data))
+        out = os.path.join(self.tmp, 'depth_d_4gb_out.bag')
+        args[3] = out
+        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe] + args, stdin=subprocess.DEVNULL,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=180)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("message 1 (counting from 0) on '/camera/depth/camera_info'", r.stderr)
+        self.assertIn('its D (distortion) claims 536870911 values of 8 bytes, beyond the end of the', r.stderr)
+        self.assertNotIn('terminate called', r.stderr)
+        self.assert_no_output(out)
+        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
+        self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed D was allocated' % maxrss)
+
+
 if __name__ == '__main__':
     rostest.rosrun(PKG, 'track_bag', TrackBag, sys.argv)

@@ -1,5 +1,7 @@
 #include "depth_input.hpp"
 
+#include "bag_guard.hpp"
+
 #include <torso_tracker/ros/depth_positions.hpp>
 
 #include <cv_bridge/cv_bridge.h>
@@ -18,11 +20,27 @@ namespace track_bag
 
 std::string DepthInput::load(const std::string& path, const std::string& topic)
 {
-  rosbag::Bag bag(path, rosbag::bagmode::Read);
-  rosbag::View view(bag, rosbag::TopicQuery(topic));
-  for (const rosbag::MessageInstance& m : view)
-    if (sensor_msgs::CameraInfoConstPtr info = m.instantiate<sensor_msgs::CameraInfo>())
-      infos.push_back(info);
+  rosbag::Bag bag;
+  const std::string error = openInputBag(path, &bag);
+  if (!error.empty())
+    return error;
+  BagMessageReader reader(path, topic);
+  try
+  {
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    uint64_t index = 0;
+    for (const rosbag::MessageInstance& m : view)
+    {
+      if (m.isType<sensor_msgs::CameraInfo>())  // other types on the topic are passed over
+        infos.push_back(reader.read<sensor_msgs::CameraInfo>(m, index));
+      ++index;
+    }
+  }
+  catch (const std::exception& e)
+  {
+    infos.clear();
+    return e.what();  // "cannot read message N (counting from 0) on '<topic>' ...", or rosbag's
+  }
   if (infos.empty())
     return "no sensor_msgs/CameraInfo on '" + topic + "' in '" + path + "' (--camera-info-topic)";
   std::stable_sort(infos.begin(), infos.end(),

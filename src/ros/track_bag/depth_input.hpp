@@ -26,7 +26,8 @@ struct DepthInput
   cv::Mat silhouette;
   uint64_t without_info = 0;
 
-  /// Reads every CameraInfo on `topic`; empty or the error.
+  /// Reads every CameraInfo on `topic` (each through BagMessageReader, bag_guard.hpp); empty or the error (a
+  /// message that cannot be read: "cannot read message N (counting from 0) on '<topic>' ...").
   std::string load(const std::string& path, const std::string& topic);
 
   /// The camera_info nearest to `stamp` within 50 ms (approximate time), or null.

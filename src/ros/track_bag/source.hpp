@@ -78,11 +78,6 @@ std::unique_ptr<Source> openBagSource(const std::string& path, const std::string
 std::unique_ptr<Source> openFolderSource(const Options& opt, const std::string& dir, std::string* error);
 std::unique_ptr<Source> openVideoSource(const Options& opt, const std::string& path, std::string* error);
 
-/// Why a bag file must not be handed to rosbag (a record whose lengths reach beyond the end of the file, a chunk
-/// claiming more uncompressed bytes than it can hold: 512 MB, 4096:1, its own size when uncompressed; rosbag
-/// allocates what they claim before reading), or "". openBagSource checks it first (bag_source.cpp).
-std::string bagStructureError(const std::string& path);
-
 /// One PNG file as frame `header`: the image, or in frame->skipped why not (too large by its header: not
 /// decoded; unreadable; an unsupported layout). folder_source.cpp.
 void readPng(const std::string& file, const std_msgs::Header& header, Frame* frame);
