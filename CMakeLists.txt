@@ -128,7 +128,8 @@ add_executable(track_bag src/ros/track_bag/main.cpp src/ros/track_bag/options.cp
   src/ros/track_bag/source.cpp src/ros/track_bag/bag_source.cpp src/ros/track_bag/folder_source.cpp
   src/ros/track_bag/video_source.cpp src/ros/track_bag/png_header.cpp src/ros/track_bag/depth_input.cpp
   src/ros/track_bag/bag_guard.cpp)
-target_link_libraries(track_bag torso_tracker_ros ${catkin_LIBRARIES})
+# bag_guard.cpp decompresses chunks to walk them as rosbag will (libbz2, roslz4: rosbag_storage's own).
+target_link_libraries(track_bag torso_tracker_ros ${catkin_LIBRARIES} bz2 roslz4)
 
 install(TARGETS torso_tracker_core torso_tracker_ros torso_tracker_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -45,7 +45,7 @@ harnesses=(fuzz_pipeline fuzz_segmentation)
 # through src/ros/track_bag/source.hpp)
 # and the tracker's image conversion (src/ros/image_input.cpp) behind them.
 INPUT_LIBS="-lopencv_imgcodecs -lopencv_videoio -lcv_bridge -lrosbag -lrosbag_storage -lroscpp_serialization \
-  -lrostime -lcpp_common -lroslz4 -lboost_system -lboost_filesystem"
+  -lrostime -lcpp_common -lroslz4 -lbz2 -lboost_system -lboost_filesystem"
 ROS_INC="-I/usr/include/xmlrpcpp -I/usr/include/pluginlib -I/usr/include/class_loader -I/usr/include/ament_index_cpp \
   -I/usr/include/rcpputils -I/usr/include/rcutils"  # rosbag's headers need these (as CMake's catkin_INCLUDE_DIRS)
 input_objs=()

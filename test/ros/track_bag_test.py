@@ -11,6 +11,7 @@ import sys
 import tempfile
 import unittest
 import zlib
+import bz2
 
 import cv2
 import numpy as np
@@ -638,6 +639,50 @@ class TrackBag(unittest.TestCase):
         maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
         self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed D was allocated' % maxrss)
 
+    def test_message_record_in_a_compressed_chunk_claiming_400mb_is_refused_before_rosbag_reads_it(self):
+        # Issue 19: the records inside a bz2/lz4 chunk were not walked; rosbag reads a message record there
+        # without a bounds check, so a data length of 400 MB had track_bag allocate 400 MB for the copy and rosbag
+        # memcpy that much out of its 60 KB chunk buffer (SIGSEGV, exit 139).
+        path = os.path.join(self.tmp, 'bz2_record_400mb.bag')
+        with rosbag.Bag(path, 'w', compression=rosbag.Compression.BZ2) as bag:
+            for i in range(3):
+                stamp = rospy.Time(100 + i)
+                bag.write('/silhouette', bag_test_utils.image_msg(bag_test_utils.figure(), stamp, i), stamp)
+        with open(path, 'rb') as f:
+            data = bytearray(f.read())
+
+        def records(buf, pos):  # (start, header length, data length, op) of each record from pos on
+            while pos < len(buf):
+                (hlen,) = struct.unpack_from('<I', buf, pos)
+                (dlen,) = struct.unpack_from('<I', buf, pos + 4 + hlen)
+                op = buf[buf.index(b'op=', pos + 4, pos + 4 + hlen) + 3]
+                yield pos, hlen, dlen, op
+                pos += 8 + hlen + dlen
+
+        top = list(records(data, data.index(b'\n') + 1))
+        start, hlen, dlen, _ = next(r for r in top if r[3] == 5)  # the one chunk
+        raw = bytearray(bz2.decompress(bytes(data[start + 8 + hlen:start + 8 + hlen + dlen])))
+        mstart, mhlen, mdlen, _ = [r for r in records(raw, 0) if r[3] == 2][1]  # message 1's record
+        self.assertEqual(mdlen, 19248)
+        struct.pack_into('<I', raw, mstart + 4 + mhlen, 400 << 20)
+        packed = bz2.compress(bytes(raw))
+        data[start + 4 + hlen:start + 8 + hlen + dlen] = struct.pack('<I', len(packed)) + packed
+        # What follows the chunk moved: the bag header's index_pos (its first field after the chunks).
+        at = data.index(b'index_pos=') + len(b'index_pos=')
+        (index_pos,) = struct.unpack_from('<Q', data, at)
+        struct.pack_into('<Q', data, at, index_pos + len(packed) - dlen)
+        with open(path, 'wb') as f:
+            f.write(bytes(data))
+        out = os.path.join(self.tmp, 'bz2_record_400mb_out.bag')
+        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe, '--input', path, '--output', out],
+                           stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=180)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn('of the bz2 chunk at byte', r.stderr)
+        self.assertIn('(decompressed) claims 419430400 bytes of data, beyond the end of the chunk', r.stderr)
+        self.assert_no_output(out)
+        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
+        self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed message was allocated' % maxrss)
 
 if __name__ == '__main__':
     rostest.rosrun(PKG, 'track_bag', TrackBag, sys.argv)

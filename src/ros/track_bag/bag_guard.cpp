@@ -3,13 +3,17 @@
 #include "source.hpp"
 
 #include <ros/serialization.h>
+#include <roslz4/lz4s.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+
+#include <bzlib.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 
 namespace torso_tracker
@@ -58,47 +62,226 @@ bool fieldsFit(const std::string& header)
   return true;
 }
 
-// The records of [pos, end) of `f`: each must fit in the range with its fields; an uncompressed chunk's records are
-// walked too. Returns "" or what is wrong.
-std::string walkRecords(std::ifstream& f, uint64_t pos, uint64_t end, const std::string& where)
+// Bytes of a bag to walk: the file, or a decompressed chunk. read() is false when [pos, pos + n) is not there.
+class Bytes
 {
+public:
+  virtual ~Bytes() = default;
+  virtual bool read(uint64_t pos, void* out, uint64_t n) = 0;
+};
+
+class FileBytes : public Bytes
+{
+public:
+  explicit FileBytes(std::ifstream& f) : f_(f) {}
+  bool read(uint64_t pos, void* out, uint64_t n) override
+  {
+    f_.clear();
+    f_.seekg(static_cast<std::streamoff>(pos));
+    return static_cast<bool>(f_.read(static_cast<char*>(out), static_cast<std::streamsize>(n)));
+  }
+
+private:
+  std::ifstream& f_;
+};
+
+class MemoryBytes : public Bytes
+{
+public:
+  explicit MemoryBytes(const std::vector<char>& b) : b_(b) {}
+  bool read(uint64_t pos, void* out, uint64_t n) override
+  {
+    if (pos > b_.size() || n > b_.size() - pos)
+      return false;
+    std::memcpy(out, b_.data() + pos, n);
+    return true;
+  }
+
+private:
+  const std::vector<char>& b_;
+};
+
+// A chunk's records as walkRecords saw them: record start (counting from the chunk's data) -> op. rosbag reads a
+// message at an index entry's offset, passing over connection and message definition records first.
+using ChunkRecords = std::map<uint64_t, char>;
+
+// Whether an index entry's offset is a record of the chunk whose records are `chunk`, and the connection and
+// message definition records rosbag passes over from there end inside it (on the message; another op is
+// rosbag's to name).
+bool reachesRecord(const ChunkRecords& chunk, uint64_t offset)
+{
+  auto it = chunk.find(offset);
+  while (it != chunk.end() && (it->second == '\x07' || it->second == '\x01'))
+    ++it;
+  return it != chunk.end();
+}
+
+// Why a compressed chunk's data (`compressed`) does not decompress to exactly `claimed` bytes (into *out), or "".
+std::string decompress(const std::string& compression, std::vector<char>& compressed, uint64_t claimed,
+                       std::vector<char>* out)
+{
+  out->assign(claimed + 1, '\0');  // one byte more: a chunk longer than it claims does not fit exactly
+  unsigned int got = static_cast<unsigned int>(out->size());
+  bool ok = false;
+  if (compression == "bz2")
+    ok = BZ2_bzBuffToBuffDecompress(out->data(), &got, compressed.data(), static_cast<unsigned int>(compressed.size()),
+                                    0, 0) == BZ_OK;
+  else if (compression == "lz4")
+    ok = roslz4_buffToBuffDecompress(compressed.data(), static_cast<unsigned int>(compressed.size()), out->data(),
+                                     &got) == ROSLZ4_OK;
+  else
+    return std::string();  // rosbag refuses an unknown compression itself
+  if (!ok)
+    return "does not decompress (" + compression + ") into the " + std::to_string(claimed) + " bytes it claims";
+  if (got != claimed)
+    return "decompresses to " + std::to_string(got) + " bytes, not the " + std::to_string(claimed) + " it claims";
+  out->resize(claimed);
+  return std::string();
+}
+
+// The records of [pos, end) of `bytes`: each must fit in the range with its fields; a chunk's records are walked
+// too (a compressed one decompressed), and the index entries after it must each point at one of its records
+// (rosbag reads at an entry's offset without a bounds check).
+// `where` names the range ("file", "chunk"), `within` what the byte offsets count in (a decompressed chunk); *seen
+// (inside a chunk) gets its records' ops, *top (of the file) its records' headers. Returns "" or what is wrong.
+std::string walkRecords(Bytes& bytes, uint64_t pos, uint64_t end, const std::string& where, ChunkRecords* seen,
+                        const std::string& within = std::string(), std::map<uint64_t, std::string>* top = nullptr)
+{
+  ChunkRecords chunk;  // of the last chunk walked here
   while (pos < end)
   {
     unsigned char len[4];
-    const std::string at = "record at byte " + std::to_string(pos);
-    f.seekg(static_cast<std::streamoff>(pos));
-    if (end - pos < 4 || !f.read(reinterpret_cast<char*>(len), 4))
+    const std::string at = "record at byte " + std::to_string(pos) + within;
+    if (end - pos < 4 || !bytes.read(pos, len, 4))
       return at + " is cut off (" + where + " ends at byte " + std::to_string(end) + ")";
     const uint64_t header_len = le32(len);
     if (header_len > end - pos - 4)
       return at + " claims a " + std::to_string(header_len) + "-byte header, beyond the end of the " + where +
              " (byte " + std::to_string(end) + ")";
     std::string header(header_len, '\0');
-    f.read(&header[0], static_cast<std::streamsize>(header_len));
+    bytes.read(pos + 4, &header[0], header_len);
     if (!fieldsFit(header))
       return at + " has a header field longer than its header";
-    if (end - pos - 4 - header_len < 4 || !f.read(reinterpret_cast<char*>(len), 4))
+    if (end - pos - 4 - header_len < 4 || !bytes.read(pos + 4 + header_len, len, 4))
       return at + " is cut off (" + where + " ends at byte " + std::to_string(end) + ")";
     const uint64_t data_len = le32(len);
     if (data_len > end - pos - 8 - header_len)
       return at + " claims " + std::to_string(data_len) + " bytes of data, beyond the end of the " + where +
              " (byte " + std::to_string(end) + ")";
+    const std::string op = headerField(header, "op");
+    if (seen)
+      (*seen)[pos] = op.size() == 1 ? op[0] : '\0';
+    const uint64_t data = pos + 8 + header_len;
+    if (op == "\x07")
+    {
+      // rosbag parses a connection record's data as a header too (the connection header: topic, type, ...).
+      std::string fields(data_len, '\0');
+      bytes.read(data, &fields[0], data_len);
+      if (!fieldsFit(fields))
+        return at + " is a connection record whose connection header has a field longer than it";
+    }
+    if (top)
+      (*top)[pos] = header;
     const std::string chunk_size = headerField(header, "size");
-    if (headerField(header, "op") == "\x05" && chunk_size.size() == 4)
+    if (op == "\x05" && chunk_size.size() == 4 && !seen)
     {
       // Uncompressed: its data is the chunk. Compressed: at most 4096:1 (bz2 of black frames is ~1700:1).
       const uint64_t claimed = le32(reinterpret_cast<const unsigned char*>(chunk_size.data()));
-      const bool none = headerField(header, "compression") == "none";
+      const std::string compression = headerField(header, "compression");
+      const bool none = compression == "none";
       const uint64_t limit = none ? data_len : std::min(kMaxChunkBytes, 4096 * data_len + (uint64_t(1) << 20));
       if (claimed > limit)
         return at + " is a chunk claiming " + std::to_string(claimed) + " bytes uncompressed from " +
                std::to_string(data_len) + " (at most " + std::to_string(limit) + ")";
-      const uint64_t data = pos + 8 + header_len;
-      const std::string inner = none ? walkRecords(f, data, data + data_len, "chunk") : std::string();
+      chunk.clear();
+      std::string inner;
+      if (none)
+      {
+        ChunkRecords in_file;
+        inner = walkRecords(bytes, data, data + data_len, "chunk", &in_file);
+        for (const auto& r : in_file)
+          chunk[r.first - data] = r.second;
+      }
+      else
+      {
+        // rosbag reads a record inside a decompressed chunk without any bounds check (and copies a message's
+        // claimed length out of it): the records must fit in what it decompresses to.
+        std::vector<char> compressed(data_len), plain;
+        bytes.read(data, compressed.data(), data_len);
+        inner = decompress(compression, compressed, claimed, &plain);
+        if (!inner.empty())
+          return at + " is a chunk that " + inner;
+        MemoryBytes in_chunk(plain);
+        inner = walkRecords(in_chunk, 0, claimed, "chunk", &chunk,
+                            " of the " + compression + " chunk at byte " + std::to_string(pos) + " (decompressed)");
+      }
       if (!inner.empty())
         return inner;
     }
+    else if (op == "\x04" && !seen)
+    {
+      // Index data (version 1): count entries of time (8 bytes) and offset (4) into the chunk before it.
+      const std::string count = headerField(header, "count");
+      if (count.size() != 4 || headerField(header, "ver") != std::string("\x01\x00\x00\x00", 4))
+        return at + " is an index record of an unknown version or without a count";
+      const uint64_t n = le32(reinterpret_cast<const unsigned char*>(count.data()));
+      if (n * 12 != data_len)
+        return at + " is an index record of " + std::to_string(n) + " entries in " + std::to_string(data_len) +
+               " bytes (12 each)";
+      for (uint64_t i = 0; i < n; ++i)
+      {
+        unsigned char offset[4];
+        bytes.read(data + 12 * i + 8, offset, 4);
+        if (!reachesRecord(chunk, le32(offset)))
+          return at + " is an index record whose entry " + std::to_string(i) + " (offset " +
+                 std::to_string(le32(offset)) + ") is not a record of the chunk before it";
+      }
+    }
     pos += 8 + header_len + data_len;
+  }
+  return std::string();
+}
+// The positions rosbag seeks to once it has the bag header (op 0x03): index_pos, where it reads conn_count
+// connection (0x07) then chunk_count chunk info (0x06) records one after the other, and each chunk info's chunk_pos,
+// a chunk (0x05) followed by the index records (0x04) of its count connections. Each must be such a record of the
+// walk (`top`: record start -> header), or rosbag parses whatever is there. "" or what is wrong.
+std::string positionsError(const std::map<uint64_t, std::string>& top)
+{
+  auto field = [](const std::string& header, const char* name, size_t n) -> uint64_t {
+    const std::string v = headerField(header, name);
+    uint64_t x = 0;
+    for (size_t i = v.size() == n ? n : 0; i-- > 0;)
+      x = (x << 8) | static_cast<unsigned char>(v[i]);
+    return x;
+  };
+  // Whether `count` records of op `op` follow one another from `it`, leaving it after them.
+  auto run = [&top](std::map<uint64_t, std::string>::const_iterator* it, uint64_t count, char op) {
+    for (; count > 0; --count, ++*it)
+      if (*it == top.end() || headerField((*it)->second, "op") != std::string(1, op))
+        return false;
+    return true;
+  };
+  const auto bag_header = std::find_if(top.begin(), top.end(),
+                                       [](const auto& r) { return headerField(r.second, "op") == "\x03"; });
+  if (bag_header == top.end())
+    return std::string();  // rosbag refuses a bag without one
+  const uint64_t index_pos = field(bag_header->second, "index_pos", 8);
+  const uint64_t connections = field(bag_header->second, "conn_count", 4);
+  const uint64_t chunks = field(bag_header->second, "chunk_count", 4);
+  auto it = top.find(index_pos);
+  if (connections + chunks > 0 && (!run(&it, connections, '\x07') || !run(&it, chunks, '\x06')))
+    return "its index (byte " + std::to_string(index_pos) + ") is not the " + std::to_string(connections) +
+           " connection and " + std::to_string(chunks) + " chunk info records the bag header claims";
+  for (const auto& r : top)
+  {
+    if (headerField(r.second, "op") != "\x06")
+      continue;
+    const uint64_t chunk_pos = field(r.second, "chunk_pos", 8);
+    auto chunk = top.find(chunk_pos);
+    if (!run(&chunk, 1, '\x05') || !run(&chunk, field(r.second, "count", 4), '\x04'))
+      return "the chunk info record at byte " + std::to_string(r.first) + " points at byte " +
+             std::to_string(chunk_pos) + ", not a chunk followed by the index records of its " +
+             std::to_string(field(r.second, "count", 4)) + " connections";
   }
   return std::string();
 }
@@ -128,7 +311,10 @@ std::string bagStructureError(const std::string& path)
   // rosbag allocates and parses what a record's lengths claim: a few bytes could cost 4 GB or read past a buffer.
   // Every record (header, chunk and the records of an uncompressed one, connection, index, chunk info) must fit.
   f.clear();
-  return walkRecords(f, line.size() + 1, size, "file");
+  FileBytes file(f);
+  std::map<uint64_t, std::string> top;  // record start -> header
+  const std::string error = walkRecords(file, line.size() + 1, size, "file", nullptr, std::string(), &top);
+  return error.empty() ? positionsError(top) : error;
 }
 
 
