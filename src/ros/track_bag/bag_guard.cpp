@@ -116,7 +116,7 @@ bool reachesRecord(const ChunkRecords& chunk, uint64_t offset)
   return it != chunk.end();
 }
 
-// Why a compressed chunk's data (`compressed`) does not decompress to exactly `claimed` bytes (into *out), or "".
+// Why a bz2 or lz4 chunk's data (`compressed`) does not decompress to exactly `claimed` bytes (into *out), or "".
 std::string decompress(const std::string& compression, std::vector<char>& compressed, uint64_t claimed,
                        std::vector<char>* out)
 {
@@ -129,8 +129,6 @@ std::string decompress(const std::string& compression, std::vector<char>& compre
   else if (compression == "lz4")
     ok = roslz4_buffToBuffDecompress(compressed.data(), static_cast<unsigned int>(compressed.size()), out->data(),
                                      &got) == ROSLZ4_OK;
-  else
-    return std::string();  // rosbag refuses an unknown compression itself
   if (!ok)
     return "does not decompress (" + compression + ") into the " + std::to_string(claimed) + " bytes it claims";
   if (got != claimed)
@@ -202,6 +200,8 @@ std::string walkRecords(Bytes& bytes, uint64_t pos, uint64_t end, const std::str
         for (const auto& r : in_file)
           chunk[r.first - data] = r.second;
       }
+      else if (compression != "bz2" && compression != "lz4")
+        return at + " is a chunk of unknown compression '" + compression + "'";  // rosbag's: none, bz2, lz4
       else
       {
         // rosbag reads a record inside a decompressed chunk without any bounds check (and copies a message's
@@ -241,6 +241,7 @@ std::string walkRecords(Bytes& bytes, uint64_t pos, uint64_t end, const std::str
   }
   return std::string();
 }
+
 // The positions rosbag seeks to once it has the bag header (op 0x03): index_pos, where it reads conn_count
 // connection (0x07) then chunk_count chunk info (0x06) records one after the other, and each chunk info's chunk_pos,
 // a chunk (0x05) followed by the index records (0x04) of its count connections. Each must be such a record of the
