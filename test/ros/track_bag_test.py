@@ -11,6 +11,7 @@ import sys
 import tempfile
 import unittest
 import zlib
+import bz2
 
 import cv2
 import numpy as np
@@ -603,6 +604,85 @@ class TrackBag(unittest.TestCase):
         self.assert_no_output(out)
         maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
         self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed data was allocated' % maxrss)
+
+    def test_depth_bag_camera_info_whose_d_claims_4gb_is_named_without_allocating_it(self):
+        # Issue 19: depth_input.cpp read --camera-info-topic with instantiate<CameraInfo>; ros::serialization
+        # resizes D (float64[]) to its claimed length before checking the message holds it.
+        path = os.path.join(self.tmp, 'depth.bag')
+        bag_test_utils.write_depth_bag(path, frames=3)
+        out = os.path.join(self.tmp, 'depth_out.bag')
+        args = ['--input', path, '--output', out, '--depth-topic', '/camera/depth/image_raw',
+                '--camera-info-topic', '/camera/depth/camera_info']
+        r = self.run_tool(*args)
+        self.assertEqual(r.returncode, 0, r.stderr)  # the intact bag is read
+        self.assertEqual(len(self.read(out, '/torso')), 3)
+        with open(path, 'rb') as f:
+            data = bytearray(f.read())
+        # Message 1's D: after its distortion_model string comes D's length (5 values).
+        pos, marker = -1, b'\x09\x00\x00\x00plumb_bob'
+        for _ in range(2):
+            pos = data.index(marker, pos + 1)
+        at = pos + len(marker)
+        self.assertEqual(struct.unpack('<I', bytes(data[at:at + 4]))[0], 5)
+        data[at:at + 4] = struct.pack('<I', 0x1FFFFFFF)  # 4 GB of doubles (8 * it still fits in 32 bits)
+        with open(path, 'wb') as f:
+            f.write(bytes(data))
+        out = os.path.join(self.tmp, 'depth_d_4gb_out.bag')
+        args[3] = out
+        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe] + args, stdin=subprocess.DEVNULL,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=180)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn("message 1 (counting from 0) on '/camera/depth/camera_info'", r.stderr)
+        self.assertIn('its D (distortion) claims 536870911 values of 8 bytes, beyond the end of the', r.stderr)
+        self.assertNotIn('terminate called', r.stderr)
+        self.assert_no_output(out)
+        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
+        self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed D was allocated' % maxrss)
+
+    def test_message_record_in_a_compressed_chunk_claiming_400mb_is_refused_before_rosbag_reads_it(self):
+        # Issue 19: the records inside a bz2/lz4 chunk were not walked; rosbag reads a message record there
+        # without a bounds check, so a data length of 400 MB had track_bag allocate 400 MB for the copy and rosbag
+        # memcpy that much out of its 60 KB chunk buffer (SIGSEGV, exit 139).
+        path = os.path.join(self.tmp, 'bz2_record_400mb.bag')
+        with rosbag.Bag(path, 'w', compression=rosbag.Compression.BZ2) as bag:
+            for i in range(3):
+                stamp = rospy.Time(100 + i)
+                bag.write('/silhouette', bag_test_utils.image_msg(bag_test_utils.figure(), stamp, i), stamp)
+        with open(path, 'rb') as f:
+            data = bytearray(f.read())
+
+        def records(buf, pos):  # (start, header length, data length, op) of each record from pos on
+            while pos < len(buf):
+                (hlen,) = struct.unpack_from('<I', buf, pos)
+                (dlen,) = struct.unpack_from('<I', buf, pos + 4 + hlen)
+                op = buf[buf.index(b'op=', pos + 4, pos + 4 + hlen) + 3]
+                yield pos, hlen, dlen, op
+                pos += 8 + hlen + dlen
+
+        top = list(records(data, data.index(b'\n') + 1))
+        start, hlen, dlen, _ = next(r for r in top if r[3] == 5)  # the one chunk
+        raw = bytearray(bz2.decompress(bytes(data[start + 8 + hlen:start + 8 + hlen + dlen])))
+        mstart, mhlen, mdlen, _ = [r for r in records(raw, 0) if r[3] == 2][1]  # message 1's record
+        self.assertEqual(mdlen, 19248)
+        struct.pack_into('<I', raw, mstart + 4 + mhlen, 400 << 20)
+        packed = bz2.compress(bytes(raw))
+        data[start + 4 + hlen:start + 8 + hlen + dlen] = struct.pack('<I', len(packed)) + packed
+        # What follows the chunk moved: the bag header's index_pos (its first field after the chunks).
+        at = data.index(b'index_pos=') + len(b'index_pos=')
+        (index_pos,) = struct.unpack_from('<Q', data, at)
+        struct.pack_into('<Q', data, at, index_pos + len(packed) - dlen)
+        with open(path, 'wb') as f:
+            f.write(bytes(data))
+        out = os.path.join(self.tmp, 'bz2_record_400mb_out.bag')
+        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe, '--input', path, '--output', out],
+                           stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=180)
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertIn('of the bz2 chunk at byte', r.stderr)
+        self.assertIn('(decompressed) claims 419430400 bytes of data, beyond the end of the chunk', r.stderr)
+        self.assert_no_output(out)
+        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
+        self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed message was allocated' % maxrss)
 
 if __name__ == '__main__':
     rostest.rosrun(PKG, 'track_bag', TrackBag, sys.argv)
