@@ -137,39 +137,114 @@ std::string decompress(const std::string& compression, std::vector<char>& compre
   return std::string();
 }
 
+std::string walkRecords(Bytes& bytes, uint64_t pos, uint64_t end, const std::string& where, ChunkRecords* seen,
+                        const std::string& within = std::string(), std::map<uint64_t, std::string>* top = nullptr);
+
+// The record at `pos` of [pos, end): its header and data length must fit in the range, its header's fields in it.
+// Returns "" (with *header and *data_len) or what is wrong.
+std::string readRecord(Bytes& bytes, uint64_t pos, uint64_t end, const std::string& where, const std::string& at,
+                       std::string* header, uint64_t* data_len)
+{
+  unsigned char len[4];
+  if (end - pos < 4 || !bytes.read(pos, len, 4))
+    return at + " is cut off (" + where + " ends at byte " + std::to_string(end) + ")";
+  const uint64_t header_len = le32(len);
+  if (header_len > end - pos - 4)
+    return at + " claims a " + std::to_string(header_len) + "-byte header, beyond the end of the " + where +
+           " (byte " + std::to_string(end) + ")";
+  header->assign(header_len, '\0');
+  bytes.read(pos + 4, &(*header)[0], header_len);
+  if (!fieldsFit(*header))
+    return at + " has a header field longer than its header";
+  if (end - pos - 4 - header_len < 4 || !bytes.read(pos + 4 + header_len, len, 4))
+    return at + " is cut off (" + where + " ends at byte " + std::to_string(end) + ")";
+  *data_len = le32(len);
+  if (*data_len > end - pos - 8 - header_len)
+    return at + " claims " + std::to_string(*data_len) + " bytes of data, beyond the end of the " + where +
+           " (byte " + std::to_string(end) + ")";
+  return std::string();
+}
+
+// A chunk record (op 0x05) at `pos` whose data is [data, data + data_len): its records walked (a compressed chunk
+// decompressed first) into *chunk (record start counting from the chunk's data -> op). "" or what is wrong.
+std::string walkChunk(Bytes& bytes, const std::string& header, uint64_t pos, uint64_t data, uint64_t data_len,
+                      const std::string& at, ChunkRecords* chunk)
+{
+  // Uncompressed: its data is the chunk. Compressed: at most 4096:1 (bz2 of black frames is ~1700:1).
+  const uint64_t claimed = le32(reinterpret_cast<const unsigned char*>(headerField(header, "size").data()));
+  const std::string compression = headerField(header, "compression");
+  const bool none = compression == "none";
+  const uint64_t limit = none ? data_len : std::min(kMaxChunkBytes, 4096 * data_len + (uint64_t(1) << 20));
+  if (claimed > limit)
+    return at + " is a chunk claiming " + std::to_string(claimed) + " bytes uncompressed from " +
+           std::to_string(data_len) + " (at most " + std::to_string(limit) + ")";
+  chunk->clear();
+  if (none)
+  {
+    ChunkRecords in_file;
+    const std::string inner = walkRecords(bytes, data, data + data_len, "chunk", &in_file);
+    for (const auto& r : in_file)
+      (*chunk)[r.first - data] = r.second;
+    return inner;
+  }
+  if (compression != "bz2" && compression != "lz4")
+    return at + " is a chunk of unknown compression '" + compression + "'";  // rosbag's: none, bz2, lz4
+  // rosbag reads a record inside a decompressed chunk without any bounds check (and copies a message's claimed
+  // length out of it): the records must fit in what it decompresses to.
+  std::vector<char> compressed(data_len), plain;
+  bytes.read(data, compressed.data(), data_len);
+  const std::string broken = decompress(compression, compressed, claimed, &plain);
+  if (!broken.empty())
+    return at + " is a chunk that " + broken;
+  MemoryBytes in_chunk(plain);
+  return walkRecords(in_chunk, 0, claimed, "chunk", chunk,
+                     " of the " + compression + " chunk at byte " + std::to_string(pos) + " (decompressed)");
+}
+
+// An index data record (op 0x04, version 1) whose data is [data, data + data_len): count entries of time (8 bytes)
+// and offset (4) into the chunk before it, each of which must be one of that chunk's records. "" or what is wrong.
+std::string indexError(Bytes& bytes, const std::string& header, uint64_t data, uint64_t data_len,
+                       const ChunkRecords& chunk, const std::string& at)
+{
+  const std::string count = headerField(header, "count");
+  if (count.size() != 4 || headerField(header, "ver") != std::string("\x01\x00\x00\x00", 4))
+    return at + " is an index record of an unknown version or without a count";
+  const uint64_t n = le32(reinterpret_cast<const unsigned char*>(count.data()));
+  if (n * 12 != data_len)
+    return at + " is an index record of " + std::to_string(n) + " entries in " + std::to_string(data_len) +
+           " bytes (12 each)";
+  for (uint64_t i = 0; i < n; ++i)
+  {
+    unsigned char offset[4];
+    bytes.read(data + 12 * i + 8, offset, 4);
+    if (!reachesRecord(chunk, le32(offset)))
+      return at + " is an index record whose entry " + std::to_string(i) + " (offset " + std::to_string(le32(offset)) +
+             ") is not a record of the chunk before it";
+  }
+  return std::string();
+}
+
 // The records of [pos, end) of `bytes`: each must fit in the range with its fields; a chunk's records are walked
 // too (a compressed one decompressed), and the index entries after it must each point at one of its records
 // (rosbag reads at an entry's offset without a bounds check).
 // `where` names the range ("file", "chunk"), `within` what the byte offsets count in (a decompressed chunk); *seen
 // (inside a chunk) gets its records' ops, *top (of the file) its records' headers. Returns "" or what is wrong.
 std::string walkRecords(Bytes& bytes, uint64_t pos, uint64_t end, const std::string& where, ChunkRecords* seen,
-                        const std::string& within = std::string(), std::map<uint64_t, std::string>* top = nullptr)
+                        const std::string& within, std::map<uint64_t, std::string>* top)
 {
   ChunkRecords chunk;  // of the last chunk walked here
   while (pos < end)
   {
-    unsigned char len[4];
     const std::string at = "record at byte " + std::to_string(pos) + within;
-    if (end - pos < 4 || !bytes.read(pos, len, 4))
-      return at + " is cut off (" + where + " ends at byte " + std::to_string(end) + ")";
-    const uint64_t header_len = le32(len);
-    if (header_len > end - pos - 4)
-      return at + " claims a " + std::to_string(header_len) + "-byte header, beyond the end of the " + where +
-             " (byte " + std::to_string(end) + ")";
-    std::string header(header_len, '\0');
-    bytes.read(pos + 4, &header[0], header_len);
-    if (!fieldsFit(header))
-      return at + " has a header field longer than its header";
-    if (end - pos - 4 - header_len < 4 || !bytes.read(pos + 4 + header_len, len, 4))
-      return at + " is cut off (" + where + " ends at byte " + std::to_string(end) + ")";
-    const uint64_t data_len = le32(len);
-    if (data_len > end - pos - 8 - header_len)
-      return at + " claims " + std::to_string(data_len) + " bytes of data, beyond the end of the " + where +
-             " (byte " + std::to_string(end) + ")";
+    std::string header;
+    uint64_t data_len = 0;
+    std::string broken = readRecord(bytes, pos, end, where, at, &header, &data_len);
+    if (!broken.empty())
+      return broken;
     const std::string op = headerField(header, "op");
     if (seen)
       (*seen)[pos] = op.size() == 1 ? op[0] : '\0';
-    const uint64_t data = pos + 8 + header_len;
+    const uint64_t data = pos + 8 + header.size();
     if (op == "\x07")
     {
       // rosbag parses a connection record's data as a header too (the connection header: topic, type, ...).
@@ -180,64 +255,13 @@ std::string walkRecords(Bytes& bytes, uint64_t pos, uint64_t end, const std::str
     }
     if (top)
       (*top)[pos] = header;
-    const std::string chunk_size = headerField(header, "size");
-    if (op == "\x05" && chunk_size.size() == 4 && !seen)
-    {
-      // Uncompressed: its data is the chunk. Compressed: at most 4096:1 (bz2 of black frames is ~1700:1).
-      const uint64_t claimed = le32(reinterpret_cast<const unsigned char*>(chunk_size.data()));
-      const std::string compression = headerField(header, "compression");
-      const bool none = compression == "none";
-      const uint64_t limit = none ? data_len : std::min(kMaxChunkBytes, 4096 * data_len + (uint64_t(1) << 20));
-      if (claimed > limit)
-        return at + " is a chunk claiming " + std::to_string(claimed) + " bytes uncompressed from " +
-               std::to_string(data_len) + " (at most " + std::to_string(limit) + ")";
-      chunk.clear();
-      std::string inner;
-      if (none)
-      {
-        ChunkRecords in_file;
-        inner = walkRecords(bytes, data, data + data_len, "chunk", &in_file);
-        for (const auto& r : in_file)
-          chunk[r.first - data] = r.second;
-      }
-      else if (compression != "bz2" && compression != "lz4")
-        return at + " is a chunk of unknown compression '" + compression + "'";  // rosbag's: none, bz2, lz4
-      else
-      {
-        // rosbag reads a record inside a decompressed chunk without any bounds check (and copies a message's
-        // claimed length out of it): the records must fit in what it decompresses to.
-        std::vector<char> compressed(data_len), plain;
-        bytes.read(data, compressed.data(), data_len);
-        inner = decompress(compression, compressed, claimed, &plain);
-        if (!inner.empty())
-          return at + " is a chunk that " + inner;
-        MemoryBytes in_chunk(plain);
-        inner = walkRecords(in_chunk, 0, claimed, "chunk", &chunk,
-                            " of the " + compression + " chunk at byte " + std::to_string(pos) + " (decompressed)");
-      }
-      if (!inner.empty())
-        return inner;
-    }
+    if (op == "\x05" && headerField(header, "size").size() == 4 && !seen)
+      broken = walkChunk(bytes, header, pos, data, data_len, at, &chunk);
     else if (op == "\x04" && !seen)
-    {
-      // Index data (version 1): count entries of time (8 bytes) and offset (4) into the chunk before it.
-      const std::string count = headerField(header, "count");
-      if (count.size() != 4 || headerField(header, "ver") != std::string("\x01\x00\x00\x00", 4))
-        return at + " is an index record of an unknown version or without a count";
-      const uint64_t n = le32(reinterpret_cast<const unsigned char*>(count.data()));
-      if (n * 12 != data_len)
-        return at + " is an index record of " + std::to_string(n) + " entries in " + std::to_string(data_len) +
-               " bytes (12 each)";
-      for (uint64_t i = 0; i < n; ++i)
-      {
-        unsigned char offset[4];
-        bytes.read(data + 12 * i + 8, offset, 4);
-        if (!reachesRecord(chunk, le32(offset)))
-          return at + " is an index record whose entry " + std::to_string(i) + " (offset " +
-                 std::to_string(le32(offset)) + ") is not a record of the chunk before it";
-      }
-    }
-    pos += 8 + header_len + data_len;
+      broken = indexError(bytes, header, data, data_len, chunk, at);
+    if (!broken.empty())
+      return broken;
+    pos += 8 + header.size() + data_len;
   }
   return std::string();
 }
