@@ -338,6 +338,20 @@ class TrackBag(unittest.TestCase):
         self.assertIn('unreadable:      1', r.stdout)
         self.assertEqual([m.header.seq for _, m, _ in self.read(out, '/torso')], [0, 1, 3, 4])
 
+    def test_a_png_file_that_is_not_a_png_is_skipped_before_any_decoder_sees_it(self):
+        # fuzz_track_bag_png's find: 'DICM' at byte 128 made cv::imread hand the file to its DICOM decoder, which
+        # aborted the process (an assertion in gdcm): exit 134 and nothing written.
+        folder = self.png_folder('dicom', self.walk_frames(4))
+        found = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'fuzz', 'regressions',
+                             'fuzz_track_bag_png', 'dicom_magic_aborts_in_gdcm.png')
+        shutil.copy(found, os.path.join(folder, '0001.png'))
+        out = os.path.join(self.tmp, 'dicom.bag')
+        r = self.run_tool('--input', folder, '--output', out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("0001.png' is not a PNG", r.stderr)
+        self.assertIn('unreadable:      1', r.stdout)
+        self.assertEqual([m.header.seq for _, m, _ in self.read(out, '/torso')], [0, 2, 3])
+
     def test_folder_without_pngs_is_a_clear_error(self):
         folder = os.path.join(self.tmp, 'empty')
         os.makedirs(folder)

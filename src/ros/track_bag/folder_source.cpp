@@ -19,7 +19,7 @@ void readPng(const std::string& file, const std_msgs::Header& header, Frame* fra
 {
   frame->image.reset();
   frame->skipped.clear();
-  frame->skipped = pngTooLarge(file);
+  frame->skipped = pngNotDecodable(file);
   if (!frame->skipped.empty())
     return;
   cv::Mat img;
@@ -34,7 +34,7 @@ void readPng(const std::string& file, const std_msgs::Header& header, Frame* fra
   }
   if (img.empty())
   {
-    frame->skipped = "cannot read '" + file + "' (not a PNG, truncated or unreadable)";
+    frame->skipped = "cannot read '" + file + "' (truncated or unreadable)";
     return;
   }
   std::string encoding;

@@ -28,12 +28,14 @@ bool pngHeaderSize(const std::string& file, uint32_t* width, uint32_t* height)
   return true;
 }
 
-// Why a PNG must not be decoded (larger than the tracker's size limit, read from its header), or "".
-std::string pngTooLarge(const std::string& file)
+// Why a file of a PNG folder must not be decoded, or "": it does not start like a PNG (cv::imread picks its decoder
+// by the content, and the DICOM one aborts the process on a malformed file: fuzz_track_bag_png's find), or its
+// header is beyond the tracker's size limit.
+std::string pngNotDecodable(const std::string& file)
 {
   uint32_t w = 0, h = 0;
   if (!pngHeaderSize(file, &w, &h))
-    return std::string();  // not a PNG header: imread reports it
+    return "'" + file + "' is not a PNG (it does not start with the PNG signature and IHDR); not decoded";
   const torso_tracker::PipelineParams limits;
   if (w <= static_cast<uint32_t>(limits.max_image_side) && h <= static_cast<uint32_t>(limits.max_image_side) &&
       static_cast<uint64_t>(w) * h <= static_cast<uint64_t>(limits.max_image_pixels))

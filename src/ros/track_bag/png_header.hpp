@@ -12,8 +12,9 @@ namespace track_bag
 // Width and height from a PNG's IHDR chunk (bytes 16..23 of the file); false if it does not start like a PNG.
 bool pngHeaderSize(const std::string& file, uint32_t* width, uint32_t* height);
 
-// Why a PNG must not be decoded (larger than the tracker's size limit, read from its header), or "".
-std::string pngTooLarge(const std::string& file);
+// Why a file must not be decoded as a PNG (not a PNG by its first bytes, or larger than the tracker's size limit by
+// its header), or "".
+std::string pngNotDecodable(const std::string& file);
 
 }  // namespace track_bag
 }  // namespace torso_tracker
