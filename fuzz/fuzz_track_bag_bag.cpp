@@ -4,34 +4,10 @@
 // escapes and is a crash.
 #include "track_bag_input_fuzz.hpp"
 
-#include <memory>
-#include <stdexcept>
-
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
   const std::string path = fuzz::writeInput(data, size, ".bag");
-  std::unique_ptr<torso_tracker::track_bag::Source> source;
-  try
-  {
-    std::string error;
-    source = torso_tracker::track_bag::openBagSource(path, "/silhouette", &error);
-    if (!error.empty())
-      return 0;
-  }
-  catch (const std::exception&)
-  {
-    return 0;
-  }
-  torso_tracker::track_bag::Frame frame;
-  try
-  {
-    for (int i = 0; i < 64 && source->next(&frame); ++i)
-      fuzz::checkFrame(frame, true);
-  }
-  catch (const std::runtime_error& e)
-  {
-    if (std::string(e.what()).find("cannot read message ") != 0)
-      std::abort();  // not the message track_bag prints
-  }
+  fuzz::readBagFrames(path, "/silhouette", 64,
+                      [](const torso_tracker::track_bag::Frame& frame) { fuzz::checkFrame(frame, true); });
   return 0;
 }

@@ -7,7 +7,6 @@
 
 #include "../src/ros/track_bag/depth_input.hpp"
 
-#include <memory>
 #include <stdexcept>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
@@ -29,33 +28,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     return 0;  // track_bag prints it and exits 1
   for (const auto& info : depth.infos)
     depth.nearest(info->header.stamp);
-  std::unique_ptr<torso_tracker::track_bag::Source> source;
-  try
-  {
-    source = torso_tracker::track_bag::openBagSource(path, "/camera/depth/image_raw", &error);
-    if (!error.empty())
-      return 0;
-  }
-  catch (const std::exception&)
-  {
-    return 0;
-  }
-  torso_tracker::track_bag::Frame frame;
-  try
-  {
-    for (int i = 0; i < 16 && source->next(&frame); ++i)
-    {
-      cv::Mat depth_image;
-      sensor_msgs::Image silhouette;
-      const std::string dropped = depth.apply(frame.image, &depth_image, &silhouette);
-      if (dropped.empty() && (depth_image.empty() || silhouette.data.size() != depth_image.total()))
-        std::abort();
-    }
-  }
-  catch (const std::runtime_error& e)
-  {
-    if (std::string(e.what()).find("cannot read message ") != 0)
-      std::abort();  // not the message track_bag prints
-  }
+  fuzz::readBagFrames(path, "/camera/depth/image_raw", 16, [&depth](const torso_tracker::track_bag::Frame& frame) {
+    cv::Mat depth_image;
+    sensor_msgs::Image silhouette;
+    const std::string dropped = depth.apply(frame.image, &depth_image, &silhouette);
+    if (dropped.empty() && (depth_image.empty() || silhouette.data.size() != depth_image.total()))
+      std::abort();
+  });
   return 0;
 }

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace fuzz
@@ -44,5 +46,36 @@ inline void checkFrame(const torso_tracker::track_bag::Frame& frame, bool from_b
     std::abort();
   if (!error.empty() && !mask.empty())
     std::abort();
+}
+
+// The first max_frames frames of `topic` in the bag at `path`, each given to on_frame, as track_bag reads them:
+// a bag openBagSource refuses (a message, or a std::exception track_bag's main reports) ends it quietly; a corrupted
+// message must be the std::runtime_error naming it (exit 1), any other escape aborts.
+template <typename OnFrame>
+void readBagFrames(const std::string& path, const std::string& topic, int max_frames, OnFrame on_frame)
+{
+  std::unique_ptr<torso_tracker::track_bag::Source> source;
+  try
+  {
+    std::string error;
+    source = torso_tracker::track_bag::openBagSource(path, topic, &error);
+    if (!error.empty())
+      return;
+  }
+  catch (const std::exception&)
+  {
+    return;
+  }
+  torso_tracker::track_bag::Frame frame;
+  try
+  {
+    for (int i = 0; i < max_frames && source->next(&frame); ++i)
+      on_frame(frame);
+  }
+  catch (const std::runtime_error& e)
+  {
+    if (std::string(e.what()).find("cannot read message ") != 0)
+      std::abort();  // not the message track_bag prints
+  }
 }
 }  // namespace fuzz

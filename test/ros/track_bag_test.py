@@ -52,6 +52,12 @@ class TrackBag(unittest.TestCase):
         return subprocess.run([self.exe] + list(args), stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, universal_newlines=True, timeout=180)
 
+    def run_tool_measured(self, *args):
+        """run_tool under /usr/bin/time: the result and the process's peak RSS [kB] (time's last stderr line)."""
+        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe] + list(args), stdin=subprocess.DEVNULL,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=180)
+        return r, int(r.stderr.strip().splitlines()[-1].split('=')[1])
+
     def read(self, path, topic=None):
         with rosbag.Bag(path) as bag:
             return [(topic, msg, t) for topic, msg, t in bag.read_messages(topics=[topic] if topic else None)]
@@ -515,16 +521,13 @@ class TrackBag(unittest.TestCase):
         with open(os.path.join(folder, '0001.png'), 'wb') as f:
             f.write(png)
         out = os.path.join(self.tmp, 'bomb.bag')
-        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe, '--input', folder, '--output', out],
-                           stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           universal_newlines=True, timeout=180)
+        r, maxrss = self.run_tool_measured('--input', folder, '--output', out)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn('0001.png', r.stderr)
         self.assertIn('16000x16000', r.stderr)
         self.assertIn('not decoded', r.stderr)
         self.assertIn('unreadable:      1', r.stdout)
         self.assertEqual([m.header.seq for _, m, _ in self.read(out, '/torso')], [0, 2, 3])
-        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
         self.assertLess(maxrss, 250000, 'track_bag used %d kB: the PNG was decoded' % maxrss)
 
     def test_corrupted_bag_message_is_named_and_leaves_no_partial_output(self):
@@ -608,15 +611,12 @@ class TrackBag(unittest.TestCase):
         found = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'fuzz', 'regressions',
                              'fuzz_track_bag_bag', 'image_data_length_claims_4gb.bag')
         out = os.path.join(self.tmp, 'data_4gb_out.bag')
-        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe, '--input', found, '--output', out],
-                           stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           universal_newlines=True, timeout=180)
+        r, maxrss = self.run_tool_measured('--input', found, '--output', out)
         self.assertEqual(r.returncode, 1, r.stderr)
         self.assertIn("message 1 (counting from 0) on '/silhouette'", r.stderr)
         self.assertIn('its image data claims 4294967231 bytes, beyond the end of the 240-byte message', r.stderr)
         self.assertNotIn('terminate called', r.stderr)
         self.assert_no_output(out)
-        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
         self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed data was allocated' % maxrss)
 
     def test_depth_bag_camera_info_whose_d_claims_4gb_is_named_without_allocating_it(self):
@@ -643,14 +643,12 @@ class TrackBag(unittest.TestCase):
             f.write(bytes(data))
         out = os.path.join(self.tmp, 'depth_d_4gb_out.bag')
         args[3] = out
-        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe] + args, stdin=subprocess.DEVNULL,
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=180)
+        r, maxrss = self.run_tool_measured(*args)
         self.assertEqual(r.returncode, 1, r.stderr)
         self.assertIn("message 1 (counting from 0) on '/camera/depth/camera_info'", r.stderr)
         self.assertIn('its D (distortion) claims 536870911 values of 8 bytes, beyond the end of the', r.stderr)
         self.assertNotIn('terminate called', r.stderr)
         self.assert_no_output(out)
-        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
         self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed D was allocated' % maxrss)
 
     def test_message_record_in_a_compressed_chunk_claiming_400mb_is_refused_before_rosbag_reads_it(self):
@@ -688,14 +686,11 @@ class TrackBag(unittest.TestCase):
         with open(path, 'wb') as f:
             f.write(bytes(data))
         out = os.path.join(self.tmp, 'bz2_record_400mb_out.bag')
-        r = subprocess.run(['/usr/bin/time', '-f', 'maxrss_kb=%M', self.exe, '--input', path, '--output', out],
-                           stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           universal_newlines=True, timeout=180)
+        r, maxrss = self.run_tool_measured('--input', path, '--output', out)
         self.assertEqual(r.returncode, 1, r.stderr)
         self.assertIn('of the bz2 chunk at byte', r.stderr)
         self.assertIn('(decompressed) claims 419430400 bytes of data, beyond the end of the chunk', r.stderr)
         self.assert_no_output(out)
-        maxrss = int(r.stderr.strip().splitlines()[-1].split('=')[1])
         self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed message was allocated' % maxrss)
 
 if __name__ == '__main__':
