@@ -28,6 +28,16 @@ bool pngHeaderSize(const std::string& file, uint32_t* width, uint32_t* height)
   return true;
 }
 
+std::string beyondSizeLimit(const std::string& what, uint64_t width, uint64_t height)
+{
+  const torso_tracker::PipelineParams limits;
+  if (width <= static_cast<uint64_t>(limits.max_image_side) && height <= static_cast<uint64_t>(limits.max_image_side) &&
+      width * height <= static_cast<uint64_t>(limits.max_image_pixels))
+    return std::string();
+  return what + ", beyond the size limit (" + std::to_string(limits.max_image_side) + " px a side, " +
+         std::to_string(limits.max_image_pixels) + " px)";
+}
+
 // Why a file of a PNG folder must not be decoded, or "": it does not start like a PNG (cv::imread picks its decoder
 // by the content, and the DICOM one aborts the process on a malformed file: fuzz_track_bag_png's find), or its
 // header is beyond the tracker's size limit.
@@ -36,13 +46,9 @@ std::string pngNotDecodable(const std::string& file)
   uint32_t w = 0, h = 0;
   if (!pngHeaderSize(file, &w, &h))
     return "'" + file + "' is not a PNG (it does not start with the PNG signature and IHDR); not decoded";
-  const torso_tracker::PipelineParams limits;
-  if (w <= static_cast<uint32_t>(limits.max_image_side) && h <= static_cast<uint32_t>(limits.max_image_side) &&
-      static_cast<uint64_t>(w) * h <= static_cast<uint64_t>(limits.max_image_pixels))
-    return std::string();
-  return "'" + file + "' is " + std::to_string(w) + "x" + std::to_string(h) + " by its header, beyond the size limit (" +
-         std::to_string(limits.max_image_side) + " px a side, " + std::to_string(limits.max_image_pixels) +
-         " px); not decoded";
+  const std::string beyond =
+      beyondSizeLimit("'" + file + "' is " + std::to_string(w) + "x" + std::to_string(h) + " by its header", w, h);
+  return beyond.empty() ? beyond : beyond + "; not decoded";
 }
 
 }  // namespace track_bag

@@ -1,5 +1,7 @@
 #include "source.hpp"
 
+#include "png_header.hpp"
+
 #include <cv_bridge/cv_bridge.h>
 #include <sensor_msgs/image_encodings.h>
 
@@ -57,7 +59,17 @@ public:
     else if (!readFrame(&bgr))
       return false;
     const std_msgs::Header header = syntheticHeader(opt_, index_++, &frame->receive_time);
-    frame->skipped.clear();
+    // A video's header may claim any size (fuzz_track_bag_video: a 32x23832 MJPEG frame): beyond the limit it is
+    // skipped with the reason, as a PNG is.
+    frame->skipped = beyondSizeLimit("frame " + std::to_string(index_ - 1) + " is " + std::to_string(bgr.cols) + "x" +
+                                         std::to_string(bgr.rows),
+                                     static_cast<uint64_t>(bgr.cols), static_cast<uint64_t>(bgr.rows));
+    if (!frame->skipped.empty())
+    {
+      frame->skipped += "; not tracked";
+      frame->image.reset();
+      return true;
+    }
     if (opt_.camera && bgr.depth() == CV_8U && (bgr.channels() == 3 || bgr.channels() == 1))
     {
       const char* encoding = bgr.channels() == 3 ? sensor_msgs::image_encodings::BGR8.c_str() :
