@@ -122,7 +122,7 @@ cv::Mat medianImage(const std::vector<cv::Mat>& frames);
 /// Per pixel, the median of the largest group of frames that agree there (every channel within `radius` of one
 /// frame's value, the frame with most such partners): the background where people stand in fewer frames than it
 /// shows but in more than half of them together (a group at a lamp post and others walking past). Same checks
-/// as medianImage.
+/// as medianImage, and std::invalid_argument for a negative radius.
 cv::Mat densestMedianImage(const std::vector<cv::Mat>& frames, int radius);
 
 /// The background model's classification of `image` against one background image, as MOG2 does it against

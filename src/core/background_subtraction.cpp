@@ -168,41 +168,96 @@ namespace
 {
 constexpr size_t kDensestPartners = 15;
 
-// One pixel's value in the densest group of `n` samples (each `c` channels, src[k] + x): the median, per channel,
-// of the samples within `radius` of the sample with most neighbours.
-void densestMedian(const std::vector<const uchar*>& src, int x, int c, int radius, std::vector<uchar>& v, uchar* out)
+// One thread's work space for rows of the densest median: every sample's channels apart (planar), so that the
+// partner test runs over a row's columns in loops the compiler vectorises (a sample per pixel, as before, took
+// 57 % of a 60-frame `track_bag --camera` run in priming alone).
+struct DensestRows
 {
-  const size_t n = src.size();
-  size_t best = 0;
-  int best_count = -1;
-  auto near = [&](size_t i, size_t j) {
-    for (int k = 0; k < c; ++k)
-      if (std::abs(static_cast<int>(src[i][x + k]) - static_cast<int>(src[j][x + k])) > radius)
-        return false;
-    return true;
-  };
-  // Partners are counted among every step-th sample only (at most kDensestPartners): the group is as large there,
-  // at a fraction of the cost.
+  std::vector<uchar> planes;  ///< sample i, channel k: `cols` bytes from (i * c + k) * cols
+  std::vector<uchar> count, best_count;
+  std::vector<uint32_t> best;  ///< per column: the first sample with the most partners
+  std::vector<uint32_t> group;
+};
+
+// 1 when bytes a and b differ by at most r (written so that the compiler vectorises the loops calling it).
+inline uchar within(uchar a, uchar b, uchar r)
+{
+  const uchar hi = std::max(a, b), lo = std::min(a, b);
+  const uchar d = static_cast<uchar>(hi - lo);
+  return static_cast<uchar>(d <= r);
+}
+
+// count[x] += 1 where samples i and j are within r of each other in every channel (1 or 3) at column x.
+void addPartners(const DensestRows& s, size_t i, size_t j, int c, int cols, uchar r, uchar* count)
+{
+  const size_t w = static_cast<size_t>(cols);
+  const uchar* a = &s.planes[i * static_cast<size_t>(c) * w];
+  const uchar* b = &s.planes[j * static_cast<size_t>(c) * w];
+  if (c == 1)
+    for (int x = 0; x < cols; ++x)
+      count[x] = static_cast<uchar>(count[x] + within(a[x], b[x], r));
+  else
+    for (int x = 0; x < cols; ++x)
+      count[x] = static_cast<uchar>(count[x] + (within(a[x], b[x], r) & within(a[w + x], b[w + x], r) &
+                                                within(a[2 * w + x], b[2 * w + x], r)));
+}
+
+// Per column, the sample with the most partners among every step-th sample (at most kDensestPartners: the group is
+// as large there, at a fraction of the cost); the first of equals.
+void densestSamples(DensestRows& s, size_t n, int c, int cols, uchar r)
+{
   const size_t step = (n + kDensestPartners - 1) / kDensestPartners;
   for (size_t i = 0; i < n; ++i)
   {
-    int count = 0;
+    std::fill(s.count.begin(), s.count.end(), uchar(0));
     for (size_t j = 0; j < n; j += step)
-      count += near(i, j) ? 1 : 0;
-    if (count > best_count)
-    {
-      best_count = count;
-      best = i;
-    }
+      addPartners(s, i, j, c, cols, r, s.count.data());
+    for (int x = 0; x < cols; ++x)
+      if (i == 0 || s.count[x] > s.best_count[x])
+      {
+        s.best_count[x] = s.count[x];
+        s.best[x] = static_cast<uint32_t>(i);
+      }
   }
-  for (int k = 0; k < c; ++k)
+}
+
+// One row: per pixel and channel, the median of the samples within r (every channel) of its densest sample.
+void densestMedianRow(const std::vector<const uchar*>& src, int cols, int c, uchar r, DensestRows& s,
+                      std::vector<uchar>& v, uchar* out)
+{
+  const size_t n = src.size(), w = static_cast<size_t>(cols);
+  s.planes.resize(n * static_cast<size_t>(c) * w);
+  s.count.resize(w);
+  s.best_count.resize(w);
+  s.best.resize(w);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < c; ++k)
+    {
+      uchar* plane = &s.planes[(i * static_cast<size_t>(c) + k) * w];
+      for (int x = 0; x < cols; ++x)
+        plane[x] = src[i][x * c + k];
+    }
+  densestSamples(s, n, c, cols, r);
+  auto plane = [&](size_t i, int k) { return &s.planes[(i * static_cast<size_t>(c) + k) * w]; };
+  for (int x = 0; x < cols; ++x)
   {
-    v.clear();
-    for (size_t j = 0; j < n; ++j)
-      if (near(best, j))
-        v.push_back(src[j][x + k]);
-    std::nth_element(v.begin(), v.begin() + static_cast<long>((v.size() - 1) / 2), v.end());
-    out[x + k] = v[(v.size() - 1) / 2];
+    s.group.clear();  // the samples within r of the densest one, found once for all channels
+    for (size_t j = 0, b = s.best[x]; j < n; ++j)
+    {
+      bool near = true;
+      for (int k = 0; k < c && near; ++k)
+        near = std::abs(static_cast<int>(plane(b, k)[x]) - static_cast<int>(plane(j, k)[x])) <= r;
+      if (near)
+        s.group.push_back(static_cast<uint32_t>(j));
+    }
+    for (int k = 0; k < c; ++k)
+    {
+      v.clear();
+      for (const uint32_t j : s.group)
+        v.push_back(plane(j, k)[x]);
+      std::nth_element(v.begin(), v.begin() + static_cast<long>((v.size() - 1) / 2), v.end());
+      out[x * c + k] = v[(v.size() - 1) / 2];
+    }
   }
 }
 }  // namespace
@@ -210,19 +265,22 @@ void densestMedian(const std::vector<const uchar*>& src, int x, int c, int radiu
 cv::Mat densestMedianImage(const std::vector<cv::Mat>& frames, int radius)
 {
   checkFrames(frames, "densestMedianImage");
+  if (radius < 0)
+    throw std::invalid_argument("densestMedianImage: radius must be >= 0");
   const cv::Mat& check = frames.front();
   cv::Mat out(check.size(), check.type());
   const int c = check.channels();
+  const uchar r = static_cast<uchar>(std::min(radius, 255));  // differences of bytes are at most 255
   cv::parallel_for_(cv::Range(0, check.rows), [&](const cv::Range& rows) {
     std::vector<const uchar*> src(frames.size());
     std::vector<uchar> v;
     v.reserve(frames.size());
+    DensestRows work;
     for (int y = rows.start; y < rows.end; ++y)
     {
       for (size_t k = 0; k < frames.size(); ++k)
         src[k] = frames[k].ptr<uchar>(y);
-      for (int x = 0; x < check.cols * c; x += c)
-        densestMedian(src, x, c, radius, v, out.ptr<uchar>(y));
+      densestMedianRow(src, check.cols, c, r, work, v, out.ptr<uchar>(y));
     }
   });
   return out;

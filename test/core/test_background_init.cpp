@@ -184,6 +184,7 @@ TEST(BackgroundInit, DensestMedianIsTheBackgroundWhereDifferentPeopleCoverMoreTh
   EXPECT_EQ(cv::countNonZero(medianImage(frames).reshape(1) != 60), 0);  // the median is the second person
   EXPECT_EQ(cv::countNonZero(densestMedianImage(frames, 20).reshape(1) != 100), 0);
   EXPECT_THROW(densestMedianImage({}, 20), std::invalid_argument);
+  EXPECT_THROW(densestMedianImage(frames, -1), std::invalid_argument);  // no sample would be its own partner
 }
 
 // The offline start uses it: a pixel where two people stood through 60 % of the priming frames is not a ghost.
