@@ -54,7 +54,7 @@ std::string readModel(const cv::FileStorage& fs, ConfidenceModel* model)
       return err;
   }
   const cv::FileNode bias = fs["bias"];
-  if (bias.empty() || !bias.isReal() && !bias.isInt())
+  if (bias.empty() || (!bias.isReal() && !bias.isInt()))
     return "confidence model: 'bias' missing or not a number";
   m.bias = static_cast<double>(bias);
   if (!std::isfinite(m.bias))
