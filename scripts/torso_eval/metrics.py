@@ -29,6 +29,50 @@ def iou(a, b):
     return inter / float(a[2] * a[3] + b[2] * b[3] - inter)
 
 
+EDGES = ('left', 'right', 'top', 'bottom')
+
+
+def edge_errors(pred, true):
+    """Signed offsets of the predicted box's edges from the true box's, both as (x, y, w, h) in pixel-extent
+    coordinates (a box covers [x, x + w) x [y, y + h), as iou() reads it): left, right, top, bottom in px,
+    positive = the edge lies right of / below the true one; None when either box is empty."""
+    if is_empty(pred) or is_empty(true):
+        return None
+    return {'left': pred[0] - true[0], 'right': (pred[0] + pred[2]) - (true[0] + true[2]),
+            'top': pred[1] - true[1], 'bottom': (pred[1] + pred[3]) - (true[1] + true[3])}
+
+
+def edge_bias(pairs):
+    """Mean signed edge offsets of (pred, true) box pairs (empty ones skipped): per edge in px and as a fraction
+    of the true box's width (left, right) or height (top, bottom), and the width / height / centre errors.
+    {'n': 0} when no pair has two boxes."""
+    rows = [(edge_errors(p, t), t) for p, t in pairs]
+    rows = [(e, t) for e, t in rows if e is not None]
+    out = {'n': len(rows)}
+    if not rows:
+        return out
+    for edge in EDGES:
+        size = 2 if edge in ('left', 'right') else 3
+        out[edge] = sum(e[edge] for e, _ in rows) / len(rows)
+        out[edge + '_frac'] = sum(e[edge] / float(t[size]) for e, t in rows) / len(rows)
+    out['width'] = out['right'] - out['left']
+    out['height'] = out['bottom'] - out['top']
+    out['centre_x'] = 0.5 * (out['left'] + out['right'])
+    out['centre_y'] = 0.5 * (out['top'] + out['bottom'])
+    return out
+
+
+def edge_bias_line(bias):
+    """One line of edge_bias(): 'left -2.5 px (-0.12 w), right ...'."""
+    if not bias.get('n'):
+        return 'edges: no pairs'
+    return ('edges (%d boxes, box - truth, + = right/down): left %+.2f px (%+.3f w), right %+.2f px (%+.3f w), '
+            'top %+.2f px (%+.3f h), bottom %+.2f px (%+.3f h); width %+.2f, height %+.2f, centre x %+.2f, y %+.2f px'
+            % (bias['n'], bias['left'], bias['left_frac'], bias['right'], bias['right_frac'], bias['top'],
+               bias['top_frac'], bias['bottom'], bias['bottom_frac'], bias['width'], bias['height'],
+               bias['centre_x'], bias['centre_y']))
+
+
 def centre_error(pred, true):
     """Distance between box centres over the true box's height."""
     dx = (pred[0] + pred[2] / 2.0) - (true[0] + true[2] / 2.0)

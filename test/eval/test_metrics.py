@@ -11,6 +11,26 @@ from torso_eval.baselines import Anthropometric, largest_component_box, polygon_
 import numpy as np  # noqa: E402
 
 
+class EdgeBias(unittest.TestCase):
+    def test_signed_edge_offsets_in_px_and_as_a_share_of_the_true_box(self):
+        # Box 2 px left and 1 px right of a 20 x 40 truth: 3 px too wide, its centre 0.5 px left.
+        e = metrics.edge_errors((8, 10, 23, 41), (10, 10, 20, 40))
+        self.assertEqual(e, {'left': -2, 'right': 1, 'top': 0, 'bottom': 1})
+        b = metrics.edge_bias([((8, 10, 23, 41), (10, 10, 20, 40)), ((12, 8, 20, 40), (10, 10, 20, 40)),
+                               (None, (10, 10, 20, 40)), ((1, 1, 5, 5), (0, 0, 0, 0))])
+        self.assertEqual(b['n'], 2)   # boxes missing on either side are skipped
+        self.assertAlmostEqual(b['left'], 0.0)
+        self.assertAlmostEqual(b['right'], 1.5)
+        self.assertAlmostEqual(b['left_frac'], 0.0)
+        self.assertAlmostEqual(b['right_frac'], 1.5 / 20)
+        self.assertAlmostEqual(b['top'], -1.0)
+        self.assertAlmostEqual(b['bottom_frac'], -0.5 / 40)
+        self.assertAlmostEqual(b['width'], 1.5)
+        self.assertAlmostEqual(b['centre_x'], 0.75)
+        self.assertEqual(metrics.edge_bias([]), {'n': 0})
+        self.assertIn('left +0.00 px', metrics.edge_bias_line(b))
+
+
 class IoU(unittest.TestCase):
     def test_overlapping_boxes(self):
         # 10x10 boxes offset by (5, 5): overlap 5x5 = 25, union 100 + 100 - 25 = 175.
