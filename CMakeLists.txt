@@ -69,7 +69,8 @@ add_library(torso_tracker_core
   src/core/depth_silhouette.cpp   # depth front end (issue 18): depth image -> silhouette
   src/core/depth_classify_avx2.cpp  # its AVX2 kernel (chosen at run time)
   src/core/binary_morphology.cpp  # its opening and closing on bit images
-  src/core/torso_position.cpp)    # deprojection of the torso into 3-D (issue 18)
+  src/core/torso_position.cpp     # deprojection of the torso into 3-D (issue 18)
+  src/core/pixel_box.cpp)         # a box's pixels: the core's pixel-centre coordinates -> pixel counts (issue 15)
 # The depth front end's AVX2 kernel: only that file gets -mavx2 (no FMA, no contraction: the scalar rules'
 # rounding); elsewhere it compiles to stubs and the baseline SIMD runs.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -1,5 +1,7 @@
 #include <torso_tracker/ros/conversions.hpp>
 
+#include <torso_tracker/pixel_box.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -9,13 +11,27 @@ namespace torso_tracker
 sensor_msgs::RegionOfInterest toRoi(const cv::Rect2f& box, int image_width, int image_height)
 {
   sensor_msgs::RegionOfInterest roi;  // all zeros = no box
-  if (!std::isfinite(box.x) || !std::isfinite(box.y) || !std::isfinite(box.width) || !std::isfinite(box.height) ||
-      !(box.width > 0.f) || !(box.height > 0.f) || image_width <= 0 || image_height <= 0)
+  const cv::Rect pixels = pixelBox(box, cv::Size(image_width, image_height));
+  if (pixels.empty())
     return roi;
-  const double x0 = std::max(0.0, std::floor(static_cast<double>(box.x)));
-  const double y0 = std::max(0.0, std::floor(static_cast<double>(box.y)));
-  const double x1 = std::min(static_cast<double>(image_width), std::ceil(static_cast<double>(box.x) + box.width));
-  const double y1 = std::min(static_cast<double>(image_height), std::ceil(static_cast<double>(box.y) + box.height));
+  roi.x_offset = static_cast<uint32_t>(pixels.x);
+  roi.y_offset = static_cast<uint32_t>(pixels.y);
+  roi.width = static_cast<uint32_t>(pixels.width);
+  roi.height = static_cast<uint32_t>(pixels.height);
+  roi.do_rectify = false;
+  return roi;
+}
+
+sensor_msgs::RegionOfInterest pixelRectToRoi(const cv::Rect2f& rect, int image_width, int image_height)
+{
+  sensor_msgs::RegionOfInterest roi;  // all zeros = no box
+  if (!std::isfinite(rect.x) || !std::isfinite(rect.y) || !std::isfinite(rect.width) || !std::isfinite(rect.height) ||
+      !(rect.width > 0.f) || !(rect.height > 0.f) || image_width <= 0 || image_height <= 0)
+    return roi;
+  const double x0 = std::max(0.0, std::floor(static_cast<double>(rect.x)));
+  const double y0 = std::max(0.0, std::floor(static_cast<double>(rect.y)));
+  const double x1 = std::min(static_cast<double>(image_width), std::ceil(static_cast<double>(rect.x) + rect.width));
+  const double y1 = std::min(static_cast<double>(image_height), std::ceil(static_cast<double>(rect.y) + rect.height));
   if (!(x1 > x0) || !(y1 > y0))
     return roi;
   roi.x_offset = static_cast<uint32_t>(x0);
@@ -115,7 +131,7 @@ TrackedTorso toMsg(const FigureResult& figure, int image_width, int image_height
   TrackedTorso msg;
   msg.track_id = figure.track_id;
   msg.state = toString(figure.state);
-  msg.figure_box = toRoi(figure.figure_box, image_width, image_height);
+  msg.figure_box = pixelRectToRoi(figure.figure_box, image_width, image_height);  // cv::boundingRect: counts pixels
   msg.age = static_cast<uint32_t>(std::max(0, figure.age));
   msg.missed = static_cast<uint32_t>(std::max(0, figure.missed));
   fillTorso(figure.segmentation, figure.torso, image_width, image_height, &msg);

@@ -273,14 +273,52 @@ TEST(ImageCheck, DepthEncodingsNeedWholeChannelsPerStep)
 
 // ---- conversions ---------------------------------------------------------------------------------
 
-TEST(Conversions, RoiCoversTheBoxWithWholePixels)
+TEST(Conversions, RoiHoldsThePixelsWhoseCentresLieInTheBox)
 {
+  // The core puts pixel i's centre at i: [10.4, 15.6] holds the centres of columns 11..15, [20.6, 27.6] rows 21..27.
   const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(10.4f, 20.6f, 5.2f, 7.0f), 100, 100);
+  EXPECT_EQ(roi.x_offset, 11u);
+  EXPECT_EQ(roi.y_offset, 21u);
+  EXPECT_EQ(roi.width, 5u);
+  EXPECT_EQ(roi.height, 7u);
+  EXPECT_FALSE(roi.do_rectify);
+}
+
+// Issue 15 (the camera box sat left of the labels): a torso box whose sides are a silhouette's contour through the
+// centres of columns 10..29 and rows 20..29 is those pixels. floor / ceil published columns 10..28: the box lost its
+// right column and sat half a pixel left of the figure, on every path (vtest 0-299: the best boxes' centre 0.80 px left
+// of the labels' before, 0.30 px after).
+TEST(Conversions, RoiOfABoxOnAContourHoldsTheColumnsAndRowsTheContourRunsThrough)
+{
+  const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(10.f, 20.f, 19.f, 9.f), 100, 100);
   EXPECT_EQ(roi.x_offset, 10u);
   EXPECT_EQ(roi.y_offset, 20u);
-  EXPECT_EQ(roi.width, 6u);   // 10 .. ceil(15.6) = 16
-  EXPECT_EQ(roi.height, 8u);  // 20 .. ceil(27.6) = 28
-  EXPECT_FALSE(roi.do_rectify);
+  EXPECT_EQ(roi.width, 20u);
+  EXPECT_EQ(roi.height, 10u);
+  // Over boxes at every sub-pixel offset and size, the ROI is centred on the box (+ half a pixel: the ROI's [x, x +
+  // width) puts pixel i at [i, i + 1)) and as large as it on average: its edges are the nearest, no bias either way
+  // (floor / ceil: 0.5 px left, 1 px wider).
+  double centre = 0.0, size = 0.0;
+  int n = 0;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j, ++n)
+    {
+      const cv::Rect2f box(30.f + 0.025f * static_cast<float>(i), 30.f, 12.f + 0.025f * static_cast<float>(j), 5.f);
+      const sensor_msgs::RegionOfInterest r = toRoi(box, 100, 100);
+      centre += (r.x_offset + 0.5 * r.width) - (box.x + 0.5 * box.width + 0.5);
+      size += static_cast<double>(r.width) - box.width;
+    }
+  EXPECT_NEAR(centre / n, 0.0, 0.02);
+  EXPECT_NEAR(size / n, 0.0, 0.02);
+}
+
+TEST(Conversions, ABoxBetweenTwoPixelCentresGetsThePixelItsCentreLiesIn)
+{
+  const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(10.1f, 20.6f, 0.3f, 0.3f), 100, 100);
+  EXPECT_EQ(roi.x_offset, 10u);
+  EXPECT_EQ(roi.y_offset, 21u);
+  EXPECT_EQ(roi.width, 1u);
+  EXPECT_EQ(roi.height, 1u);
 }
 
 TEST(Conversions, RoiIsClippedToTheImage)
@@ -288,7 +326,7 @@ TEST(Conversions, RoiIsClippedToTheImage)
   const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(-5.f, 90.f, 20.f, 20.f), 100, 95);
   EXPECT_EQ(roi.x_offset, 0u);
   EXPECT_EQ(roi.y_offset, 90u);
-  EXPECT_EQ(roi.width, 15u);
+  EXPECT_EQ(roi.width, 16u);  // the centres of columns 0..15
   EXPECT_EQ(roi.height, 5u);
 }
 
@@ -378,8 +416,8 @@ TEST(Conversions, TorsoStampedCopiesHeaderSegmentsBoxAndConfidence)
   EXPECT_EQ(msg.torso_segment, 0);
   EXPECT_EQ(msg.box.x_offset, 10u);
   EXPECT_EQ(msg.box.y_offset, 10u);
-  EXPECT_EQ(msg.box.width, 20u);
-  EXPECT_EQ(msg.box.height, 15u);
+  EXPECT_EQ(msg.box.width, 21u);   // the box [10, 30] x [10, 25] holds the centres of columns 10..30, rows 10..25
+  EXPECT_EQ(msg.box.height, 16u);
   EXPECT_FLOAT_EQ(msg.confidence, 0.8f);
 }
 
@@ -470,8 +508,8 @@ TEST(Conversions, TorsoArrayHoldsConfirmedTracksInIdOrderAndIndexesThePrimary)
   ASSERT_EQ(msg.torsos[1].segments.size(), 2u);
   EXPECT_EQ(msg.torsos[1].torso_segment, 1);
   EXPECT_EQ(msg.torsos[1].box.x_offset, 65u);
-  EXPECT_EQ(msg.torsos[1].box.width, 20u);
-  EXPECT_EQ(msg.torsos[1].figure_box.x_offset, 60u);
+  EXPECT_EQ(msg.torsos[1].box.width, 21u);  // the torso box's pixel centres (pixelBox)
+  EXPECT_EQ(msg.torsos[1].figure_box.x_offset, 60u);  // the figure box counts pixels already
   EXPECT_EQ(msg.torsos[1].figure_box.height, 60u);
   EXPECT_FLOAT_EQ(msg.torsos[1].confidence, 0.5f);
 

@@ -13,9 +13,12 @@
 namespace torso_tracker
 {
 
-/// Box -> ROI clipped to a width x height image: floor of the top-left, ceil of the bottom-right.
-/// An empty or fully outside box gives all zeros.
+/// Box -> ROI clipped to a width x height image: the pixels whose centres lie in the box (pixelBox, pixel_box.hpp:
+/// the core puts pixel (i, j)'s centre at (i, j), the ROI counts pixels). An empty or fully outside box gives all zeros.
 sensor_msgs::RegionOfInterest toRoi(const cv::Rect2f& box, int image_width, int image_height);
+/// A rectangle that already counts pixels (a figure box: cv::boundingRect, moved by a prediction) -> ROI clipped to
+/// the image: floor of the top-left, ceil of the bottom-right. An empty or fully outside rectangle gives all zeros.
+sensor_msgs::RegionOfInterest pixelRectToRoi(const cv::Rect2f& rect, int image_width, int image_height);
 cv::Rect2f fromRoi(const sensor_msgs::RegionOfInterest& roi);
 
 /// Closed outline (last -> first implied) as a Polygon with z = 0.
