@@ -55,15 +55,17 @@ perf-camera: perf-build
 
 # In make test (test-camera-video): the camera path on vtest.avi frames 0-299 against the by-eye labels
 # (track_bag --camera with config/camera.yaml and the scoring, about 10 s), with floors below what was measured
-# (docs/camera_front_end.md: mean IoU 0.700, IoU >= 0.5 on 96 %, 0 held entries >= 0.1, mean id share 0.99);
-# without box_median_frames (config/camera.yaml) it measured 0.692 / 94 % and fails both box floors;
-# without the front end's vertical opening (open_vertical 0) it measured 0.676 / 93 % and fails both box floors;
-# the silhouette defaults without config/camera.yaml (no early publishing, the anatomical box) measure 0.628 / 89 %
-# and fail both; without the colours (appearance_weight 0) the id share is 0.93 (B on two ids) and fails its floor.
+# (docs/camera_front_end.md, issue 15 seventh round: mean IoU 0.721, IoU >= 0.5 on 95 % = 96 of 101, 0 held
+# entries >= 0.1, mean id share 0.99). Before that round (the ROI floor / ceil of the box, half a pixel left and a
+# pixel wider than it; torso_top 0.17) it measured 0.700 and fails the mean IoU floor; with the ROI fixed but
+# torso_top 0.17 0.706 fails it too. Without box_median_frames (config/camera.yaml) it measures 0.714 / 92 % and
+# fails both box floors; without the front end's vertical opening (open_vertical 0) 0.717 / 94 %: the success
+# floor; the silhouette defaults without config/camera.yaml (no early publishing, the anatomical box) 0.626 / 88 %
+# fail both; without the colours (appearance_weight 0) the mean id share is 0.94 and fails its floor.
 # Then identities on a generated scene of two people crossing (cross_two, training seed 2, 30 + 90 frames; the bag is
 # generated once into the build folder, about 20 s): mean id share 0.95 measured, 0.53 without the colours.
 TEST_HOOKS += test-camera-video
-CAMERA_VIDEO_IOU_FLOOR ?= 0.695
+CAMERA_VIDEO_IOU_FLOOR ?= 0.715
 CAMERA_VIDEO_SUCCESS_FLOOR ?= 0.95
 CAMERA_VIDEO_ID_SHARE_FLOOR ?= 0.97
 CAMERA_SCENE_ID_SHARE_FLOOR ?= 0.85

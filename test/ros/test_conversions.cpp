@@ -670,6 +670,25 @@ TEST(Parameters, DefaultYamlFileEqualsTheCfgDefaults)
   EXPECT_EQ(a, b);
 }
 
+// Issue 15 (the camera box was 3.4 px too wide on vtest 0-299): the tracker's preprocessing blurs the silhouette
+// (sigma 1.5, a 7 px kernel) and thresholds it; at the silhouette default 80 the first pixel outside a straight edge
+// (93 of 255 there: the kernel's weights at 1..3 px) becomes figure, so every figure grows a pixel on every side. The
+// camera path (config/camera.yaml over config/default.yaml) keeps an edge where the front end put it.
+TEST(Parameters, TheCameraPathsPreprocessingKeepsAStraightSilhouetteEdgeWhereItIs)
+{
+  TorsoTrackerConfig config = defaultConfig();
+  ASSERT_EQ(loadConfigFile(std::string(TORSO_TRACKER_SOURCE_DIR) + "/config/default.yaml", &config), "");
+  const PipelineParams silhouette_path = toPipelineParams(config);
+  ASSERT_EQ(loadConfigFile(std::string(TORSO_TRACKER_SOURCE_DIR) + "/config/camera.yaml", &config), "");
+  const PipelineParams camera_path = toPipelineParams(config);
+  cv::Mat image = cv::Mat::zeros(200, 120, CV_8UC1);
+  const cv::Rect figure(40, 30, 20, 120);  // columns 40..59, rows 30..149
+  image(figure).setTo(255);
+  EXPECT_EQ(preprocess(image, camera_path.preprocess).figure_box, figure);
+  // What the silhouette path still does (its box proportions were fitted with it).
+  EXPECT_EQ(preprocess(image, silhouette_path.preprocess).figure_box, cv::Rect(39, 29, 22, 122));
+}
+
 TEST(Parameters, YamlFileOverridesOnlyItsKeys)
 {
   const std::string path = writeTemp("partial.yaml", "sigma: 2\nuse_matching: false\nnum_segments: 4\nlazy: false\n");
