@@ -31,7 +31,7 @@ regression: true
 max_missed_frames: 10
 tracker_method: 1  # 0 Thesis, 1 Improved
 box_model: 1  # 0 Bounding, 1 Equivalent
-torso_top: 0.18
+torso_top: 0.175
 torso_bottom: 0.48
 torso_half_width: 1.05
 head_band: 0.5

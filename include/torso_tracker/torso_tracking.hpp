@@ -29,7 +29,7 @@ struct TrackerParams
 {
   TrackerMethod method = TrackerMethod::Improved;  ///< which box is reported (the thesis variant stays selectable)
   double torso_half_width = 1.05;   ///< Improved: torso half-width cap in maximal-ball radii
-  double torso_top = 0.18;          ///< Improved: torso top (neck base) as a fraction of the figure height
+  double torso_top = 0.175;         ///< Improved: torso top (neck base) as a fraction of the figure height
   double torso_bottom = 0.48;       ///< Improved: torso bottom (hips) as a fraction of the figure height
   double head_band = 0.5;           ///< Improved: the figure's top is read within +- this many radii of the ball
   double run_weight = 0.7;          ///< Improved: weight of the rows' silhouette runs in the box's sides (0: off)

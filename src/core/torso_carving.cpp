@@ -18,7 +18,8 @@ constexpr double kMinArmWidth = 0.3;  // of the torso segment's ball radius
 // The torso's own columns are narrower than the box, whose sides are read from the silhouette's rows (an arm
 // against the body widens them), and the pelvis reaches below it: the cut runs kInset of the box's width
 // inside each side and kPelvis of its height below it (chosen on training seeds 1-3 of the generator: 0.1 of a
-// 0.18-0.49 box; 0.133 of the 0.18-0.48 one ends the cut at the same 0.52 of the figure height).
+// 0.18-0.49 box; 0.133 of the 0.18-0.48 one ends the cut at the same 0.52 of the figure height, and of the 0.175-0.48
+// one at 0.52 too).
 constexpr float kInset = 0.1f;
 constexpr float kPelvis = 0.133f;
 constexpr double kOutlineTolerance = 0.5;  // px: a piece's outline simplified from its pixel contour

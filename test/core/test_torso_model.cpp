@@ -299,7 +299,8 @@ Segmentation proportionFigure()
 
 TEST(TorsoModelProportion, SpansTheFigureHeightFractionsAndCapsTheWidthAtTheBall)
 {
-  TrackerParams p;  // half width 1.05 r, top 0.18 H, bottom 0.48 H
+  TrackerParams p;  // half width 1.05 r, bottom 0.48 H
+  p.torso_top = 0.18;  // the worked values below (the default is 0.175)
   p.run_weight = 0.0;
   int index = -1;
   const cv::Rect2f b = bodyProportionBox(proportionFigure(), p, &index);
@@ -333,6 +334,7 @@ Segmentation leaningProportionFigure(float degrees)
 TEST(TorsoModelProportion, ALeaningBodyIsBoxedAlongItsAxis)
 {
   TrackerParams p;  // lean_min_angle 25
+  p.torso_top = 0.18;
   p.run_weight = 0.0;
   // Upright frame: x 50 -+ 10.5 (centred on the ball, the cap), y 18..48; its corners turned by 40 degrees
   // about (50, 30): (49.67, 14.06), (65.76, 27.56), (30.39, 37.04), (46.47, 50.54).
@@ -427,6 +429,7 @@ TEST(TorsoModelProportion, RowRunsPullTheSidesTowardsTheSilhouette)
 {
   // The body below the head is 40 px wide (x 30..70); the ball caps the box at 21 px (39.5..60.5).
   TrackerParams p;
+  p.torso_top = 0.18;
   p.run_weight = 1.0;
   cv::Rect2f b = bodyProportionBox(proportionFigure(), p);
   EXPECT_NEAR(b.x, 30.f, 1e-3);

@@ -50,7 +50,7 @@ class LaunchParams(unittest.TestCase):
     def test_bad_values_of_a_launch_yaml_are_rejected_alone_and_good_ones_applied(self):
         cfg = config(HOSTILE)
         expected = {'sigma': 1.5, 'threshold': 80, 'num_segments': 6, 'max_figures': 12, 'run_quantile': 0.55,
-                    'torso_top': 0.18, 'torso_bottom': 0.48, 'max_missed_frames': 5, 'hold_frames': 12}
+                    'torso_top': 0.175, 'torso_bottom': 0.48, 'max_missed_frames': 5, 'hold_frames': 12}
         for name, value in expected.items():
             self.assertEqual(cfg[name], value, name)
         self.expect_server_is_config(HOSTILE)
@@ -74,8 +74,8 @@ class LaunchParams(unittest.TestCase):
         self.assertEqual(answer['sigma'], 2.0)
         self.assertEqual(answer['hold_frames'], 20)
         answer = client.update_configuration({'torso_top': 0.9})
-        self.assertEqual(answer['torso_top'], 0.18)
-        self.assertEqual(config(HOSTILE)['torso_top'], 0.18)
+        self.assertEqual(answer['torso_top'], 0.175)
+        self.assertEqual(config(HOSTILE)['torso_top'], 0.175)
         self.assertEqual(config(HOSTILE)['sigma'], 2.0)
         self.expect_server_is_config(HOSTILE)
         client.update_configuration({'sigma': 1.5, 'hold_frames': 12})
