@@ -60,6 +60,7 @@ add_library(torso_tracker_core
   src/core/body_labelling.cpp
   src/core/torso_carving.cpp
   src/core/inscribed_ball.cpp     # torso carving's chamfer ball without the distance image (issue 16)
+  src/core/outer_contour.cpp      # its pieces' outlines traced without findContours' scan (issue 16)
   src/core/appearance.cpp        # colour of a figure for the association (issue 15)
   src/core/figure_tracking.cpp
   src/core/pipeline.cpp

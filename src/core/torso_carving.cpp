@@ -1,5 +1,6 @@
 #include <torso_tracker/torso_carving.hpp>
 #include <torso_tracker/inscribed_ball.hpp>
+#include <torso_tracker/outer_contour.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -337,22 +338,35 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px
   return out;
 }
 
+// The pixel outline of the piece in `mask`: traced when it is one component (a label's pixels), else the longest
+// of findContours'. Points into per-thread buffers, valid until the next call; null when the mask is empty.
+const std::vector<cv::Point>* pieceContour(const cv::Mat& mask, bool one_component)
+{
+  thread_local std::vector<cv::Point> traced;
+  thread_local std::vector<std::vector<cv::Point>> contours;
+  if (one_component && outerContour(mask, traced))
+    return &traced;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);  // reads a bordered copy
+  if (contours.empty())
+    return nullptr;
+  return &*std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+}
+
 // A segment of a piece: outline, pixel area, centroid, moments rectangle and maximal inscribed ball. `mask` is
-// the piece over its bounds with a margin (withMargin), whose pixel (0, 0) is image pixel `offset`; m its moments.
-Segment segmentOf(const cv::Mat& mask, const cv::Point& offset, const cv::Moments& m)
+// the piece over its bounds with a margin (withMargin), whose pixel (0, 0) is image pixel `offset`; m its moments;
+// one_component: the mask is one label's pixels.
+Segment segmentOf(const cv::Mat& mask, const cv::Point& offset, const cv::Moments& m, bool one_component)
 {
   Segment s;
   if (mask.empty())
     return s;
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);  // reads a bordered copy
-  if (contours.empty())
+  const std::vector<cv::Point>* c = pieceContour(mask, one_component);
+  if (!c)
     return s;
-  const auto& c = *std::max_element(contours.begin(), contours.end(),
-                                    [](const auto& a, const auto& b) { return a.size() < b.size(); });
-  std::vector<cv::Point> simple;
-  cv::approxPolyDP(c, simple, kOutlineTolerance, true);  // the pixel staircase is not the shape
-  for (const cv::Point& p : simple.size() >= 3 ? simple : c)
+  thread_local std::vector<cv::Point> simple;
+  cv::approxPolyDP(*c, simple, kOutlineTolerance, true);  // the pixel staircase is not the shape
+  s.outline.reserve(simple.size() >= 3 ? simple.size() : c->size());
+  for (const cv::Point& p : simple.size() >= 3 ? simple : *c)
     s.outline.emplace_back(static_cast<float>(p.x + offset.x), static_cast<float>(p.y + offset.y));
   s.area = m.m00;
   const cv::Point2f g(static_cast<float>(m.m10 / m.m00), static_cast<float>(m.m01 / m.m00));
@@ -429,12 +443,12 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
       pieces.push_back(insidePiece(inside, i, comp[i]));  // cut off from the kept piece by the others
   Cut cut;
   const Piece kept = insidePiece(inside, main, comp[main]);
-  cut.segments.push_back(segmentOf(kept.mask, roi.tl() + kept.at.tl(), kept.moments));
+  cut.segments.push_back(segmentOf(kept.mask, roi.tl() + kept.at.tl(), kept.moments, true));
   cut.segments.back().label = segment.label;
   cut.sides.push_back(kInside);
   for (const Piece& p : pieces)
   {
-    cut.segments.push_back(segmentOf(p.mask, roi.tl() + p.at.tl(), p.moments));
+    cut.segments.push_back(segmentOf(p.mask, roi.tl() + p.at.tl(), p.moments, true));
     cut.sides.push_back(p.side);
   }
   // The contour samples go to the piece that covers them, the rest stay with the kept piece.
@@ -523,7 +537,7 @@ Segment united(const Segment& a, const Segment& b)
   fillOutline(mask, b.outline, roi.tl());
   const cv::Rect bounds = cv::boundingRect(mask);
   const cv::Rect sub = withMargin(bounds, mask.size());
-  Segment out = bounds.area() > 0 ? segmentOf(mask(sub), roi.tl() + sub.tl(), cv::moments(mask(sub), true)) : Segment();
+  Segment out = bounds.area() > 0 ? segmentOf(mask(sub), roi.tl() + sub.tl(), cv::moments(mask(sub), true), false) : Segment();
   out.label = a.label;
   out.samples = a.samples;
   out.samples.insert(out.samples.end(), b.samples.begin(), b.samples.end());
