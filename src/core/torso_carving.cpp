@@ -1,6 +1,7 @@
 #include <torso_tracker/torso_carving.hpp>
 #include <torso_tracker/inscribed_ball.hpp>
 #include <torso_tracker/outer_contour.hpp>
+#include <torso_tracker/work_buffers.hpp>
 
 #include <opencv2/imgproc.hpp>
 
@@ -142,12 +143,39 @@ void fillOutline(cv::Mat& img, const std::vector<cv::Point2f>& outline, const cv
   cv::fillPoly(img, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, 4);
 }
 
+// Per-thread images of one cut (its side image and its pieces' masks): views into kept buffers, valid until the
+// next cut; buffers above kKeepBytes are not kept past the cut (issue 19).
+struct CutImages
+{
+  std::vector<cv::Mat> buffers;
+  size_t used = 0;
+  cv::Mat zeros(const cv::Size& size)
+  {
+    if (used == buffers.size())
+      buffers.emplace_back();
+    cv::Mat& b = buffers[used++];
+    if (b.rows < size.height || b.cols < size.width)
+      b.create(std::max(b.rows, size.height), std::max(b.cols, size.width), CV_8UC1);
+    cv::Mat view = b(cv::Rect(cv::Point(), size));
+    view.setTo(0);
+    return view;
+  }
+  void done()
+  {
+    for (cv::Mat& b : buffers)
+      if (b.total() > BufferShrinkPolicy::kKeepBytes)
+        b.release();
+    used = 0;
+  }
+};
+thread_local CutImages cut_images;
+
 // The segment's pixels, each marked with side(x, y), over roi (the outline's bounds plus a margin).
 template <typename SideFn>
 cv::Mat sideImage(const std::vector<cv::Point2f>& outline, SideFn side, cv::Rect* roi)
 {
   *roi = pixelRoi(pointBounds(outline));
-  cv::Mat img = cv::Mat::zeros(roi->size(), CV_8U);
+  cv::Mat img = cut_images.zeros(roi->size());
   fillOutline(img, outline, roi->tl());
   for (int y = 0; y < img.rows; ++y)
   {
@@ -193,7 +221,35 @@ struct Component
   uint8_t value = 0;
   int y0 = 0, y1 = 0;  ///< rows it spans, inclusive
   RunSums sums;
+  int first_run = -1, last_run = -1;  ///< into Labelling::runs, linked by LabelRun::next
   cv::Rect bounds() const { return {x0, y0, x1 - x0 + 1, y1 - y0 + 1}; }
+};
+
+// A maximal run of equal value of a row, columns x0..x1; next: the next run of its component (-1 after the last).
+struct LabelRun
+{
+  int y, x0, x1;
+  uint8_t value;
+  int parent, next;
+};
+
+// Components with their runs, instead of a label image: a piece's mask and the dropped pieces are written from
+// the runs (a piece's pixels only, not a compare of every pixel of its bounds). Kept per thread: no allocation.
+struct Labelling
+{
+  std::vector<Component> comp;  ///< index 0 unused
+  std::vector<LabelRun> runs;
+  std::vector<int> label_of;  ///< per run: its component while labelling (roots only)
+  /// Sets component k's pixels of img (whose pixel (0, 0) is image pixel origin) to v.
+  void fill(int k, cv::Mat& img, const cv::Point& origin, uint8_t v) const
+  {
+    for (int r = comp[static_cast<size_t>(k)].first_run; r >= 0; r = runs[static_cast<size_t>(r)].next)
+    {
+      const LabelRun& run = runs[static_cast<size_t>(r)];
+      uint8_t* row = img.ptr<uint8_t>(run.y - origin.y) - origin.x;
+      std::fill(row + run.x0, row + run.x1 + 1, v);
+    }
+  }
 };
 
 // The end (exclusive) of the run of value v from column x of a row of `cols` bytes, eight bytes a step (the first
@@ -214,21 +270,43 @@ int runEnd(const uint8_t* row, int x, int cols, uint8_t v)
   return x;
 }
 
-// 8-connected components of the pixels of `img` of equal value, of `only` (or, when `only` is 0, of every value
-// but 0 and kInside): labels (CV_32S, 0 elsewhere, k >= 1 for the k-th component in raster order of its first
-// pixel) and per component its area, columns and value (index 0 unused). Written here because OpenCV's
-// connectedComponents hands a region this small to its thread pool, which costs more than the labelling. Runs of
-// a row are joined to the touching runs of equal value of the row above (union-find, the earliest run the root);
-// one pass serves all four sides outside the box.
-std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& labels)
+// Numbers the union-find roots in raster order and sums each component from its runs, linking them.
+void gather(Labelling& out)
 {
-  struct Run
+  out.comp.assign(1, Component());
+  out.label_of.assign(out.runs.size(), 0);
+  for (size_t r = 0; r < out.runs.size(); ++r)
   {
-    int y, x0, x1;
-    uint8_t value;
-    int parent;
-  };
-  std::vector<Run> runs;
+    LabelRun& run = out.runs[r];
+    int root = static_cast<int>(r);
+    while (out.runs[static_cast<size_t>(root)].parent != root)
+      root = out.runs[static_cast<size_t>(root)].parent;
+    if (root == static_cast<int>(r))
+    {
+      out.label_of[r] = static_cast<int>(out.comp.size());
+      out.comp.push_back(Component{0, run.x0, run.x1, run.value, run.y, run.y, RunSums(), static_cast<int>(r), -1});
+    }
+    Component& c = out.comp[static_cast<size_t>(out.label_of[static_cast<size_t>(root)])];
+    c.area += run.x1 - run.x0 + 1;
+    c.x0 = std::min(c.x0, run.x0);
+    c.x1 = std::max(c.x1, run.x1);
+    c.y1 = run.y;  // runs come in raster order
+    c.sums.add(run.y, run.x0, run.x1);
+    if (c.last_run >= 0)
+      out.runs[static_cast<size_t>(c.last_run)].next = static_cast<int>(r);
+    c.last_run = static_cast<int>(r);
+  }
+}
+
+// 8-connected components of the pixels of `img` of equal value, of `only` (or, when `only` is 0, of every value
+// but 0 and kInside) into out: component k >= 1 is the k-th in raster order of its first pixel, with its area,
+// columns, value and runs. Written here because OpenCV's connectedComponents hands a region this small to its
+// thread pool, which costs more than the labelling. Runs of a row are joined to the touching runs of equal value
+// of the row above (union-find, the earliest run the root); one pass serves all four sides outside the box.
+void components(const cv::Mat& img, uint8_t only, Labelling& out)
+{
+  std::vector<LabelRun>& runs = out.runs;
+  runs.clear();
   const auto find = [&runs](int r) {
     while (runs[r].parent != r)
       r = runs[r].parent = runs[runs[r].parent].parent;
@@ -246,7 +324,7 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
       if (!v || (only ? v != only : v == kInside))
         continue;
       const int r = static_cast<int>(runs.size());
-      runs.push_back(Run{y, x0, x, v, r});
+      runs.push_back(LabelRun{y, x0, x, v, r, -1});
       for (size_t q = above_begin; q < above_end; ++q)
         if (runs[q].value == v && runs[q].x0 <= x + 1 && runs[q].x1 >= x0 - 1)
         {
@@ -257,45 +335,35 @@ std::vector<Component> components(const cv::Mat& img, uint8_t only, cv::Mat& lab
     above_begin = begin;
     above_end = runs.size();
   }
-  labels = cv::Mat::zeros(img.size(), CV_32S);
-  std::vector<Component> out(1);
-  std::vector<int> label_of(runs.size(), 0);
-  for (size_t r = 0; r < runs.size(); ++r)
-  {
-    const Run& run = runs[r];
-    const int root = find(static_cast<int>(r));
-    if (root == static_cast<int>(r))
-    {
-      label_of[r] = static_cast<int>(out.size());
-      out.push_back(Component{0, run.x0, run.x1, run.value, run.y, run.y, RunSums()});
-    }
-    const int k = label_of[static_cast<size_t>(root)];
-    Component& c = out[static_cast<size_t>(k)];
-    c.area += run.x1 - run.x0 + 1;
-    c.x0 = std::min(c.x0, run.x0);
-    c.x1 = std::max(c.x1, run.x1);
-    c.y1 = run.y;  // runs come in raster order
-    c.sums.add(run.y, run.x0, run.x1);
-    std::fill(labels.ptr<int>(run.y) + run.x0, labels.ptr<int>(run.y) + run.x1 + 1, k);
-  }
-  return out;
+  gather(out);
 }
 
-// How far a piece sticks out across the body: the span of across(x, y) over its pixels (image columns for an
-// upright body), pixels of `m` at offset `at`.
+// How far a piece sticks out across the body: the span of across(x, y) over component k's pixels (image columns
+// for an upright body; `at` is the image pixel of labelled pixel (0, 0)). across is monotonic along a row (a
+// rotation's x, rounded monotonically), so a run's extremes are at its ends.
 template <typename AcrossFn>
-float acrossSpan(const cv::Mat& m, const cv::Point& at, AcrossFn across)
+float acrossSpan(const Labelling& l, int k, const cv::Point& at, AcrossFn across)
 {
   float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-  for (int y = 0; y < m.rows; ++y)
-    for (int x = 0; x < m.cols; ++x)
-      if (m.at<uint8_t>(y, x))
-      {
-        const float a = across(x + at.x, y + at.y);
-        lo = std::min(lo, a);
-        hi = std::max(hi, a);
-      }
+  for (int r = l.comp[static_cast<size_t>(k)].first_run; r >= 0; r = l.runs[static_cast<size_t>(r)].next)
+  {
+    const LabelRun& run = l.runs[static_cast<size_t>(r)];
+    const float a = across(run.x0 + at.x, run.y + at.y), b = across(run.x1 + at.x, run.y + at.y);
+    lo = std::min({lo, a, b});
+    hi = std::max({hi, a, b});
+  }
   return hi >= lo ? hi - lo + 1.f : 0.f;
+}
+
+// Component k as a piece on `side`: its mask (255 on its pixels) over its bounds with a margin in the
+// labelled image of `size`.
+Piece pieceOf(const Labelling& l, int k, Side side, const cv::Size& size)
+{
+  const Component& c = l.comp[static_cast<size_t>(k)];
+  const cv::Rect sub = withMargin(c.bounds(), size);
+  cv::Mat mask = cut_images.zeros(sub.size());
+  l.fill(k, mask, sub.tl(), 255);
+  return Piece{mask, side, sub, c.sums.moments(sub.tl())};
 }
 
 // The connected pieces outside the box of at least min_px pixels; smaller ones are marked inside again, and
@@ -305,36 +373,20 @@ template <typename AcrossFn>
 std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px, int min_side, AcrossFn across)
 {
   std::vector<Piece> out;
-  cv::Mat labels;
-  const std::vector<Component> comp = components(sides, 0, labels);
-  std::vector<char> dropped(comp.size(), 0);
-  bool any_dropped = false;
+  thread_local Labelling l;
+  components(sides, 0, l);
   for (const Side s : {kAbove, kBelow, kLeft, kRight})
-    for (int k = 1; k < static_cast<int>(comp.size()); ++k)
+    for (int k = 1; k < static_cast<int>(l.comp.size()); ++k)
     {
-      if (comp[k].value != s)
+      if (l.comp[static_cast<size_t>(k)].value != s)
         continue;
       const bool beside = s == kLeft || s == kRight;
-      const cv::Rect b = comp[k].bounds();  // the piece's pixels all lie in its bounds
-      const cv::Rect sub = withMargin(b, labels.size());
-      const cv::Mat m = comp[k].area >= min_px ? cv::Mat(labels(sub) == k) : cv::Mat();
-      if (!m.empty() && (!beside || acrossSpan(m(b - sub.tl()), at + b.tl(), across) >= static_cast<float>(min_side)))
-        out.push_back(Piece{m, s, sub, comp[k].sums.moments(sub.tl())});
+      if (l.comp[static_cast<size_t>(k)].area >= min_px &&
+          (!beside || acrossSpan(l, k, at, across) >= static_cast<float>(min_side)))
+        out.push_back(pieceOf(l, k, s, sides.size()));
       else
-      {
-        dropped[static_cast<size_t>(k)] = 1;
-        any_dropped = true;
-      }
+        l.fill(k, sides, cv::Point(), kInside);  // components do not overlap: the others are not changed
     }
-  // One pass for every dropped component (they do not overlap), not one image compare each.
-  for (int y = 0; any_dropped && y < sides.rows; ++y)
-  {
-    uint8_t* row = sides.ptr<uint8_t>(y);
-    const int* lab = labels.ptr<int>(y);
-    for (int x = 0; x < sides.cols; ++x)
-      if (lab[x] && dropped[static_cast<size_t>(lab[x])])
-        row[x] = kInside;
-  }
   return out;
 }
 
@@ -413,24 +465,24 @@ struct Cut
   std::vector<Side> sides;
 };
 
-// Component k of the labels of the inside pixels, over its bounds with a margin.
-Piece insidePiece(const cv::Mat& labels, int k, const Component& comp)
-{
-  const cv::Rect sub = withMargin(comp.bounds(), labels.size());
-  return Piece{labels(sub) == k, kInside, sub, comp.sums.moments(sub.tl())};
-}
-
 // Cuts `segment` by side(x, y): pieces off kInside of at least min_px pixels (beside: min_side px wide) are
 // cut off, the largest inside piece is kept, other inside pieces of min_px are unlabelled pieces. Empty when
 // nothing is cut.
 template <typename SideFn, typename AcrossFn>
 Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px, int min_side)
 {
+  struct Done
+  {
+    ~Done() { cut_images.done(); }  // after the cut's images are gone
+  } done;
   cv::Rect roi;
   cv::Mat sides = sideImage(segment.outline, side, &roi);
   std::vector<Piece> pieces = outsidePieces(sides, roi.tl(), min_px, min_side, across);
-  cv::Mat inside;
-  const std::vector<Component> comp = pieces.empty() ? std::vector<Component>() : components(sides, kInside, inside);
+  thread_local Labelling inside;
+  inside.comp.clear();
+  if (!pieces.empty())
+    components(sides, kInside, inside);
+  const std::vector<Component>& comp = inside.comp;
   const int k = static_cast<int>(comp.size());
   if (k < 2)
     return {};  // nothing cut off, or nothing left inside
@@ -440,9 +492,9 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
       main = i;
   for (int i = 1; i < k; ++i)
     if (i != main && comp[i].area >= min_px)
-      pieces.push_back(insidePiece(inside, i, comp[i]));  // cut off from the kept piece by the others
+      pieces.push_back(pieceOf(inside, i, kInside, sides.size()));  // cut off from the kept piece by the others
   Cut cut;
-  const Piece kept = insidePiece(inside, main, comp[main]);
+  const Piece kept = pieceOf(inside, main, kInside, sides.size());
   cut.segments.push_back(segmentOf(kept.mask, roi.tl() + kept.at.tl(), kept.moments, true));
   cut.segments.back().label = segment.label;
   cut.sides.push_back(kInside);
