@@ -57,4 +57,17 @@ struct MorphScratch
 /// cv::dilate / cv::erode with BORDER_CONSTANT and value 0). dst must not be src; created at src's size.
 /// The kernel's runs must lie within 63 columns of the anchor (a kernel of at most 127 columns).
 void morphBits(const BitImage& src, BitImage& dst, const KernelRuns& kernel, bool dilate, MorphScratch& scratch);
+
+/// Kept buffers of closeZeroOr255 (no allocation once the largest image has been seen).
+struct BitClosing
+{
+  BitImage a, b;
+  MorphScratch scratch;
+  std::size_t bytes() const;
+};
+
+/// dst (CV_8UC1, allocated at src's size) = cv::morphologyEx(src, MORPH_CLOSE, the kernel, BORDER_CONSTANT 0)
+/// of a src (CV_8UC1) whose pixels are all 0 or 255, on bits; false, dst untouched, when some pixel is neither
+/// (max and min of other values are not bit operations).
+bool closeZeroOr255(const cv::Mat& src, cv::Mat& dst, const KernelRuns& kernel, BitClosing& work);
 }  // namespace torso_tracker

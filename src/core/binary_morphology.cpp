@@ -171,9 +171,11 @@ void morphBits(const BitImage& src, BitImage& dst, const KernelRuns& kernel, boo
     if (h.size() != size)
       h.create(size);
     scratch.pad.resize(static_cast<size_t>(n) + 2);
-    for (int r = 0; r < size.height; ++r)
-      (dilate ? horizontalRow<true> : horizontalRow<false>)(src.row(r), h.row(r), n, run.x0, run.x1,
-                                                             scratch.pad.data());
+    for (int r = 0; r < size.height; ++r)  // a branch, not a function pointer: the rows inline
+      if (dilate)
+        horizontalRow<true>(src.row(r), h.row(r), n, run.x0, run.x1, scratch.pad.data());
+      else
+        horizontalRow<false>(src.row(r), h.row(r), n, run.x0, run.x1, scratch.pad.data());
     h.clearTail();
     rows_of[i] = &h;
   }
@@ -190,9 +192,56 @@ void morphBits(const BitImage& src, BitImage& dst, const KernelRuns& kernel, boo
           std::fill(out, out + n, uint64_t(0));  // the border (0) is in the minimum
         continue;
       }
-      (dilate ? verticalRow<true> : verticalRow<false>)(out, rows_of[i]->row(sr), n);
+      if (dilate)
+        verticalRow<true>(out, rows_of[i]->row(sr), n);
+      else
+        verticalRow<false>(out, rows_of[i]->row(sr), n);
     }
   }
   dst.clearTail();
+}
+
+namespace
+{
+bool zeroOr255(const cv::Mat& m)
+{
+  for (int r = 0; r < m.rows; ++r)
+  {
+    const uint8_t* p = m.ptr<uint8_t>(r);
+    uint8_t other = 0;  // no early exit: the loop vectorises
+    for (int c = 0; c < m.cols; ++c)
+      other |= static_cast<uint8_t>(static_cast<uint8_t>(p[c] + 1) > 1);
+    if (other)
+      return false;
+  }
+  return true;
+}
+
+std::size_t bitBytes(const BitImage& b)
+{
+  return static_cast<std::size_t>(b.words()) * static_cast<std::size_t>(b.size().height) * sizeof(uint64_t);
+}
+}  // namespace
+
+std::size_t BitClosing::bytes() const
+{
+  std::size_t n = bitBytes(a) + bitBytes(b);
+  for (const BitImage& h : scratch.horizontal)
+    n += bitBytes(h);
+  return n;
+}
+
+bool closeZeroOr255(const cv::Mat& src, cv::Mat& dst, const KernelRuns& kernel, BitClosing& work)
+{
+  CV_Assert(src.type() == CV_8UC1 && dst.type() == CV_8UC1 && dst.size() == src.size());
+  if (!zeroOr255(src))
+    return false;
+  if (work.a.size() != src.size())
+    work.a.create(src.size());
+  work.a.fromMask(src);
+  morphBits(work.a, work.b, kernel, true, work.scratch);
+  morphBits(work.b, work.a, kernel, false, work.scratch);
+  work.a.toMask(dst);
+  return true;
 }
 }  // namespace torso_tracker

@@ -1,5 +1,6 @@
 #include <torso_tracker/preprocessing.hpp>
 
+#include <torso_tracker/binary_morphology.hpp>
 #include <torso_tracker/fixed_gaussian.hpp>
 #include <torso_tracker/work_buffers.hpp>
 
@@ -69,8 +70,13 @@ struct WorkBuffers
   cv::Mat band;  ///< gaussianThreshold's mask of the pixels whose window is not uniform
   cv::Mat element;
   int element_size = -1;
+  KernelRuns element_runs;  ///< of element; empty when the closing on bits cannot take it
+  BitClosing bits;          ///< the closing of a 0/255 silhouette on bits
   BufferShrinkPolicy shrink;
-  std::size_t bytes() const { return a.total() * a.elemSize() + b.total() * b.elemSize() + band.total() * band.elemSize(); }
+  std::size_t bytes() const
+  {
+    return a.total() * a.elemSize() + b.total() * b.elemSize() + band.total() * band.elemSize() + bits.bytes();
+  }
   void fit(const cv::Size& size)
   {
     if (shrink.release(bytes(), 2 * static_cast<std::size_t>(size.area())))
@@ -87,6 +93,7 @@ struct WorkBuffers
     a.release();
     b.release();
     band.release();
+    bits = BitClosing();
   }
   cv::Mat view(cv::Mat& buf, const cv::Size& size)
   {
@@ -115,9 +122,13 @@ cv::Mat cleanRoi(const cv::Mat& silhouette, const cv::Rect& roi, const Preproces
     {
       buf.element = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(p.morph_size, p.morph_size));
       buf.element_size = p.morph_size;
+      if (p.morph_size > 127 || !kernelRuns(buf.element, &buf.element_runs))  // bit rows shift by < 64
+        buf.element_runs.runs.clear();
     }
-    cv::morphologyEx(src, a, cv::MORPH_CLOSE, buf.element, cv::Point(-1, -1), 1,
-                     cv::BORDER_CONSTANT | cv::BORDER_ISOLATED, 0);
+    // A 0/255 silhouette (the usual one) is closed on bits, 64 pixels a word: the same pixels.
+    if (buf.element_runs.runs.empty() || !closeZeroOr255(src, a, buf.element_runs, buf.bits))
+      cv::morphologyEx(src, a, cv::MORPH_CLOSE, buf.element, cv::Point(-1, -1), 1,
+                       cv::BORDER_CONSTANT | cv::BORDER_ISOLATED, 0);
     work = a;
   }
   if (p.sigma > 0.0)
