@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <numeric>
 
 namespace torso_tracker
@@ -30,6 +31,15 @@ struct Tree
 cv::Point2f centroid(const FlowTriangle& t)
 {
   return (t.p[0] + t.p[1] + t.p[2]) / 3.f;
+}
+
+std::vector<cv::Point2f> centroidsOf(const FlowDiscretization& f)
+{
+  std::vector<cv::Point2f> g;
+  g.reserve(f.triangles.size());
+  for (const FlowTriangle& t : f.triangles)
+    g.push_back(centroid(t));
+  return g;
 }
 
 double hop(const FlowDiscretization& f, int a, int b)
@@ -102,19 +112,67 @@ Tree spanningTree(const FlowDiscretization& f, int root)
   return t;
 }
 
+// Quick exact answers for Cutter::reaches, per subtree: the centroids farthest along eight directions (on the
+// side's hull, so usually one is far enough from a chord: yes), the box of its centroids (its farthest corner
+// too near: no) and its preorder range (which triangles the rest of the tree holds). A side's search reads any of
+// its triangles in any order, so these answer as it does; when they cannot, it runs.
+struct SideIndex
+{
+  static constexpr int kDirs = 8;
+  std::vector<std::array<int, kDirs>> extreme;
+  std::vector<std::array<float, 4>> box;  ///< x0, y0, x1, y1
+  std::vector<int> first, last;           ///< preorder range of the subtree
+
+  SideIndex(const Tree& t, const std::vector<cv::Point2f>& g)
+    : extreme(g.size()), box(g.size()), first(g.size(), 0), last(g.size(), 0)
+  {
+    static const float dir[kDirs][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+    std::vector<int> size(g.size(), 1), next(g.size(), 0);
+    for (int c : t.order)
+    {
+      extreme[c].fill(c);
+      box[c] = {g[c].x, g[c].y, g[c].x, g[c].y};
+    }
+    for (auto it = t.order.rbegin(); it != t.order.rend(); ++it)
+    {
+      const int c = *it, u = t.parent[c];
+      if (u < 0)
+        continue;
+      size[u] += size[c];
+      for (int d = 0; d < kDirs; ++d)
+      {
+        const cv::Point2f a = g[extreme[c][d]], b = g[extreme[u][d]];
+        if (dir[d][0] * a.x + dir[d][1] * a.y > dir[d][0] * b.x + dir[d][1] * b.y)
+          extreme[u][d] = extreme[c][d];
+      }
+      box[u] = {std::min(box[u][0], box[c][0]), std::min(box[u][1], box[c][1]), std::max(box[u][2], box[c][2]),
+                std::max(box[u][3], box[c][3])};
+    }
+    for (int c : t.order)  // breadth-first: a parent's range is set before its children's
+    {
+      const int u = t.parent[c];
+      first[c] = u < 0 ? 0 : next[u];
+      if (u >= 0)
+        next[u] += size[c];
+      next[c] = first[c] + 1;
+      last[c] = first[c] + size[c] - 1;
+    }
+  }
+  bool inSubtree(int t, int c) const { return first[c] <= first[t] && first[t] <= last[c]; }
+};
+
 class Cutter
 {
 public:
   Cutter(const FlowDiscretization& f, const NarrowingParams& p)
     : f_(f), p_(p), tree_(spanningTree(f, thickestMaximum(f))), total_(tree_.sub[tree_.order.front()]),
-      max_width_(2.0 * p.limb_width * f.triangles[tree_.order.front()].radius)
+      max_width_(2.0 * p.limb_width * f.triangles[tree_.order.front()].radius), centroid_(centroidsOf(f)),
+      index_(tree_, centroid_)
   {
     // A triangle's median edge, read by widestBehind for every chord near it: computed once.
     median_edge_.reserve(f.triangles.size());
-    centroid_.reserve(f.triangles.size());
     for (const FlowTriangle& tr : f.triangles)
     {
-      centroid_.push_back(centroid(tr));
       std::array<double, 3> e{cv::norm(tr.p[1] - tr.p[2]), cv::norm(tr.p[2] - tr.p[0]), cv::norm(tr.p[0] - tr.p[1])};
       std::sort(e.begin(), e.end());
       median_edge_.push_back(e[1]);
@@ -159,6 +217,7 @@ private:
   std::vector<char> cut_, suppressed_;  // per child triangle: its parent edge is cut / may not be cut
   std::vector<double> median_edge_;     // per triangle
   std::vector<cv::Point2f> centroid_;   // per triangle, read by every search from a chord: computed once
+  SideIndex index_;
   mutable std::vector<std::pair<int, int>> stack_;  // (triangle, where from) of reaches and widestBehind
 
   int edgeIndex(int a, int b) const
@@ -200,6 +259,9 @@ private:
   bool reaches(int u, int c, int side, double target) const
   {
     const cv::Point2f m = midpoint(u, c);
+    const int known = quickReach(c, side == c, m, target);
+    if (known >= 0)
+      return known == 1;
     stack_.assign(1, {side, side == c ? u : c});
     while (!stack_.empty())
     {
@@ -212,6 +274,22 @@ private:
           stack_.emplace_back(j, t);
     }
     return false;
+  }
+
+  // reaches' answer from index_ (1 yes, 0 no) or -1: from the subtree of c (inside) or the rest of the tree.
+  // The box's corner is compared with a margin: the search's distances round the centroids' float offsets.
+  int quickReach(int c, bool inside, const cv::Point2f& m, double target) const
+  {
+    const int from = inside ? c : tree_.order.front();
+    const std::array<float, 4>& b = index_.box[static_cast<size_t>(from)];
+    const double dx = std::max(std::abs(static_cast<double>(b[0]) - m.x), std::abs(static_cast<double>(b[2]) - m.x));
+    const double dy = std::max(std::abs(static_cast<double>(b[1]) - m.y), std::abs(static_cast<double>(b[3]) - m.y));
+    if (std::sqrt(dx * dx + dy * dy) * (1.0 + 1e-6) < target)
+      return 0;
+    for (const int t : index_.extreme[static_cast<size_t>(from)])
+      if ((inside || !index_.inSubtree(t, c)) && static_cast<double>(cv::norm(centroid_[t] - m)) >= target)
+        return 1;
+    return -1;
   }
 
   // Is the side of tree edge (u, c) that holds `side` (u or c) a limb? Without the width test: a sizeable,
