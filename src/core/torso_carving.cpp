@@ -170,6 +170,60 @@ struct CutImages
 };
 thread_local CutImages cut_images;
 
+// Marks each non-zero pixel of img (whose pixel (0, 0) is image pixel `at`) with side(x, y).
+template <typename SideFn>
+void markSides(cv::Mat& img, const cv::Point& at, SideFn side)
+{
+  for (int y = 0; y < img.rows; ++y)
+  {
+    uint8_t* row = img.ptr<uint8_t>(y);
+    for (int x = 0; x < img.cols; ++x)
+      if (row[x])
+        row[x] = side(x + at.x, y + at.y);
+  }
+}
+
+// sideOf an upright box for every pixel.
+struct BoxSides
+{
+  cv::Rect2f box;
+  Side operator()(int x, int y) const { return sideOf(static_cast<float>(x), static_cast<float>(y), box); }
+};
+
+// The first column x with static_cast<float>(x) >= t (exact: image columns are far below 2^24), as an offset
+// from `origin` clamped to [0, cols].
+int firstColumnFrom(float t, int origin, int cols)
+{
+  const double c = std::ceil(std::clamp(static_cast<double>(t), -1e9, 1e9)) - origin;
+  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cols)));
+}
+
+// markSides for a box a row at a time: a row above or below it has one side, one beside it three column ranges.
+void markSides(cv::Mat& img, const cv::Point& at, const BoxSides& sides)
+{
+  const cv::Rect2f& b = sides.box;
+  const float bottom = b.y + b.height;
+  const int left_end = firstColumnFrom(b.x, at.x, img.cols);
+  const int right_begin = std::max(left_end, firstColumnFrom(b.x + b.width, at.x, img.cols));
+  const auto mark = [](uint8_t* row, int x0, int x1, uint8_t v) {
+    for (int x = x0; x < x1; ++x)
+      row[x] = row[x] ? v : 0;  // no branch: the loop vectorises
+  };
+  for (int y = 0; y < img.rows; ++y)
+  {
+    uint8_t* row = img.ptr<uint8_t>(y);
+    const float fy = static_cast<float>(y + at.y);
+    if (fy < b.y || fy >= bottom)
+    {
+      mark(row, 0, img.cols, fy < b.y ? kAbove : kBelow);
+      continue;
+    }
+    mark(row, 0, left_end, kLeft);
+    mark(row, left_end, right_begin, kInside);
+    mark(row, right_begin, img.cols, kRight);
+  }
+}
+
 // The segment's pixels, each marked with side(x, y), over roi (the outline's bounds plus a margin).
 template <typename SideFn>
 cv::Mat sideImage(const std::vector<cv::Point2f>& outline, SideFn side, cv::Rect* roi)
@@ -177,13 +231,7 @@ cv::Mat sideImage(const std::vector<cv::Point2f>& outline, SideFn side, cv::Rect
   *roi = pixelRoi(pointBounds(outline));
   cv::Mat img = cut_images.zeros(roi->size());
   fillOutline(img, outline, roi->tl());
-  for (int y = 0; y < img.rows; ++y)
-  {
-    uint8_t* row = img.ptr<uint8_t>(y);
-    for (int x = 0; x < img.cols; ++x)
-      if (row[x])
-        row[x] = side(x + roi->x, y + roi->y);
-  }
+  markSides(img, roi->tl(), side);
   return img;
 }
 
@@ -649,7 +697,7 @@ CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const 
   const BodyFrame body{pivot, std::cos(lean), std::sin(lean)};
   auto inBody = [&](int x, int y) { return body(cv::Point2f(static_cast<float>(x), static_cast<float>(y))); };
   Cut cut = lean == 0.f
-                ? cutSegment(torso, [&](int x, int y) { return sideOf(x, y, cut_box); }, imageColumn, min_px, min_side)
+                ? cutSegment(torso, BoxSides{cut_box}, imageColumn, min_px, min_side)
                 : cutSegment(torso, [&](int x, int y) { const cv::Point2f q = inBody(x, y); return sideOf(q.x, q.y, cut_box); },
                              [&](int x, int y) { return inBody(x, y).x; }, min_px, min_side);
   for (size_t j = 1; j < cut.segments.size(); ++j)
