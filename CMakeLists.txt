@@ -61,6 +61,7 @@ add_library(torso_tracker_core
   src/core/torso_carving.cpp
   src/core/inscribed_ball.cpp     # torso carving's chamfer ball without the distance image (issue 16)
   src/core/outer_contour.cpp      # its pieces' outlines traced without findContours' scan (issue 16)
+  src/core/chamfer_row_avx2.cpp   # the ball's row step with AVX2 (chosen at run time)
   src/core/appearance.cpp        # colour of a figure for the association (issue 15)
   src/core/figure_tracking.cpp
   src/core/pipeline.cpp
@@ -71,10 +72,11 @@ add_library(torso_tracker_core
   src/core/depth_classify_avx2.cpp  # its AVX2 kernel (chosen at run time)
   src/core/binary_morphology.cpp  # its opening and closing on bit images
   src/core/torso_position.cpp)    # deprojection of the torso into 3-D (issue 18)
-# The depth front end's AVX2 kernel: only that file gets -mavx2 (no FMA, no contraction: the scalar rules'
-# rounding); elsewhere it compiles to stubs and the baseline SIMD runs.
+# The AVX2 kernels (the depth front end's, the inscribed ball's row step): only those files get -mavx2 (no FMA,
+# no contraction: the scalar rules' rounding); elsewhere they compile to stubs and the baseline SIMD runs.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/core/depth_classify_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+  set_source_files_properties(src/core/depth_classify_avx2.cpp src/core/chamfer_row_avx2.cpp
+                              PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
 endif()
 # The frozen confidence model (config/confidence_model.yaml) compiled in as the default (issue 14).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/confidence_model.yaml)

@@ -1,6 +1,9 @@
 #include <torso_tracker/inscribed_ball.hpp>
 #include <torso_tracker/work_buffers.hpp>
 
+#include "chamfer_row.hpp"
+#include "depth_classify.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -32,17 +35,12 @@ void farBorder(int* t, int step, int rows)
   }
 }
 
-// The 5x5 mask's neighbours in the rows n1 (next to the pixel's row) and n2 (two away), at each column x:
-// min(n2[x -+ 1] + long, n1[x -+ 2] + long, n1[x -+ 1] + diagonal, n1[x] + straight). No dependency between
-// columns, so the compiler vectorises it; the row's own neighbour is the sequential scan after it.
+// chamfer_row.hpp's row step, its AVX2 build where the CPU has it.
 void rowNeighbours(const int* n1, const int* n2, int* out, int width)
 {
-  for (int x = 0; x < width; ++x)
-  {
-    const int a = std::min(n2[x - 1], n2[x + 1]) + kLong, b = std::min(n1[x - 2], n1[x + 2]) + kLong;
-    const int c = std::min(n1[x - 1], n1[x + 1]) + kDiag, d = n1[x] + kHv;
-    out[x] = std::min(out[x], std::min(std::min(a, b), std::min(c, d)));
-  }
+  static const chamfer_detail::Weights w{kHv, kDiag, kLong};
+  if (!depth_detail::avx2Available() || !chamfer_detail::rowNeighboursAvx2(n1, n2, out, width, w))
+    chamfer_detail::rowNeighbours(n1, n2, out, width, w);
 }
 
 // The columns [*first, *last] of a row from its first to its last non-zero pixel; empty when first > last. Outside
