@@ -167,6 +167,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_nodelet ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/bag_playback.test)
   add_rostest(test/ros/track_bag.test)
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_ros_track_bag.test PROPERTIES COST 20)  # seconds (ctest -j order)
   # Launch-file YAML with hostile values: rejected alone, rosparam and dynparam report what runs.
   add_rostest(test/ros/launch_params.test)
   # The silhouette nodelet on its own: encodings, malformed images, header copy, laziness.

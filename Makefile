@@ -42,12 +42,23 @@ tests: build
 	$(MAKE) -C $(BUILD) -j$(JOBS) tests
 
 # ctest's exit status and count are per file; the summariser counts the cases and decides.
-test: tests
+# make test's time (issue 17): once the package is built, the builds the hooks need (TEST_PREBUILDS: the fuzz
+# harnesses, the ASan build, the install build) run one after another in the background at idle CPU priority
+# (chrt --idle: they take only the CPU the test compiles and ctest's mostly sleeping rostests leave). A hook takes
+# its build's lock (flock), so it waits for its prebuild and finds its build up to date, or builds the rest itself
+# (and a failed build still fails the hook). The hooks then run JOBS at a time, TEST_HOOKS_FIRST (the longest)
+# first; --output-sync prints each hook's lines together.
+IDLE_PRIORITY := $(if $(wildcard /usr/bin/chrt),chrt --idle 0,nice -n 19)
+test: build
 	@rm -rf $(BUILD)/test_results
+	@if [ -n "$(strip $(TEST_PREBUILDS))" ]; then echo "test: prebuilding $(TEST_PREBUILDS) at idle priority (log: $(BUILD)/prebuild.log)"; \
+	  $(IDLE_PRIORITY) $(MAKE) --no-print-directory -k $(TEST_PREBUILDS) > $(BUILD)/prebuild.log 2>&1 & fi
+	$(MAKE) -C $(BUILD) -j$(JOBS) tests
 	@source $(DEVEL)/setup.bash && cd $(BUILD) && \
 	  rc=0; ctest -j$(JOBS) --output-on-failure --timeout 600 > $(BUILD)/ctest.log 2>&1 || rc=$$?; \
 	  tail -n 60 $(BUILD)/ctest.log; echo "(full ctest output: $(BUILD)/ctest.log, ctest exit $$rc)"
-	@if [ -n "$(strip $(TEST_HOOKS))" ]; then $(MAKE) --no-print-directory -k $(TEST_HOOKS) || true; fi
+	@if [ -n "$(strip $(TEST_HOOKS))" ]; then $(MAKE) --no-print-directory -k -j$(JOBS) --output-sync=target \
+	  $(filter $(TEST_HOOKS_FIRST),$(TEST_HOOKS)) $(filter-out $(TEST_HOOKS_FIRST),$(TEST_HOOKS)) || true; fi
 	@/usr/bin/python3 $(REPO)/scripts/ci_summarize.py $(BUILD)/test_results
 
 demo: build
@@ -67,4 +78,6 @@ clean:
 # Feature modules: each mk/*.mk may add targets, and test steps to TEST_HOOKS. A hook writes JUnit XML
 # under $(BUILD)/test_results/ so the summariser counts its cases (and their failures).
 TEST_HOOKS :=
+TEST_HOOKS_FIRST :=
+TEST_PREBUILDS :=
 -include $(sort $(wildcard $(REPO)/mk/*.mk))

@@ -13,4 +13,9 @@ if(CATKIN_ENABLE_TESTING)
   # The silhouette nodelet's storm, overload and load/unload cycles (issue 19); it bursts too: alone.
   add_rostest(test/ros/reliability_silhouette.test DEPENDENCIES torso_tracker_nodelet)
   set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_ros_reliability_silhouette.test PROPERTIES RUN_SERIAL TRUE)
+  # ctest -j starts the tests in descending COST (on a fresh clone there is no cost history, so the file's order):
+  # reliability_input waits on the nodelet's error throttle (one a second, 40 encodings: ~110 s, little CPU) and
+  # started 14th, as the long pole of make test's ctest; first, it runs beside all the others (issue 17).
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_ros_reliability_input.test PROPERTIES COST 110)
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_ros_reliability_storm.test PROPERTIES COST 20)
 endif()

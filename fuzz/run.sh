@@ -10,6 +10,9 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 OUT=${FUZZ_BUILD:-$ROOT/build/fuzz}
 SECONDS_EACH=${FUZZ_SECONDS:-30}
 JUNIT=${1:-}
+# FUZZ_JOBS compilers at a time (default JOBS, else 2: every object at once was 21 clang processes of up to 1 GB).
+JOBS_MAX=${FUZZ_JOBS:-${JOBS:-2}}
+throttle() { while [ "$(jobs -rp | wc -l)" -ge "$JOBS_MAX" ]; do wait -n || true; done; }
 mkdir -p "$OUT" "$ROOT/fuzz/crashes"
 # The frozen confidence model compiled in as src/core/confidence.cpp's default (CMake does the same, issue 14).
 mkdir -p "$OUT/generated"
@@ -30,7 +33,7 @@ objs=()
 for f in $CORE; do
   o="$OUT/$f.o"
   if [ ! -f "$o" ] || [ "$ROOT/src/core/$f.cpp" -nt "$o" ] || { [ "$f" = confidence ] && [ "$OUT/generated/confidence_model_default.inc" -nt "$o" ]; } || { [ "$f" = pipeline ] && [ "$OUT/generated/torso_tracker/TorsoTrackerParams.h" -nt "$o" ]; } || [ -n "$(find "$ROOT/include" "$ROOT/src/core" -name '*.hpp' -newer "$o")" ]; then
-    clang++ $FLAGS -fsanitize=fuzzer-no-link -c "$ROOT/src/core/$f.cpp" -o "$o" &
+    throttle; clang++ $FLAGS -fsanitize=fuzzer-no-link -c "$ROOT/src/core/$f.cpp" -o "$o" &
   fi
   objs+=("$o")
 done
@@ -53,7 +56,7 @@ for f in track_bag/source track_bag/bag_guard track_bag/bag_source track_bag/fol
   track_bag/png_header image_input; do
   o="$OUT/${f//\//_}.o"
   if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/$f.cpp" "$ROOT/include" "$ROOT/src/ros/track_bag" -newer "$o" -name '*.*' | head -1)" ]; then
-    clang++ $FLAGS $ROS_INC -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/$f.cpp" -o "$o" &
+    throttle; clang++ $FLAGS $ROS_INC -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/$f.cpp" -o "$o" &
   fi
   input_objs+=("$o")
 done
@@ -66,7 +69,7 @@ if [ -f "$DEVEL/include/torso_tracker/TorsoArray.h" ]; then
   for f in track_bag/depth_input depth_positions; do
     o="$OUT/${f//\//_}.o"
     if [ ! -f "$o" ] || [ -n "$(find "$ROOT/src/ros/$f.cpp" "$ROOT/include" "$ROOT/src/ros/track_bag" -newer "$o" -name '*.*' | head -1)" ]; then
-      clang++ $FLAGS $ROS_INC -I"$DEVEL/include" -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/$f.cpp" -o "$o" &
+      throttle; clang++ $FLAGS $ROS_INC -I"$DEVEL/include" -fsanitize=fuzzer-no-link -c "$ROOT/src/ros/$f.cpp" -o "$o" &
     fi
     depth_objs+=("$o")
   done
@@ -98,7 +101,13 @@ build_harness() {
     extra=("${input_objs[@]}")
     extra_libs=$INPUT_LIBS
   fi
-  clang++ $FLAGS $ROS_INC -I"$DEVEL/include" "$ROOT/fuzz/$h.cpp" "${objs[@]}" "${extra[@]}" $LIBS $extra_libs -o "$OUT/$h"
+  # Linked again only when the harness, an object or a header it may include is newer than it (make test's
+  # prebuild links them before the hook runs them).
+  if [ ! -f "$OUT/$h" ] || [ -n "$( { find "$ROOT/fuzz" -maxdepth 1 -newer "$OUT/$h" \( -name '*.?pp' -o -name run.sh \)
+       find "${objs[@]}" "${extra[@]}" -newer "$OUT/$h"
+       find "$ROOT/include" "$DEVEL/include/torso_tracker" -newer "$OUT/$h" -name '*.h*'; } 2>/dev/null | head -1)" ]; then
+    clang++ $FLAGS $ROS_INC -I"$DEVEL/include" "$ROOT/fuzz/$h.cpp" "${objs[@]}" "${extra[@]}" $LIBS $extra_libs -o "$OUT/$h"
+  fi
   mkdir -p "$OUT/corpus_$h" "$ROOT/fuzz/regressions/$h"
   # Seeds: the committed parameter files,
   [ "$h" = fuzz_params ] && cp -n "$ROOT"/config/*.yaml "$ROOT"/test/ros/params/*.yaml "$OUT/corpus_$h/" 2>/dev/null
@@ -135,6 +144,8 @@ for h in "${harnesses[@]}"; do
   build_harness "$h"
   selected+=("$h")
 done
+# FUZZ_BUILD_ONLY=1: build the harnesses and seed their corpora, run nothing (make test's prebuild, issue 17).
+if [ -n "${FUZZ_BUILD_ONLY:-}" ]; then echo "fuzz: ${#selected[@]} harnesses built in $OUT"; exit 0; fi
 # FUZZ_PARALLEL harnesses at a time (default 1; `make fuzz` runs 2, one a core).
 PARALLEL=${FUZZ_PARALLEL:-1}
 for h in "${selected[@]}"; do

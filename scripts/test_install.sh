@@ -4,17 +4,26 @@
 # the prefix is emptied first), then checks in a clean environment (env -i, only <prefix>/setup.bash
 # sourced) that the package works from the install space. Writes one JUnit case per check to XML; exit
 # status 1 when a check failed. Repeated runs rebuild incrementally.
+# test_install.sh --build-only [IBUILD]: the same configure and a build of IBUILD's default target, nothing
+# installed or checked (make test runs it ahead of the hook, at idle priority: issue 17).
 # (catkin writes setup.bash & co. to the configure-time prefix: `cmake --install --prefix` would put them
 # in the old prefix, hence a build of its own.)
 set -eo pipefail
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
 REPO=$(cd "$(dirname "$0")/.." && pwd)
-XML=${1:?usage: test_install.sh XML [IBUILD]}
+BUILD_ONLY=
+if [ "${1:-}" = --build-only ]; then BUILD_ONLY=1; XML=; else XML=${1:?usage: test_install.sh XML [IBUILD] | --build-only [IBUILD]}; fi
 IBUILD=${2:-$REPO/build/.install-test}  # dot-named: roslaunch would find its launch files beside the source ones
 mkdir -p "$IBUILD"
 IBUILD=$(cd "$IBUILD" && pwd)
 PREFIX=$IBUILD/prefix
 case "$PREFIX" in /|/usr|/usr/*|/opt|/opt/*) echo "test_install: refusing prefix $PREFIX" >&2; exit 1 ;; esac
+configure() {
+  cmake -S "$REPO" -B "$IBUILD" -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+    -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_DEVEL_PREFIX="$IBUILD/devel" -DCATKIN_ENABLE_TESTING=OFF \
+    -DCMAKE_INSTALL_PREFIX="$PREFIX"
+}
+if [ -n "$BUILD_ONLY" ]; then configure && cmake --build "$IBUILD" -- -j"${JOBS:-2}"; exit; fi
 rm -rf "$PREFIX"
 LOG=$IBUILD/test_install.log
 : > "$LOG"
@@ -53,10 +62,7 @@ write_xml() {
 }
 
 rc=0
-out=$( { cmake -S "$REPO" -B "$IBUILD" -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-           -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_DEVEL_PREFIX="$IBUILD/devel" -DCATKIN_ENABLE_TESTING=OFF \
-           -DCMAKE_INSTALL_PREFIX="$PREFIX" && \
-         cmake --build "$IBUILD" --target install -- -j"${JOBS:-2}"; } 2>&1) || rc=$?
+out=$( { configure && cmake --build "$IBUILD" --target install -- -j"${JOBS:-2}"; } 2>&1) || rc=$?
 printf '== configure + install (rc %s)\n%s\n' "$rc" "$out" >> "$LOG"
 if [ "$rc" -eq 0 ]; then
   [ -f "$PREFIX/setup.bash" ] || { rc=1; out="$out
