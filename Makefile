@@ -43,20 +43,23 @@ tests: build
 
 # ctest's exit status and count are per file; the summariser counts the cases and decides.
 # make test's time (issue 17): once the package is built, the builds the hooks need (TEST_PREBUILDS: the fuzz
-# harnesses, the ASan build, the install build) run one after another in the background at idle CPU priority
-# (chrt --idle: they take only the CPU the test compiles and ctest's mostly sleeping rostests leave). A hook takes
-# its build's lock (flock), so it waits for its prebuild and finds its build up to date, or builds the rest itself
-# (and a failed build still fails the hook). The hooks then run JOBS at a time, TEST_HOOKS_FIRST (the longest)
-# first; --output-sync prints each hook's lines together.
-IDLE_PRIORITY := $(if $(wildcard /usr/bin/chrt),chrt --idle 0,nice -n 19)
+# harnesses, the install build, the ASan build) run one after another in the background at nice 19 (they take
+# the CPU the test compiles and ctest's mostly sleeping rostests leave; back to nice 0 once ctest is done, where
+# permitted). A hook takes its build's lock (flock), so it waits for its prebuild and finds its build up to date,
+# or builds the rest itself (a failed build still fails the hook). The hooks then run JOBS at a time,
+# TEST_HOOKS_FIRST (the longest) first; --output-sync prints each hook's lines together.
+PREBUILD_PID := $(BUILD)/prebuild.pid
 test: build
-	@rm -rf $(BUILD)/test_results
-	@if [ -n "$(strip $(TEST_PREBUILDS))" ]; then echo "test: prebuilding $(TEST_PREBUILDS) at idle priority (log: $(BUILD)/prebuild.log)"; \
-	  $(IDLE_PRIORITY) $(MAKE) --no-print-directory -k $(TEST_PREBUILDS) > $(BUILD)/prebuild.log 2>&1 & fi
+	@rm -rf $(BUILD)/test_results $(PREBUILD_PID)
+	@if [ -n "$(strip $(TEST_PREBUILDS))" ]; then echo "test: prebuilding $(TEST_PREBUILDS) at nice 19 (log: $(BUILD)/prebuild.log)"; \
+	  nice -n 19 $(MAKE) --no-print-directory -k $(TEST_PREBUILDS) > $(BUILD)/prebuild.log 2>&1 & echo $$! > $(PREBUILD_PID); fi
 	$(MAKE) -C $(BUILD) -j$(JOBS) tests
 	@source $(DEVEL)/setup.bash && cd $(BUILD) && \
 	  rc=0; ctest -j$(JOBS) --output-on-failure --timeout 600 > $(BUILD)/ctest.log 2>&1 || rc=$$?; \
 	  tail -n 60 $(BUILD)/ctest.log; echo "(full ctest output: $(BUILD)/ctest.log, ctest exit $$rc)"
+	@tree() { echo $$1; for c in $$(pgrep -P $$1); do tree $$c; done; }; \
+	  pid=$$(cat $(PREBUILD_PID) 2>/dev/null) && grep -qa prebuild /proc/$$pid/cmdline 2>/dev/null && \
+	  renice -n 0 -p $$(tree $$pid) > /dev/null 2>&1 || true
 	@if [ -n "$(strip $(TEST_HOOKS))" ]; then $(MAKE) --no-print-directory -k -j$(JOBS) --output-sync=target \
 	  $(filter $(TEST_HOOKS_FIRST),$(TEST_HOOKS)) $(filter-out $(TEST_HOOKS_FIRST),$(TEST_HOOKS)) || true; fi
 	@/usr/bin/python3 $(REPO)/scripts/ci_summarize.py $(BUILD)/test_results

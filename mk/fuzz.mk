@@ -1,7 +1,7 @@
 # libFuzzer harnesses (fuzz/): a 30 s run of each is part of `make test`; `make fuzz` runs each for FUZZ_SECONDS
 # (default 600), two at a time (one a core): 6 harnesses in ~30 min, >= 10^6 inputs in total (docs/reliability.md).
 # make test runs the hooks JOBS at a time, test-fuzz first, so its harnesses run one at a time beside the others (one
-# core each, as before); the harnesses are built ahead (prebuild-fuzz, FUZZ_BUILD_ONLY) at idle priority.
+# core each, as before); the harnesses are built ahead (prebuild-fuzz, FUZZ_BUILD_ONLY) at nice 19.
 TEST_HOOKS += test-fuzz
 TEST_HOOKS_FIRST += test-fuzz
 TEST_PREBUILDS += prebuild-fuzz

@@ -2,7 +2,7 @@
 # install target (then: source <dir>/setup.bash). `make test` runs test-install: a build of its own in
 # build/.install-test (dot-named, so roslaunch does not see its launch files), installed into build/.install-test/prefix and checked from a clean environment
 # (scripts/test_install.sh; JUnit in test_results).
-# make test builds build/.install-test ahead (prebuild-install, at idle priority); the hook waits on its lock.
+# make test builds build/.install-test ahead (prebuild-install, at nice 19); the hook waits on its lock.
 TEST_HOOKS += test-install
 TEST_PREBUILDS += prebuild-install
 INSTALL_XML := $(BUILD)/test_results/torso_tracker/install.xml

@@ -1,5 +1,5 @@
 # The core's gtests again, built with AddressSanitizer + UndefinedBehaviorSanitizer in a separate build.
-# make test builds it ahead (prebuild-sanitize, at idle priority); the hook waits on its lock.
+# make test builds it ahead (prebuild-sanitize, at nice 19); the hook waits on its lock.
 TEST_HOOKS += test-sanitize
 TEST_PREBUILDS += prebuild-sanitize
 ASAN_BUILD := $(BUILD)/asan

@@ -5,7 +5,7 @@
 # sourced) that the package works from the install space. Writes one JUnit case per check to XML; exit
 # status 1 when a check failed. Repeated runs rebuild incrementally.
 # test_install.sh --build-only [IBUILD]: the same configure and a build of IBUILD's default target, nothing
-# installed or checked (make test runs it ahead of the hook, at idle priority: issue 17).
+# installed or checked (make test runs it ahead of the hook, at nice 19: issue 17).
 # (catkin writes setup.bash & co. to the configure-time prefix: `cmake --install --prefix` would put them
 # in the old prefix, hence a build of its own.)
 set -eo pipefail
