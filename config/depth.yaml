@@ -5,5 +5,8 @@
 # depth generator's training seeds 1-10 (top, bottom: box IoU depth / perfect silhouettes, 3-D median / p95 cm):
 # 0.18-0.48 (the silhouette default) 0.700 / 0.756, 4.4 / 12.2; 0.17-0.48 0.722, 4.5 / 12.6; 0.16-0.48 0.741,
 # 4.8 / 12.8; 0.16-0.47 0.751, 5.0 / 13.2; 0.15-0.47 0.761, 5.3 / 13.6. A higher box costs the 3-D centre a little
-# (the torso segment carved along it reaches the neck); 0.16 keeps the median within 5 cm.
-torso_top: 0.16
+# (the torso segment carved along it reaches the neck); 0.16 kept the median within 5 cm.
+# Session 9, after the box's pixels became those whose centres it holds (pixelBox) and the default torso_top 0.175
+# (training seeds 1-10, the same columns): 0.16-0.48 0.718 / 0.762, 4.4 / 12.5; 0.15-0.48 0.737, 4.6 / 12.8;
+# 0.15-0.49 0.725, 4.5 / 12.4; 0.14-0.48 0.747, 5.1 / 13.2. 0.15 keeps the median within 5 cm.
+torso_top: 0.15
