@@ -273,14 +273,23 @@ TEST(ImageCheck, DepthEncodingsNeedWholeChannelsPerStep)
 
 // ---- conversions ---------------------------------------------------------------------------------
 
+namespace
+{
+// The ROI's offset and size are (x, y, w, h) pixels.
+void expectRoi(const sensor_msgs::RegionOfInterest& roi, uint32_t x, uint32_t y, uint32_t w, uint32_t h)
+{
+  EXPECT_EQ(roi.x_offset, x);
+  EXPECT_EQ(roi.y_offset, y);
+  EXPECT_EQ(roi.width, w);
+  EXPECT_EQ(roi.height, h);
+}
+}  // namespace
+
 TEST(Conversions, RoiHoldsThePixelsWhoseCentresLieInTheBox)
 {
   // The core puts pixel i's centre at i: [10.4, 15.6] holds the centres of columns 11..15, [20.6, 27.6] rows 21..27.
   const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(10.4f, 20.6f, 5.2f, 7.0f), 100, 100);
-  EXPECT_EQ(roi.x_offset, 11u);
-  EXPECT_EQ(roi.y_offset, 21u);
-  EXPECT_EQ(roi.width, 5u);
-  EXPECT_EQ(roi.height, 7u);
+  expectRoi(roi, 11u, 21u, 5u, 7u);
   EXPECT_FALSE(roi.do_rectify);
 }
 
@@ -291,10 +300,7 @@ TEST(Conversions, RoiHoldsThePixelsWhoseCentresLieInTheBox)
 TEST(Conversions, RoiOfABoxOnAContourHoldsTheColumnsAndRowsTheContourRunsThrough)
 {
   const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(10.f, 20.f, 19.f, 9.f), 100, 100);
-  EXPECT_EQ(roi.x_offset, 10u);
-  EXPECT_EQ(roi.y_offset, 20u);
-  EXPECT_EQ(roi.width, 20u);
-  EXPECT_EQ(roi.height, 10u);
+  expectRoi(roi, 10u, 20u, 20u, 10u);
   // Over boxes at every sub-pixel offset and size, the ROI is centred on the box (+ half a pixel: the ROI's [x, x +
   // width) puts pixel i at [i, i + 1)) and as large as it on average: its edges are the nearest, no bias either way
   // (floor / ceil: 0.5 px left, 1 px wider).
@@ -315,19 +321,13 @@ TEST(Conversions, RoiOfABoxOnAContourHoldsTheColumnsAndRowsTheContourRunsThrough
 TEST(Conversions, ABoxBetweenTwoPixelCentresGetsThePixelItsCentreLiesIn)
 {
   const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(10.1f, 20.6f, 0.3f, 0.3f), 100, 100);
-  EXPECT_EQ(roi.x_offset, 10u);
-  EXPECT_EQ(roi.y_offset, 21u);
-  EXPECT_EQ(roi.width, 1u);
-  EXPECT_EQ(roi.height, 1u);
+  expectRoi(roi, 10u, 21u, 1u, 1u);
 }
 
 TEST(Conversions, RoiIsClippedToTheImage)
 {
   const sensor_msgs::RegionOfInterest roi = toRoi(cv::Rect2f(-5.f, 90.f, 20.f, 20.f), 100, 95);
-  EXPECT_EQ(roi.x_offset, 0u);
-  EXPECT_EQ(roi.y_offset, 90u);
-  EXPECT_EQ(roi.width, 16u);  // the centres of columns 0..15
-  EXPECT_EQ(roi.height, 5u);
+  expectRoi(roi, 0u, 90u, 16u, 5u);  // width: the centres of columns 0..15
 }
 
 TEST(Conversions, DegenerateBoxesGiveAnEmptyRoi)
