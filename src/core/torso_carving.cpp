@@ -145,7 +145,7 @@ void fillOutline(cv::Mat& img, const std::vector<cv::Point2f>& outline, const cv
 }
 
 // Per-thread images of one cut (its side image and its pieces' masks): views into kept buffers, valid until the
-// next cut; buffers above kKeepBytes are not kept past the cut (issue 19).
+// next cut; what is kept past a cut is bounded (done(), issue 19).
 struct CutImages
 {
   std::vector<cv::Mat> buffers;
@@ -163,12 +163,26 @@ struct CutImages
   }
   void done()
   {
+    // At most a quarter of kKeepBytes in all (a figure of 1280x960 cuts in well under that): a huge frame cuts
+    // many pieces just under the limit each, on threads that may get no further frame.
+    size_t kept = 0;
     for (cv::Mat& b : buffers)
-      if (b.total() > BufferShrinkPolicy::kKeepBytes)
+    {
+      kept += b.total();
+      if (kept > BufferShrinkPolicy::kKeepBytes / 4)
         b.release();
+    }
     used = 0;
   }
 };
+
+// A per-thread vector is not kept above kKeepBytes past its use (issue 19: the thread may get no further frame).
+template <typename T>
+void trimKept(std::vector<T>& v)
+{
+  if (v.capacity() * sizeof(T) > BufferShrinkPolicy::kKeepBytes)
+    std::vector<T>().swap(v);
+}
 thread_local CutImages cut_images;
 
 // Marks each non-zero pixel of img (whose pixel (0, 0) is image pixel `at`) with side(x, y).
@@ -289,6 +303,12 @@ struct Labelling
   std::vector<Component> comp;  ///< index 0 unused
   std::vector<LabelRun> runs;
   std::vector<int> label_of;  ///< per run: its component while labelling (roots only)
+  void trim()
+  {
+    trimKept(comp);
+    trimKept(runs);
+    trimKept(label_of);
+  }
   /// Sets component k's pixels of img (whose pixel (0, 0) is image pixel origin) to v.
   void fill(int k, cv::Mat& img, const cv::Point& origin, uint8_t v) const
   {
@@ -436,6 +456,7 @@ std::vector<Piece> outsidePieces(cv::Mat& sides, const cv::Point& at, int min_px
       else
         l.fill(k, sides, cv::Point(), kInside);  // components do not overlap: the others are not changed
     }
+  l.trim();
   return out;
 }
 
@@ -524,10 +545,15 @@ Cut cutSegment(const Segment& segment, SideFn side, AcrossFn across, int min_px,
   {
     ~Done() { cut_images.done(); }  // after the cut's images are gone
   } done;
+  thread_local Labelling inside;
+  struct Trim
+  {
+    Labelling& l;
+    ~Trim() { l.trim(); }
+  } trim{inside};
   cv::Rect roi;
   cv::Mat sides = sideImage(segment.outline, side, &roi);
   std::vector<Piece> pieces = outsidePieces(sides, roi.tl(), min_px, min_side, across);
-  thread_local Labelling inside;
   inside.comp.clear();
   if (!pieces.empty())
     components(sides, kInside, inside);
