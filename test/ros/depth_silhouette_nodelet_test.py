@@ -77,9 +77,27 @@ class DepthSilhouetteNodelet(unittest.TestCase):
         DepthSilhouetteNodelet.stamp += rospy.Duration(0, 33000000)
         return DepthSilhouetteNodelet.stamp
 
+    def _connected(self):
+        # The nodelet is lazy: after the previous test's subscriber left it unsubscribes /depth, and the master and
+        # this publisher may still show that old connection while it goes. Background frames until one comes back
+        # prove the new one (they only add to the background the nodelet learns).
+        deadline = time.time() + 20.0
+        while time.time() < deadline:
+            with self.lock:
+                if self.received:
+                    break
+            self.pub.publish(depth_image('16UC1', self._next_stamp()))
+            time.sleep(0.1)
+        time.sleep(0.3)
+        with self.lock:
+            came = bool(self.received)
+            self.received = []
+        return came
+
     def _send(self, msgs, expected):
         self.assertTrue(self._wait(self._depth_subscribed), 'the nodelet never subscribed /depth')
         self._wait(lambda: self.pub.get_num_connections() > 0)
+        self.assertTrue(self._connected(), 'no silhouette came back for a background frame')
         for m in msgs:
             self.pub.publish(m)
             time.sleep(0.01)
@@ -90,7 +108,6 @@ class DepthSilhouetteNodelet(unittest.TestCase):
 
     def test_both_encodings_give_the_person_region_with_the_header_copied(self):
         for encoding in ('16UC1', '32FC1'):
-            self.received = []
             frames = [depth_image(encoding, self._next_stamp()) for _ in range(8)]
             last = depth_image(encoding, self._next_stamp(), with_box=True, frame_id='depth_' + encoding)
             got = self._send(frames + [last], len(frames) + 1)
