@@ -230,15 +230,12 @@ void densestMedianRow(const std::vector<const uchar*>& src, int cols, int c, uch
   s.count.resize(w);
   s.best_count.resize(w);
   s.best.resize(w);
+  auto plane = [&](size_t i, int k) { return &s.planes[(i * static_cast<size_t>(c) + k) * w]; };
   for (size_t i = 0; i < n; ++i)
     for (int k = 0; k < c; ++k)
-    {
-      uchar* plane = &s.planes[(i * static_cast<size_t>(c) + k) * w];
       for (int x = 0; x < cols; ++x)
-        plane[x] = src[i][x * c + k];
-    }
+        plane(i, k)[x] = src[i][x * c + k];
   densestSamples(s, n, c, cols, r);
-  auto plane = [&](size_t i, int k) { return &s.planes[(i * static_cast<size_t>(c) + k) * w]; };
   for (int x = 0; x < cols; ++x)
   {
     s.group.clear();  // the samples within r of the densest one, found once for all channels
@@ -246,7 +243,7 @@ void densestMedianRow(const std::vector<const uchar*>& src, int cols, int c, uch
     {
       bool near = true;
       for (int k = 0; k < c && near; ++k)
-        near = std::abs(static_cast<int>(plane(b, k)[x]) - static_cast<int>(plane(j, k)[x])) <= r;
+        near = within(plane(b, k)[x], plane(j, k)[x], r);
       if (near)
         s.group.push_back(static_cast<uint32_t>(j));
     }
