@@ -28,6 +28,10 @@ constexpr double kOutlineTolerance = 0.5;  // px: a piece's outline simplified f
 // A head with raised arms joined to it is wide; the head itself lies over the central columns of the torso.
 constexpr float kWideHead = 0.7f;
 constexpr float kHeadColumns = 0.6f;
+// A second "head" whose centroid lies beside the central kOtherHeadColumns of the box's columns is a raised forearm
+// (training seeds 1-3, clean: tharp head IoU 0.567 -> 0.617; 0.6 gives 0.584, every "head" but the thickest 0.616
+// but hop_turn 0.811 -> 0.719: its head comes in two pieces, the neck above the box and the head).
+constexpr float kOtherHeadColumns = 0.3f;
 
 cv::Rect2f carvingBox(const cv::Rect2f& b)
 {
@@ -655,6 +659,28 @@ void trimRaisedArms(Segmentation& seg, const cv::Rect2f& box, int min_px, int mi
     }
   }
 }
+
+// One head: of the segments labelled so, the thickest is the head; another beside the head's columns of the box
+// (across: a centroid's column in the box's frame) is a raised forearm. The torso's cut calls every piece it cuts
+// off above the box "head".
+template <typename AcrossFn>
+void oneHead(Segmentation& seg, const cv::Rect2f& box, AcrossFn across)
+{
+  int head = -1;
+  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)
+    if (seg.segments[static_cast<size_t>(i)].label == "head" &&
+        (head < 0 || seg.segments[static_cast<size_t>(i)].ball_radius > seg.segments[static_cast<size_t>(head)].ball_radius))
+      head = i;
+  const float x0 = box.x + 0.5f * (1.f - kOtherHeadColumns) * box.width, x1 = x0 + kOtherHeadColumns * box.width;
+  for (int i = 0; i < static_cast<int>(seg.segments.size()); ++i)
+  {
+    Segment& s = seg.segments[static_cast<size_t>(i)];
+    const float x = across(s.centroid);
+    if (i != head && s.label == "head" && (x < x0 || x >= x1))
+      s.label = "arm";
+  }
+}
+
 // One segment of the pixels of a and b (they touch): a's label, both its samples.
 Segment united(const Segment& a, const Segment& b)
 {
@@ -731,9 +757,13 @@ CarvedTorso carveTorso(const Segmentation& segmentation, int torso_index, const 
     cut.segments[j].label = labels ? partOf(cut.sides[j], lean == 0.f ? cut.segments[j].centroid : body(cut.segments[j].centroid), cut_box) : "";
   if (!cut.segments.empty())
     splice(out.segmentation, torso_index, std::move(cut), &out.torso_index);
-  if (labels && lean == 0.f)
-  {
+  if (!labels)
+    return out;
+  if (lean == 0.f)
     trimRaisedArms(out.segmentation, box, min_px, min_side, &out.torso_index);
+  oneHead(out.segmentation, box, [&](const cv::Point2f& p) { return body(p).x; });  // body: identity when upright
+  if (lean == 0.f)
+  {
     claimForTorso(out.segmentation, "leg", pelvisBox(box), min_px, &out.torso_index);
     claimForTorso(out.segmentation, "arm", cut_box, min_px, &out.torso_index);
   }

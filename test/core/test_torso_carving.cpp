@@ -167,6 +167,52 @@ TEST(TorsoCarving, RaisedArmsJoinedToTheHeadBecomeArms)
     }
 }
 
+TEST(TorsoCarving, AForearmRaisedBesideTheHeadFromTheTorsoIsAnArmNotASecondHead)
+{
+  // The torso segment carries a forearm that rises from its right shoulder past the head; the head is a segment
+  // of its own. The torso's cut calls the forearm (above the box) "head": beside the box's central columns and
+  // thinner than the head, it is an arm.
+  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
+  cv::rectangle(torso, cv::Rect(80, 60, 40, 60), 255, cv::FILLED);
+  cv::rectangle(torso, cv::Rect(110, 10, 10, 50), 255, cv::FILLED);
+  cv::circle(head, cv::Point(100, 48), 9, 255, cv::FILLED);
+  Segmentation seg;
+  seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
+  seg.segments[1].ball_radius = 9.f;
+  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
+  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
+  ASSERT_EQ(countLabel(c.segmentation, "head"), 1);
+  ASSERT_EQ(countLabel(c.segmentation, "arm"), 1);
+  for (const Segment& s : c.segmentation.segments)
+  {
+    if (s.label == "head")
+    {
+      EXPECT_NEAR(s.centroid.x, 100.f, 1.f);
+    }
+    if (s.label == "arm")
+    {
+      EXPECT_GT(s.centroid.x, 110.f);
+    }
+  }
+}
+
+TEST(TorsoCarving, ANeckAboveTheBoxUnderTheHeadStaysHead)
+{
+  // The torso's cut leaves the neck above the box, under a head segment of its own: both are head (the neck lies
+  // over the box's central columns).
+  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
+  cv::rectangle(torso, cv::Rect(80, 60, 40, 60), 255, cv::FILLED);
+  cv::rectangle(torso, cv::Rect(95, 45, 10, 15), 255, cv::FILLED);
+  cv::circle(head, cv::Point(100, 36), 9, 255, cv::FILLED);
+  Segmentation seg;
+  seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
+  seg.segments[1].ball_radius = 9.f;
+  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
+  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
+  EXPECT_EQ(countLabel(c.segmentation, "head"), 2);
+  EXPECT_EQ(countLabel(c.segmentation, "arm"), 0);
+}
+
 TEST(TorsoCarving, ANarrowHeadIsLeftAlone)
 {
   cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
