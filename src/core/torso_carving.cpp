@@ -16,7 +16,12 @@ namespace torso_tracker
 {
 namespace
 {
-constexpr double kMinArmWidth = 0.3;  // of the torso segment's ball radius
+// A piece beside the box sticking out less than kMinArmWidth of the torso segment's ball radius is the rounding of
+// the torso's flanks. A strip of the carving box's inset (~0.2 r) is cut off as an arm: on the generator's figures
+// it is more often an arm against the body than the torso's flank (training seeds 1-3, clean, 0.3 -> 0.2: arm IoU
+// 0.536 -> 0.556, torso 0.683 -> 0.690, label accuracy 0.847 -> 0.851, walk_towards torso isolated 92 -> 100 %,
+// tharp torso -0.004; 0 to 0.2 score the same).
+constexpr double kMinArmWidth = 0.2;
 // The torso's own columns are narrower than the box, whose sides are read from the silhouette's rows (an arm
 // against the body widens them), and the pelvis reaches below it: the cut runs kInset of the box's width
 // inside each side and kPelvis of its height below it (chosen on training seeds 1-3 of the generator: 0.1 of a

@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+
 using namespace torso_tracker;
 
 namespace
@@ -43,6 +45,10 @@ Segment outlineOf(const cv::Mat& mask, const std::string& label)
   return s;
 }
 
+// The box of a 40 px wide torso at x 80-119, row 60 down, whose carving box (a tenth of its width inside each side)
+// runs along the torso's sides: no flank strip is cut off.
+const cv::Rect2f kTorsoAt60(75, 60, 50, 60);
+
 int countLabel(const Segmentation& seg, const std::string& label)
 {
   int n = 0;
@@ -60,23 +66,24 @@ TEST(TorsoCarving, ArmAgainstTheSideAndTwoLegsBelowBecomeTheirOwnSegments)
   cv::rectangle(m, cv::Rect(82, 100, 14, 40), 255, cv::FILLED);  // two legs below, 8 px apart
   cv::rectangle(m, cv::Rect(104, 100, 14, 40), 255, cv::FILLED);
   const CarvedTorso c = carveTorso(oneSegment(m), 0, cv::Rect2f(80, 40, 40, 60), 0.01, true);
-  ASSERT_EQ(c.segmentation.segments.size(), 4u);
+  ASSERT_EQ(c.segmentation.segments.size(), 5u);
   const Segment& torso = c.segmentation.segments.at(static_cast<size_t>(c.torso_index));
   EXPECT_EQ(torso.label, "torso");
-  // The cut runs 4 px inside the box's sides and 6 px below it: the left 4 px strip is thinner than an arm
-  // (0.3 x 20 px) and stays; the right one goes with the arm; the legs' top 6 rows stay (the pelvis).
-  EXPECT_NEAR(torso.box.x, 80.f, 1.f);
-  EXPECT_NEAR(torso.box.width, 35.f, 1.5f);
-  EXPECT_NEAR(torso.area, 40.0 * 60.0 - 4.0 * 60.0 + 2.0 * 14.0 * 6.0, 60.0);
-  EXPECT_EQ(countLabel(c.segmentation, "arm"), 1);
+  // The cut runs 4 px inside the box's sides and 6 px below it: the right 4 px strip goes with the arm, the left
+  // one (0.2 x 20 px, as wide as kMinArmWidth: on the generator's figures such a strip is more often an arm
+  // against the body than the torso's flank) is an arm piece of its own; the legs' top 6 rows stay (the pelvis).
+  EXPECT_NEAR(torso.box.x, 84.f, 1.f);
+  EXPECT_NEAR(torso.box.width, 31.f, 1.5f);
+  EXPECT_NEAR(torso.area, 40.0 * 60.0 - 8.0 * 60.0 + 2.0 * 14.0 * 6.0, 60.0);
+  EXPECT_EQ(countLabel(c.segmentation, "arm"), 2);
   EXPECT_EQ(countLabel(c.segmentation, "leg"), 2);
   for (const Segment& s : c.segmentation.segments)
     if (s.label == "arm")
-      EXPECT_NEAR(s.box.x, 116.f, 1.f);
+      EXPECT_TRUE(std::abs(s.box.x - 116.f) <= 1.f || std::abs(s.box.x - 80.f) <= 1.f) << s.box;
   // Sorted by area, each new piece linked to the torso.
   for (size_t i = 1; i < c.segmentation.segments.size(); ++i)
     EXPECT_GE(c.segmentation.segments[i - 1].area, c.segmentation.segments[i].area);
-  ASSERT_EQ(c.segmentation.links.size(), 3u);
+  ASSERT_EQ(c.segmentation.links.size(), 4u);
   for (const SegmentLink& l : c.segmentation.links)
     EXPECT_TRUE(l.a == c.torso_index || l.b == c.torso_index);
   size_t samples = 0;
@@ -112,9 +119,9 @@ TEST(TorsoCarving, WithoutLabelsOnlyTheTorsoIsNamed)
   cv::Mat m = cv::Mat::zeros(200, 200, CV_8UC1);
   cv::rectangle(m, cv::Rect(80, 40, 40, 100), 255, cv::FILLED);
   const CarvedTorso c = carveTorso(oneSegment(m), 0, cv::Rect2f(80, 40, 40, 60), 0.01, false);
-  ASSERT_EQ(c.segmentation.segments.size(), 2u);
-  EXPECT_EQ(c.segmentation.segments[static_cast<size_t>(c.torso_index)].label, "torso");
-  EXPECT_EQ(c.segmentation.segments[static_cast<size_t>(1 - c.torso_index)].label, "");
+  ASSERT_EQ(c.segmentation.segments.size(), 4u);  // the torso, its flank strips, the part below the box
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(c.segmentation.segments[static_cast<size_t>(i)].label, i == c.torso_index ? "torso" : "");
 }
 
 TEST(TorsoCarving, LegsInOneColumnWithTheTorsoAreCutOffAtThePelvisThroughThePipeline)
@@ -155,15 +162,15 @@ TEST(TorsoCarving, RaisedArmsJoinedToTheHeadBecomeArms)
   seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
   seg.segments[0].ball_radius = 20.f;
   seg.figure_area = seg.segments[0].area + seg.segments[1].area;
-  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
+  const CarvedTorso c = carveTorso(seg, 0, kTorsoAt60, 0.01, true);
   EXPECT_EQ(c.segmentation.segments[static_cast<size_t>(c.torso_index)].label, "torso");
   ASSERT_EQ(countLabel(c.segmentation, "head"), 1);
   EXPECT_EQ(countLabel(c.segmentation, "arm"), 2);
   for (const Segment& s : c.segmentation.segments)
-    if (s.label == "head")  // the box's central 0.6: columns 88-111
+    if (s.label == "head")  // the box's central 0.6: columns 85-114
     {
-      EXPECT_GE(s.box.x, 88.f);
-      EXPECT_LE(s.box.br().x, 112.f);
+      EXPECT_GE(s.box.x, 85.f);
+      EXPECT_LE(s.box.br().x, 115.f);
     }
 }
 
@@ -180,7 +187,7 @@ TEST(TorsoCarving, AForearmRaisedBesideTheHeadFromTheTorsoIsAnArmNotASecondHead)
   seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
   seg.segments[1].ball_radius = 9.f;
   seg.figure_area = seg.segments[0].area + seg.segments[1].area;
-  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
+  const CarvedTorso c = carveTorso(seg, 0, kTorsoAt60, 0.01, true);
   ASSERT_EQ(countLabel(c.segmentation, "head"), 1);
   ASSERT_EQ(countLabel(c.segmentation, "arm"), 1);
   for (const Segment& s : c.segmentation.segments)
@@ -208,7 +215,7 @@ TEST(TorsoCarving, ANeckAboveTheBoxUnderTheHeadStaysHead)
   seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
   seg.segments[1].ball_radius = 9.f;
   seg.figure_area = seg.segments[0].area + seg.segments[1].area;
-  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
+  const CarvedTorso c = carveTorso(seg, 0, kTorsoAt60, 0.01, true);
   EXPECT_EQ(countLabel(c.segmentation, "head"), 2);
   EXPECT_EQ(countLabel(c.segmentation, "arm"), 0);
 }
@@ -217,12 +224,12 @@ TEST(TorsoCarving, ANarrowHeadIsLeftAlone)
 {
   cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
   cv::rectangle(torso, cv::Rect(80, 60, 40, 60), 255, cv::FILLED);
-  cv::circle(head, cv::Point(100, 48), 11, 255, cv::FILLED);  // 23 px: wider than the central columns
+  cv::circle(head, cv::Point(100, 48), 11, 255, cv::FILLED);  // 23 px: narrower than kWideHead of the box
   Segmentation seg;
   seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
   seg.segments[0].ball_radius = 20.f;
   seg.figure_area = seg.segments[0].area + seg.segments[1].area;
-  const CarvedTorso c = carveTorso(seg, 0, cv::Rect2f(80, 60, 40, 60), 0.01, true);
+  const CarvedTorso c = carveTorso(seg, 0, kTorsoAt60, 0.01, true);
   EXPECT_EQ(c.segmentation.segments.size(), 2u);
 }
 
@@ -245,7 +252,7 @@ TEST(TorsoCarving, ALeaningBodyIsCarvedInItsOwnFrameSoItsLegsAreLegs)
     cv::fillConvexPoly(m, corners, 255);
   }
   const Segmentation seg = oneSegment(m);
-  const CarvedTorso out = carveTorso(seg, 0, cv::Rect2f(80, 70, 40, 60), 0.01, true, lean, pivot);
+  const CarvedTorso out = carveTorso(seg, 0, cv::Rect2f(75, 70, 50, 60), 0.01, true, lean, pivot);  // inset on 80, 120
   ASSERT_GE(out.segmentation.segments.size(), 2u);
   EXPECT_EQ(countLabel(out.segmentation, "leg"), 1);
   EXPECT_EQ(countLabel(out.segmentation, "arm"), 0);
@@ -290,8 +297,8 @@ TEST(TorsoCarving, ThePelvisWedgeACrotchCutGaveALegGoesBackToTheTorso)
   // The flow cut the left leg from the hip's flank (row 100) while the box, lowered by 0.133, reaches row 108:
   // the leg's rows 100-107 are pelvis.
   cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), leg = torso.clone(), other = torso.clone();
-  cv::rectangle(torso, cv::Rect(80, 40, 40, 60), 255, cv::FILLED);
-  cv::rectangle(torso, cv::Rect(100, 100, 20, 6), 255, cv::FILLED);
+  cv::rectangle(torso, cv::Rect(84, 40, 32, 60), 255, cv::FILLED);  // within the carving box x 84-116
+  cv::rectangle(torso, cv::Rect(100, 100, 16, 6), 255, cv::FILLED);
   cv::rectangle(leg, cv::Rect(80, 100, 18, 50), 255, cv::FILLED);
   cv::rectangle(other, cv::Rect(102, 106, 18, 44), 255, cv::FILLED);
   const CarvedTorso c = carvedClaiming({torso, leg, other}, {"torso", "leg", "leg"}, 20.f, "leg", 2, 80.0);  // 18 x 6 px
