@@ -14,6 +14,12 @@ namespace torso_tracker
 /// src, dst: CV_8UC1 of one size, not the same data; `mask` is a scratch buffer that only grows.
 void gaussianThreshold(const cv::Mat& src, cv::Mat& dst, int w, double sigma, int t, cv::Mat& mask);
 
+/// The same bytes for a src whose pixels are all 0 or 255 (the closed silhouette), computed over each row's
+/// columns within w / 2 of a figure pixel in its window, 16 pixels a step. False, dst untouched, when the kernel
+/// cannot be replicated or t is outside 0..254 (then call gaussianThreshold). Pixels other than 0 and 255 are
+/// not detected: the caller knows.
+bool gaussianThresholdZeroOr255(const cv::Mat& src, cv::Mat& dst, int w, double sigma, int t);
+
 /// True when gaussianThreshold replicates cv::GaussianBlur for (w, sigma) (else it calls it).
 bool gaussianThresholdIsExact(int w, double sigma);
 }  // namespace torso_tracker

@@ -306,6 +306,114 @@ void blurRuns(const cv::Mat& src, int y, const uchar* band, int padded, const in
     x = xe;
   }
 }
+
+// A 0/255 image: with b = p / 255 the blur is (255 S + 2^15) >> 16, S = sum_j k_j sum_i k_i b(y + j, x + i) <= 2^16,
+// so blur > t exactly when S >= the smallest S that rounds above t. Column sums of b are at most 256 and each
+// k_i (C[x - i] + C[x + i]) at most 127 * 512: 16-bit lanes, the row sum saturating at 2^16 - 1 (no t below 255
+// needs more).
+int binaryLimit(int t)
+{
+  int s = ((t + 1) * 65536 - 32768) / 255;
+  while (s > 0 && ((255 * (s - 1) + 32768) >> 16) > t)
+    --s;
+  while (((255 * s + 32768) >> 16) <= t)
+    ++s;
+  return s;
+}
+
+// C[c] = sum_j k_j b(y + j, c) for c in [c0, c1] inside the image (rows: the window's rows, a row of zeros
+// outside the image). N > 0: n is N (the loops unroll).
+template <int N>
+void binaryColumnSums(const uchar* const* rows, const int* weights, int n_rt, int c0, int c1, std::uint16_t* C)
+{
+  const int n = N > 0 ? N : n_rt;
+  int c = c0;
+#ifdef __SSE2__
+  __m128i kb[64];
+  for (int j = 0; j < n; ++j)
+    kb[j] = _mm_set1_epi8(static_cast<char>(weights[j]));  // p & k_j = k_j b (p 0 or 255, k_j < 128)
+  const __m128i zero = _mm_setzero_si128();
+  const auto step = [&](int x) {
+    __m128i lo = zero, hi = zero;
+    for (int j = 0; j < n; ++j)
+    {
+      const __m128i v = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[j] + x)), kb[j]);
+      lo = _mm_add_epi16(lo, _mm_unpacklo_epi8(v, zero));
+      hi = _mm_add_epi16(hi, _mm_unpackhi_epi8(v, zero));
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(C + x), lo);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(C + x + 8), hi);
+  };
+  for (; c + 16 <= c1 + 1; c += 16)
+    step(c);
+  if (c <= c1 && c1 - c0 >= 15)  // the rest as one step that overlaps the last (the same sums again)
+  {
+    step(c1 - 15);
+    c = c1 + 1;
+  }
+#endif
+  for (; c <= c1; ++c)
+  {
+    int v = 0;
+    for (int j = 0; j < n; ++j)
+      v += weights[j] & rows[j][c];
+    C[c] = static_cast<std::uint16_t>(v);
+  }
+}
+
+// out[x] for x in [x0, x1]: S from the column sums (symmetric kernel), 255 where S >= limit. H > 0: h is H.
+template <int H>
+void binaryRowPass(const std::uint16_t* C, const int* k, int h_rt, int limit, int x0, int x1, uchar* out)
+{
+  const int h = H > 0 ? H : h_rt;
+  int x = x0;
+#ifdef __SSE2__
+  __m128i kv[32];
+  for (int i = 0; i <= h; ++i)
+    kv[i] = _mm_set1_epi16(static_cast<short>(k[h + i]));
+  const __m128i lim = _mm_set1_epi16(static_cast<short>(std::min(limit, 65535))), zero = _mm_setzero_si128();
+  const auto step = [&](int c) {
+    __m128i s = _mm_mullo_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(C + c)), kv[0]);
+    for (int i = 1; i <= h; ++i)
+    {
+      const __m128i pair = _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(C + c - i)),
+                                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(C + c + i)));
+      s = _mm_adds_epu16(s, _mm_mullo_epi16(pair, kv[i]));
+    }
+    const __m128i yes = _mm_cmpeq_epi16(_mm_subs_epu16(lim, s), zero);  // s >= limit
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + c), _mm_packs_epi16(yes, zero));
+  };
+  for (; x + 8 <= x1 + 1; x += 8)
+    step(x);
+  if (x <= x1 && x1 - x0 >= 7)  // overlapping the last step (the same bytes again)
+  {
+    step(x1 - 7);
+    x = x1 + 1;
+  }
+#endif
+  for (; x <= x1; ++x)
+  {
+    int s = k[h] * C[x];
+    for (int i = 1; i <= h; ++i)
+      s += k[h + i] * (C[x - i] + C[x + i]);
+    out[x] = s >= limit ? 255 : 0;
+  }
+}
+
+// Per row the columns of its first and last non-zero pixel (first > last: none).
+void nonZeroSpan(const uchar* row, int cols, int& first, int& last)
+{
+  first = 0;
+  while (first + 8 <= cols && load8(row + first) == 0)
+    first += 8;
+  while (first < cols && row[first] == 0)
+    ++first;
+  last = first == cols ? -1 : cols - 1;
+  while (last >= first + 8 && load8(row + last - 7) == 0)
+    last -= 8;
+  while (last >= first && row[last] == 0)
+    --last;
+}
 }  // namespace
 
 bool gaussianThresholdIsExact(int w, double sigma)
@@ -360,6 +468,61 @@ void gaussianThreshold(const cv::Mat& src, cv::Mat& dst, int w, double sigma, in
       addRow(band, seeds.ptr<uchar>(y - h - 1), padded, true);
     blurRuns(src, y, band, padded, K.k.data(), kernel_vectors, h, t, dst.ptr<uchar>(y), column.data());
   }
+}
+
+bool gaussianThresholdZeroOr255(const cv::Mat& src, cv::Mat& dst, int w, double sigma, int t)
+{
+  CV_Assert(src.type() == CV_8UC1 && dst.type() == CV_8UC1 && src.size() == dst.size() && src.data != dst.data);
+  const Kernel& K = kernel(w, sigma);
+  if (!K.exact || t < 0 || t > 254 || src.empty())
+    return false;
+  const int h = w / 2, rows = src.rows, cols = src.cols, limit = binaryLimit(t);
+  thread_local std::vector<int> span;  // first, last non-zero column of each row
+  thread_local std::vector<std::uint16_t> column;
+  span.resize(2 * static_cast<size_t>(rows));
+  for (int r = 0; r < rows; ++r)
+    nonZeroSpan(src.ptr<uchar>(r), cols, span[2 * r], span[2 * r + 1]);
+  column.assign(static_cast<size_t>(cols + 2 * h + 16), 0);
+  std::uint16_t* C = column.data() + h;  // C[c] for c in [-h, cols + h); 0 outside the image
+  thread_local std::vector<uchar> zeros;  // the window's rows outside the image
+  zeros.assign(static_cast<size_t>(cols), 0);
+  const uchar* window[64];
+  for (int y = 0; y < rows; ++y)
+  {
+    uchar* out = dst.ptr<uchar>(y);
+    int lo = cols, hi = -1;
+    for (int j = -h; j <= h; ++j)
+    {
+      const bool inside = y + j >= 0 && y + j < rows;
+      window[h + j] = inside ? src.ptr<uchar>(y + j) : zeros.data();
+      if (inside)
+      {
+        lo = std::min(lo, span[2 * (y + j)]);
+        hi = std::max(hi, span[2 * (y + j) + 1]);
+      }
+    }
+    // Outside [lo - h, hi + h] the window holds no figure pixel: 0.
+    const int x0 = std::max(lo - h, 0), x1 = std::min(hi + h, cols - 1);
+    if (x0 > x1)
+    {
+      std::memset(out, 0, static_cast<size_t>(cols));
+      continue;
+    }
+    std::memset(out, 0, static_cast<size_t>(x0));
+    std::memset(out + x1 + 1, 0, static_cast<size_t>(cols - 1 - x1));
+    const int c0 = std::max(x0 - h, 0), c1 = std::min(x1 + h, cols - 1);
+    if (h == 3)  // the pipeline's kernel (sigma 1.2 .. 1.59)
+    {
+      binaryColumnSums<7>(window, K.k.data(), w, c0, c1, C);  // outside the image C stays 0
+      binaryRowPass<3>(C, K.k.data(), h, limit, x0, x1, out);
+    }
+    else
+    {
+      binaryColumnSums<0>(window, K.k.data(), w, c0, c1, C);
+      binaryRowPass<0>(C, K.k.data(), h, limit, x0, x1, out);
+    }
+  }
+  return true;
 }
 
 }  // namespace torso_tracker

@@ -116,6 +116,7 @@ cv::Mat cleanRoi(const cv::Mat& silhouette, const cv::Rect& roi, const Preproces
   const cv::Mat src = silhouette(roi);
   cv::Mat a = buf.view(buf.a, roi.size()), b = buf.view(buf.b, roi.size());
   cv::Mat work = src;  // read-only until the first filter writes into a or b
+  bool zero_or_255 = false;  // work's pixels are all 0 or 255
   if (p.sigma >= 1.0 && p.morph_size > 1)
   {
     if (buf.element_size != p.morph_size)
@@ -126,18 +127,20 @@ cv::Mat cleanRoi(const cv::Mat& silhouette, const cv::Rect& roi, const Preproces
         buf.element_runs.runs.clear();
     }
     // A 0/255 silhouette (the usual one) is closed on bits, 64 pixels a word: the same pixels.
-    if (buf.element_runs.runs.empty() || !closeZeroOr255(src, a, buf.element_runs, buf.bits))
+    zero_or_255 = !buf.element_runs.runs.empty() && closeZeroOr255(src, a, buf.element_runs, buf.bits);
+    if (!zero_or_255)
       cv::morphologyEx(src, a, cv::MORPH_CLOSE, buf.element, cv::Point(-1, -1), 1,
                        cv::BORDER_CONSTANT | cv::BORDER_ISOLATED, 0);
     work = a;
   }
   if (p.sigma > 0.0)
   {
-    // Blur and threshold as cv::GaussianBlur + cv::threshold, bit for bit, the blur only in the band along
-    // the edges (fixed_gaussian.hpp): inside and outside the figure the window is uniform.
+    // Blur and threshold as cv::GaussianBlur + cv::threshold, bit for bit (fixed_gaussian.hpp): of a 0/255
+    // image in 16-bit lanes near the figure's pixels, else the blur only in the band along the edges.
     const int w = 1 + 2 * static_cast<int>(2.5 * p.sigma);  // kernel width, eq. 4.2
     cv::Mat& out = work.data == a.data ? b : a;
-    gaussianThreshold(work, out, w, p.sigma, p.threshold, buf.band);
+    if (!zero_or_255 || !gaussianThresholdZeroOr255(work, out, w, p.sigma, p.threshold))
+      gaussianThreshold(work, out, w, p.sigma, p.threshold, buf.band);
     return out;
   }
   cv::Mat& out = work.data == a.data ? a : (work.data == b.data ? b : a);

@@ -73,6 +73,53 @@ TEST(FixedGaussian, SameBytesOnTheStickFigureAndOnViews)
   }
 }
 
+namespace
+{
+int differingZeroOr255(const cv::Mat& src, int w, double sigma, int t)
+{
+  cv::Mat out(src.size(), CV_8UC1, cv::Scalar(77));
+  if (!gaussianThresholdZeroOr255(src, out, w, sigma, t))
+    return -1;
+  cv::Mat diff;
+  cv::compare(out, reference(src, w, sigma, t), diff, cv::CMP_NE);
+  return cv::countNonZero(diff);
+}
+}  // namespace
+
+TEST(FixedGaussian, ZeroOr255SameBytesAsGaussianBlurAndThreshold)
+{
+  cv::RNG rng(1618);
+  for (int i = 0; i < 600; ++i)
+  {
+    const cv::Size size(rng.uniform(1, 120), rng.uniform(1, 70));
+    const double sigma = std::vector<double>{1.0, 1.5, 2.0, 3.1}[static_cast<size_t>(i % 4)];
+    const int w = 1 + 2 * static_cast<int>(2.5 * sigma);
+    const int t = i < 255 ? i : rng.uniform(0, 255);
+    const cv::Mat src = blobs(rng, size, false);
+    ASSERT_EQ(differingZeroOr255(src, w, sigma, t), 0) << "image " << i << " " << size << " sigma " << sigma << " t " << t;
+    const cv::Rect view(size.width / 3, size.height / 4, size.width - size.width / 3, size.height - size.height / 4);
+    ASSERT_EQ(differingZeroOr255(src(view), w, sigma, t), 0) << "view of image " << i;
+  }
+  for (int t : {0, 1, 80, 127, 200, 254})
+  {
+    const cv::Mat figure = test::stickFigure();
+    EXPECT_EQ(differingZeroOr255(figure, 7, 1.5, t), 0) << t;
+    EXPECT_EQ(differingZeroOr255(figure(cv::Rect(100, 40, 123, 151)), 7, 1.5, t), 0) << t;
+    EXPECT_EQ(differingZeroOr255(cv::Mat(37, 41, CV_8UC1, cv::Scalar(255)), 7, 1.5, t), 0) << t;  // all figure
+    EXPECT_EQ(differingZeroOr255(cv::Mat::zeros(5, 3, CV_8UC1), 7, 1.5, t), 0) << t;
+  }
+}
+
+TEST(FixedGaussian, ZeroOr255RefusesWhatItCannotReplicate)
+{
+  const cv::Mat figure = test::stickFigure();
+  cv::Mat out(figure.size(), CV_8UC1, cv::Scalar(77));
+  EXPECT_FALSE(gaussianThresholdZeroOr255(figure, out, 7, 1.5, 255));
+  EXPECT_FALSE(gaussianThresholdZeroOr255(figure, out, 7, 1.5, -1));
+  EXPECT_FALSE(gaussianThresholdZeroOr255(figure, out, 6, 1.5, 80));  // even width: not OpenCV's kernel
+  EXPECT_EQ(cv::countNonZero(out != 77), 0);  // untouched
+}
+
 TEST(NonZeroBounds, SameAsBoundingRect)
 {
   cv::RNG rng(1617);
