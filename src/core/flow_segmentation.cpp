@@ -32,6 +32,7 @@ void markNesting(Tri& tri, const IsBoundary& is_boundary)
   for (auto f = tri.all_faces_begin(); f != tri.all_faces_end(); ++f)
     f->info().nesting = -1;
   std::vector<Face_handle> level_seeds{tri.infinite_face()}, next_seeds, stack;
+  stack.reserve(static_cast<size_t>(tri.tds().number_of_faces()));
   for (int level = 0; !level_seeds.empty(); ++level)
   {
     next_seeds.clear();
@@ -96,12 +97,25 @@ void circumcircle(const cgal::Point& a, const cgal::Point& b, const cgal::Point&
   radius = std::sqrt(best) / 2.0;
 }
 
+// CGAL::angle(p, q, r) == OBTUSE, the sign of (p - q) . (r - q): decided in doubles when the dot product is
+// farther from 0 than its rounding error can be (three differences, two products, a sum: under 4 units of
+// 2^-53 of |terms|, bounded by 1e-15), else by CGAL's exact predicate.
+bool obtuse(const cgal::Point& p, const cgal::Point& q, const cgal::Point& r)
+{
+  const double ax = p.x() - q.x(), ay = p.y() - q.y(), bx = r.x() - q.x(), by = r.y() - q.y();
+  const double xx = ax * bx, yy = ay * by, dot = xx + yy, terms = std::abs(xx) + std::abs(yy);
+  if (terms > 1e-250 && terms < 1e250 && std::abs(dot) > 1e-15 * terms)
+    return dot < 0.0;
+  return CGAL::angle(p, q, r) == CGAL::OBTUSE;
+}
+
 // Inside triangles and their flow: an obtuse triangle flows across its longest edge (opposite the obtuse
-// angle); acute and right triangles are maxima. Decided with the exact predicate CGAL::angle.
+// angle); acute and right triangles are maxima. Decided exactly (obtuse()).
 template <class Tri, class IsBoundary>
 void extractFlow(Tri& tri, const IsBoundary& is_boundary, FlowDiscretization& flow)
 {
   markNesting(tri, is_boundary);
+  flow.triangles.reserve(static_cast<size_t>(tri.tds().number_of_faces()));
   for (auto f = tri.finite_faces_begin(); f != tri.finite_faces_end(); ++f)
   {
     if (f->info().nesting % 2 != 1)
@@ -136,8 +150,7 @@ void extractFlow(Tri& tri, const IsBoundary& is_boundary, FlowDiscretization& fl
     }
     for (int i = 0; i < 3; ++i)
     {
-      if (CGAL::angle(f->vertex((i + 1) % 3)->point(), f->vertex(i)->point(), f->vertex((i + 2) % 3)->point()) ==
-          CGAL::OBTUSE)
+      if (obtuse(f->vertex((i + 1) % 3)->point(), f->vertex(i)->point(), f->vertex((i + 2) % 3)->point()))
       {
         if (t.neighbor[i] >= 0)
           t.successor = t.neighbor[i];
@@ -230,6 +243,12 @@ FlowDiscretization discretizeFlow(const std::vector<std::vector<cv::Point2f>>& c
   FlowDiscretization flow;
   std::vector<std::pair<cgal::Point, int>> input;
   std::vector<std::pair<int, int>> boundary;  // sample index pairs
+  size_t points = 0;
+  for (const auto& curve : closed_curves)
+    points += curve.size();
+  input.reserve(points);
+  boundary.reserve(points);
+  flow.samples.reserve(points);
   for (const auto& curve : closed_curves)
   {
     const int first = static_cast<int>(flow.samples.size());
