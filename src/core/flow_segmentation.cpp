@@ -360,6 +360,15 @@ Groups rawManifolds(const FlowDiscretization& flow)
   return g;
 }
 
+// The number of raw manifolds: of roots, each its own root (findRoots).
+int manifoldCount(const FlowDiscretization& flow)
+{
+  int n = 0;
+  for (size_t i = 0; i < flow.triangles.size(); ++i)
+    n += flow.triangles[i].root == static_cast<int>(i);
+  return n;
+}
+
 // Groups given per triangle (ids 0..n-1): areas, and as ball the largest maximum (any triangle if none).
 Groups groupsOf(const FlowDiscretization& flow, std::vector<int> of_triangle)
 {
@@ -529,12 +538,67 @@ void measureSegments(const FlowDiscretization& flow, const std::vector<int>& tri
   }
 }
 
+// A segment's boundary edges (from, to) as std::multimap<int, int> held them: sorted by `from`, equal keys in the
+// order they were added. Tracing takes the first edge left (the smallest key) and then, at each vertex, its first
+// edge left: so the edges of one key go in order, and a cursor per key (the first edge not taken) answers both.
+class EdgeLoops
+{
+public:
+  explicit EdgeLoops(size_t vertices) : cursor_(vertices, -1) {}
+
+  // The loops of `edges` (sorted as above); keeps the one of largest area (the first of equal ones).
+  void trace(const std::vector<std::pair<int, int>>& edges, const std::vector<cv::Point2f>& samples,
+             std::vector<cv::Point2f>& outline)
+  {
+    const int n = static_cast<int>(edges.size());
+    for (int e = n - 1; e >= 0; --e)
+      cursor_[static_cast<size_t>(edges[static_cast<size_t>(e)].first)] = e;
+    double best_area = -1.0;
+    for (int first = 0, left = n; left > 0;)
+    {
+      while (first < cursor_[static_cast<size_t>(edges[static_cast<size_t>(first)].first)])
+        ++first;  // taken
+      std::vector<cv::Point2f> loop;
+      loop.reserve(static_cast<size_t>(left));
+      const int start = edges[static_cast<size_t>(first)].first;
+      int cur = start, e = first;
+      while (e >= 0)
+      {
+        loop.push_back(samples[static_cast<size_t>(cur)]);
+        ++cursor_[static_cast<size_t>(cur)];
+        --left;
+        cur = edges[static_cast<size_t>(e)].second;
+        if (cur == start)
+          break;
+        e = next(edges, cur);
+      }
+      const double a = loop.size() >= 3 ? std::abs(cv::contourArea(loop)) : 0.0;
+      if (a > best_area)
+      {
+        best_area = a;
+        outline = std::move(loop);
+      }
+    }
+    for (const auto& edge : edges)
+      cursor_[static_cast<size_t>(edge.first)] = -1;
+  }
+
+private:
+  // The first edge left from vertex v, -1 if none.
+  int next(const std::vector<std::pair<int, int>>& edges, int v) const
+  {
+    const int c = cursor_[static_cast<size_t>(v)];
+    return c >= 0 && c < static_cast<int>(edges.size()) && edges[static_cast<size_t>(c)].first == v ? c : -1;
+  }
+  std::vector<int> cursor_;  // per vertex: its first edge not taken; -1: none in this segment
+};
+
 // Outline (the largest loop of each segment's boundary edges), its boundary samples and the links between
 // segments (the longest chord of each adjacent pair).
 void traceSegments(const FlowDiscretization& flow, const std::vector<int>& tri_segment, Segmentation& seg)
 {
   const size_t k = seg.segments.size();
-  std::vector<std::multimap<int, int>> next(k);
+  std::vector<std::vector<std::pair<int, int>>> next(k);
   std::vector<std::vector<char>> has_sample(k);
   std::map<std::pair<int, int>, SegmentLink> links;
   for (size_t i = 0; i < flow.triangles.size(); ++i)
@@ -550,7 +614,7 @@ void traceSegments(const FlowDiscretization& flow, const std::vector<int>& tri_s
       int a = t.sample[(e + 1) % 3], b = t.sample[(e + 2) % 3];
       if (!ccw)
         std::swap(a, b);
-      next[s].emplace(a, b);
+      next[s].emplace_back(a, b);
       if (j >= 0)
       {
         const cv::Point2f p = t.p[(e + 1) % 3], q = t.p[(e + 2) % 3];
@@ -568,34 +632,12 @@ void traceSegments(const FlowDiscretization& flow, const std::vector<int>& tri_s
   }
   for (const auto& [key, l] : links)
     seg.links.push_back(l);
+  EdgeLoops loops(flow.samples.size());
   for (size_t s = 0; s < k; ++s)
   {
     Segment& out = seg.segments[s];
-    auto& edges = next[s];  // consumed here: not needed afterwards, so not copied
-    double best_area = -1.0;
-    while (!edges.empty())
-    {
-      std::vector<cv::Point2f> loop;
-      auto it = edges.begin();
-      const int start = it->first;
-      int cur = start;
-      while (it != edges.end())
-      {
-        loop.push_back(flow.samples[cur]);
-        const int nxt = it->second;
-        edges.erase(it);
-        cur = nxt;
-        if (cur == start)
-          break;
-        it = edges.find(cur);
-      }
-      const double a = loop.size() >= 3 ? std::abs(cv::contourArea(loop)) : 0.0;
-      if (a > best_area)
-      {
-        best_area = a;
-        out.outline = std::move(loop);
-      }
-    }
+    std::stable_sort(next[s].begin(), next[s].end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    loops.trace(next[s], flow.samples, out.outline);
     if (!has_sample[s].empty())
       for (size_t v = 0; v < flow.samples.size(); ++v)
         if (has_sample[s][v])
@@ -701,8 +743,9 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
     seg.missing_delaunay_edges = flow.missing_edges;
     return seg;
   }
-  const Groups raw = rawManifolds(flow);
   const bool narrowing = params.merge_rule == MergeRule::Narrowing;
+  const Groups raw = narrowing ? Groups() : rawManifolds(flow);  // the narrowing rule reads only their number
+  const int raw_count = narrowing ? manifoldCount(flow) : static_cast<int>(raw.area.size());
   Groups start = narrowing ? groupsOf(flow, narrowingRegions(flow, params.narrowing)) : raw;
   const std::map<std::pair<int, int>, Chord> chords = separatingChords(flow, start.of_triangle);
   const double total_area = std::accumulate(start.area.begin(), start.area.end(), 0.0);
@@ -719,7 +762,7 @@ Segmentation segmentFlow(const FlowDiscretization& flow, const SegmentationParam
   }
   Segmentation seg = buildSegments(flow, merger);
   seg.missing_delaunay_edges = flow.missing_edges;
-  seg.raw_segments = static_cast<int>(raw.area.size());
+  seg.raw_segments = raw_count;
   seg.figure_area = total_area;
   const BodyAxis axis = thickPartAxis(flow);
   seg.body_axis = axis.axis;
