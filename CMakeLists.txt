@@ -62,6 +62,7 @@ add_library(torso_tracker_core
   src/core/inscribed_ball.cpp     # torso carving's chamfer ball without the distance image (issue 16)
   src/core/outer_contour.cpp      # its pieces' outlines traced without findContours' scan (issue 16)
   src/core/chamfer_row_avx2.cpp   # the ball's row step with AVX2 (chosen at run time)
+  src/core/fixed_gaussian_avx2.cpp  # pre-processing's binary Gaussian row with AVX2 (chosen at run time)
   src/core/appearance.cpp        # colour of a figure for the association (issue 15)
   src/core/figure_tracking.cpp
   src/core/pipeline.cpp
@@ -73,11 +74,12 @@ add_library(torso_tracker_core
   src/core/binary_morphology.cpp  # its opening and closing on bit images
   src/core/torso_position.cpp     # deprojection of the torso into 3-D (issue 18)
   src/core/pixel_box.cpp)         # a box's pixels: the core's pixel-centre coordinates -> pixel counts (issue 15)
-# The AVX2 kernels (the depth front end's, the inscribed ball's row step): only those files get -mavx2 (no FMA,
-# no contraction: the scalar rules' rounding); elsewhere they compile to stubs and the baseline SIMD runs.
+# The AVX2 kernels (the depth front end's, the inscribed ball's row step, the binary Gaussian's row): only those
+# files get -mavx2 (no FMA, no contraction: the scalar rules' rounding); elsewhere they compile to stubs and the
+# baseline SIMD runs.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/core/depth_classify_avx2.cpp src/core/chamfer_row_avx2.cpp
-                              PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+                              src/core/fixed_gaussian_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
 endif()
 # The frozen confidence model (config/confidence_model.yaml) compiled in as the default (issue 14).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/config/confidence_model.yaml)

@@ -1,5 +1,8 @@
 #include <torso_tracker/fixed_gaussian.hpp>
 
+#include "depth_classify.hpp"
+#include "fixed_gaussian_avx2.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #ifdef __SSE2__
@@ -484,6 +487,7 @@ bool gaussianThresholdZeroOr255(const cv::Mat& src, cv::Mat& dst, int w, double 
     nonZeroSpan(src.ptr<uchar>(r), cols, span[2 * r], span[2 * r + 1]);
   column.assign(static_cast<size_t>(cols + 2 * h + 16), 0);
   std::uint16_t* C = column.data() + h;  // C[c] for c in [-h, cols + h); 0 outside the image
+  const bool avx2 = depth_detail::avx2Available();
   thread_local std::vector<uchar> zeros;  // the window's rows outside the image
   zeros.assign(static_cast<size_t>(cols), 0);
   const uchar* window[64];
@@ -511,6 +515,8 @@ bool gaussianThresholdZeroOr255(const cv::Mat& src, cv::Mat& dst, int w, double 
     std::memset(out, 0, static_cast<size_t>(x0));
     std::memset(out + x1 + 1, 0, static_cast<size_t>(cols - 1 - x1));
     const int c0 = std::max(x0 - h, 0), c1 = std::min(x1 + h, cols - 1);
+    if (h == 3 && avx2 && gaussian_detail::binaryRow7Avx2(window, K.k.data(), limit, c0, c1, x0, x1, C, out))
+      continue;
     if (h == 3)  // the pipeline's kernel (sigma 1.2 .. 1.59)
     {
       binaryColumnSums<7>(window, K.k.data(), w, c0, c1, C);  // outside the image C stays 0
