@@ -115,15 +115,18 @@ void rowRuns(const std::vector<std::vector<cv::Point2f>>& contours, int y0, int 
   const size_t rows = static_cast<size_t>(y1 - y0) + 1;
   std::vector<float> l(rows, std::numeric_limits<float>::lowest()), rt(rows, std::numeric_limits<float>::max());
   std::vector<int> crossings_left(rows, 0);
+  const double rows_lo = static_cast<double>(y0), rows_hi = static_cast<double>(y1);
   for (const auto& c : contours)
     for (size_t i = 0, n = c.size(); n >= 3 && i < n; ++i)
     {
       const cv::Point2f& a = c[i];
-      const cv::Point2f& b = c[(i + 1) % n];
+      const cv::Point2f& b = c[i + 1 < n ? i + 1 : 0];
       if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(b.x) || !std::isfinite(b.y))
         continue;  // its crossing would not be finite
       // Rows yc with lo <= yc < hi (half-open: a vertex on the row counts once).
       const float lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
+      if (static_cast<double>(hi) < rows_lo || static_cast<double>(lo) > rows_hi)
+        continue;  // last < y0 or first > y1 below
       const double first = std::max(static_cast<double>(y0), std::ceil(static_cast<double>(lo)));
       const double last = std::min(static_cast<double>(y1), std::ceil(static_cast<double>(hi)) - 1.0);
       if (first > last)
@@ -373,32 +376,52 @@ cv::Rect2f regressBox(const std::vector<double>& stamps, const std::vector<cv::R
 namespace
 {
 // The highest y reached from `from` going straight up inside the contours, over kColumns columns within
-// +- band of it; from.y when no column has `from` inside.
+// +- band of it; from.y when no column has `from` inside. One pass over the edges for all columns: an edge with
+// both ends right of the rightmost column, or both not right of the leftmost, crosses none of them (the test
+// below, per column, skips it); the others are tested per column in the same order, so the same numbers.
 float highestReached(const std::vector<std::vector<cv::Point2f>>& contours, const cv::Point2f& from, float band)
 {
   constexpr int kColumns = 7;
-  float best = from.y;
+  float xs[kColumns];
+  int above[kColumns];
+  float nearest[kColumns];  // the crossing just above from.y
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
   for (int k = 0; k < kColumns; ++k)
   {
-    const float x = from.x + band * (2.f * static_cast<float>(k) / (kColumns - 1) - 1.f);
-    int above = 0;
-    float nearest = std::numeric_limits<float>::lowest();  // the crossing just above from.y
-    for (const auto& c : contours)
-      for (size_t i = 0, n = c.size(); n >= 3 && i < n; ++i)
+    xs[k] = from.x + band * (2.f * static_cast<float>(k) / (kColumns - 1) - 1.f);
+    above[k] = 0;
+    nearest[k] = std::numeric_limits<float>::lowest();
+    lo = std::min(lo, xs[k]);
+    hi = std::max(hi, xs[k]);
+  }
+  for (const auto& c : contours)
+  {
+    const size_t n = c.size();
+    if (n < 3)
+      continue;
+    for (size_t i = 0; i < n; ++i)
+    {
+      const cv::Point2f& a = c[i];
+      const cv::Point2f& b = c[i + 1 < n ? i + 1 : 0];
+      if ((a.x > hi && b.x > hi) || (!(a.x > lo) && !(b.x > lo)))
+        continue;  // (a.x > x) == (b.x > x) for every column x in [lo, hi]
+      for (int k = 0; k < kColumns; ++k)
       {
-        const cv::Point2f& a = c[i];
-        const cv::Point2f& b = c[(i + 1) % n];
+        const float x = xs[k];
         if ((a.x > x) == (b.x > x))
           continue;  // half-open: a vertex on the column counts once
         const float y = a.y + (x - a.x) / (b.x - a.x) * (b.y - a.y);
         if (!std::isfinite(y) || !(y < from.y))
           continue;
-        ++above;
-        nearest = std::max(nearest, y);
+        ++above[k];
+        nearest[k] = std::max(nearest[k], y);
       }
-    if (above % 2 == 1)
-      best = std::min(best, nearest);
+    }
   }
+  float best = from.y;
+  for (int k = 0; k < kColumns; ++k)
+    if (above[k] % 2 == 1)
+      best = std::min(best, nearest[k]);
   return best;
 }
 
