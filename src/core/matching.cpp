@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <map>
+#include <utility>
 
 namespace torso_tracker
 {
@@ -86,6 +88,56 @@ void zeroColumns(const uchar* row, int n, std::vector<int>& out)
     if (row[i] == 0)
       out.push_back(i);
 }
+
+// One edge of cv::polylines(img, pts, true, 0, 1, LINE_8) with both ends inside img: OpenCV draws it as
+// cv::LineIterator(img, p, q, 8, true) walks it (its Line()), whose steps these are (Bresenham from the left end,
+// err = major - 2 minor; on err < 0 a step along the minor axis too). test_distance_map_exact compares them.
+void line8(uchar* data, std::size_t step, cv::Point p, cv::Point q)
+{
+  int dx = q.x - p.x, dy = q.y - p.y;
+  if (dx < 0)
+  {
+    dx = -dx;
+    dy = -dy;
+    std::swap(p, q);
+  }
+  const std::ptrdiff_t row = dy < 0 ? -static_cast<std::ptrdiff_t>(step) : static_cast<std::ptrdiff_t>(step);
+  dy = std::abs(dy);
+  const bool vertical = dy > dx;
+  const int major = vertical ? dy : dx, minor = vertical ? dx : dy;
+  const std::ptrdiff_t minus_step = vertical ? row : 1, plus_step = vertical ? 1 : row;
+  uchar* ptr = data + static_cast<std::size_t>(p.y) * step + static_cast<std::size_t>(p.x);
+  int err = major - (minor + minor);
+  const int plus_delta = major + major, minus_delta = -(minor + minor);
+  for (int i = 0; i <= major; ++i)
+  {
+    *ptr = 0;
+    const int mask = err < 0 ? -1 : 0;
+    err += minus_delta + (plus_delta & mask);
+    ptr += minus_step + (plus_step & static_cast<std::ptrdiff_t>(mask));
+  }
+}
+
+// cv::polylines(img, pts, true, cv::Scalar(0), 1, cv::LINE_8): every edge, last to first included, as its
+// cv::LineIterator(img, a, b, 8, true) (OpenCV's Line() for a one-pixel LINE_8), without polylines' per-edge
+// overhead; an edge with an end outside img is left to cv::LineIterator's clipping.
+void drawClosed(cv::Mat& img, const std::vector<cv::Point>& pts)
+{
+  const cv::Rect inside(0, 0, img.cols, img.rows);
+  cv::Point prev = pts.back();
+  for (const cv::Point& p : pts)
+  {
+    if (inside.contains(prev) && inside.contains(p))
+      line8(img.data, img.step, prev, p);
+    else
+    {
+      cv::LineIterator it(img, prev, p, 8, true);
+      for (int i = 0; i < it.count; ++i, ++it)
+        **it = 0;
+    }
+    prev = p;
+  }
+}
 }  // namespace
 
 std::size_t hausdorffRank(double fraction, std::size_t n)
@@ -141,7 +193,7 @@ void DistanceMap::build(const std::vector<std::vector<cv::Point2f>>& contours, c
         edges_.at<uchar>(q) = 0;
     }
     else if (scratch_.size() > 1)
-      cv::polylines(edges_, scratch_, true, cv::Scalar(0), 1, cv::LINE_8);
+      drawClosed(edges_, scratch_);  // cv::polylines(edges_, scratch_, true, 0, 1, LINE_8)
   }
   // The contour pixels row by row (cv::distanceTransform's zero pixels). Every distance is computed when first
   // read (NaN until then): the exact squared distance to the nearest of them, whose float square root is what

@@ -71,3 +71,35 @@ TEST(DistanceMapExact, SameFloatsAsDistanceTransformPrecise)
     ASSERT_EQ(cv::countNonZero(diff), 0) << i << " " << roi;
   }
 }
+
+// DistanceMap draws its contours itself (edges inside the region by Bresenham steps, the others through
+// cv::LineIterator's clipping): the same pixels as cv::polylines, on small regions that many edges leave.
+TEST(DistanceMapExact, RasterisationIsPolylinesOnRegionsThatClipTheContour)
+{
+  cv::RNG rng(2718);
+  DistanceMap map;
+  for (int i = 0; i < 3000; ++i)
+  {
+    const cv::Rect roi(rng.uniform(-10, 60), rng.uniform(-10, 60), rng.uniform(1, 50), rng.uniform(1, 50));
+    std::vector<std::vector<cv::Point2f>> contours(1);
+    const int n = rng.uniform(2, 12);
+    for (int k = 0; k < n; ++k)
+      contours[0].emplace_back(static_cast<float>(rng.uniform(-20.0, 120.0)), static_cast<float>(rng.uniform(-20.0, 120.0)));
+    map.build(contours, roi);
+    cv::Mat edges(roi.size(), CV_8UC1, cv::Scalar(255));
+    std::vector<cv::Point> q;
+    for (const auto& p : contours[0])
+      q.emplace_back(cvRound(p.x) - roi.x, cvRound(p.y) - roi.y);
+    cv::polylines(edges, q, true, cv::Scalar(0), 1, cv::LINE_8);
+    if (cv::countNonZero(edges) == roi.area())
+    {
+      EXPECT_EQ(map.at(roi.x, roi.y), std::numeric_limits<float>::infinity()) << i;
+      continue;
+    }
+    // A pixel is a contour pixel exactly when its distance is 0.
+    const cv::Mat& d = map.distances();
+    for (int r = 0; r < roi.height; ++r)
+      for (int c = 0; c < roi.width; ++c)
+        ASSERT_EQ(d.at<float>(r, c) == 0.f, edges.at<uchar>(r, c) == 0) << i << " " << roi << " at " << c << "," << r;
+  }
+}
