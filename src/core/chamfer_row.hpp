@@ -29,8 +29,16 @@ inline void rowNeighbours(const int* n1, const int* n2, int* out, int width, con
 }
 }  // namespace
 
-/// rowNeighbours built with AVX2 (its integer minimum is one instruction; SSE2 has none): the same integers.
-/// False, nothing done, in a build without AVX2; call only when depth_detail::avx2Available().
-bool rowNeighboursAvx2(const int* n1, const int* n2, int* out, int width, const Weights& w);
+/// The forward pass over one row's span r[0, n) with AVX2 (its integer minimum is one instruction; SSE2 has none;
+/// call only when depth_detail::avx2Available()), 8 columns a step: r[x] = mask[x] ? far : 0, its
+/// rowNeighbours over the rows r - step and r - 2 step, then left to right r[x] = min(r[x], r[x - 1] + hv)
+/// from r[-1]. That running minimum is, exactly in these integers (no sum reaches 2^31), min(r[-1] + (x + 1) hv,
+/// min over j <= x of r[j] + (x - j) hv): within a block of 8 a prefix minimum of r[j] - j hv, then the block's
+/// carry. The same integers as the scalar passes. False, nothing done, in a build without AVX2.
+bool forwardRowAvx2(const unsigned char* mask, int* r, int step, int n, int far, const Weights& w);
+
+/// The backward pass over r[0, n) with AVX2: rowNeighbours over r + step and r + 2 step, then right to left
+/// r[x] = min(r[x], r[x + 1] + hv) from r[n]; *row_max the largest r[x] of the span. False in a build without AVX2.
+bool backwardRowAvx2(int* r, int step, int n, const Weights& w, int* row_max);
 }  // namespace chamfer_detail
 }  // namespace torso_tracker

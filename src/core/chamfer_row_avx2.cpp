@@ -1,17 +1,121 @@
 // The inscribed ball's row step compiled with -mavx2 (CMakeLists.txt); chosen at run time.
 #include "chamfer_row.hpp"
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace torso_tracker
 {
 namespace chamfer_detail
 {
-bool rowNeighboursAvx2(const int* n1, const int* n2, int* out, int width, const Weights& w)
+#if defined(__AVX2__)
+namespace
+{
+// rowNeighbours' minimum at the 8 columns from x.
+inline __m256i neighbours8(const int* n1, const int* n2, int x, const __m256i lng, const __m256i diag, const __m256i hv)
+{
+  const auto at = [](const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); };
+  const __m256i a = _mm256_add_epi32(_mm256_min_epi32(at(n2 + x - 1), at(n2 + x + 1)), lng);
+  const __m256i b = _mm256_add_epi32(_mm256_min_epi32(at(n1 + x - 2), at(n1 + x + 2)), lng);
+  const __m256i c = _mm256_add_epi32(_mm256_min_epi32(at(n1 + x - 1), at(n1 + x + 1)), diag);
+  const __m256i d = _mm256_add_epi32(at(n1 + x), hv);
+  return _mm256_min_epi32(_mm256_min_epi32(a, b), _mm256_min_epi32(c, d));
+}
+
+// Lane l: the minimum of lanes 0..l (up) or l..7 (down); INT_MAX shifted in.
+inline __m256i prefixMinUp(__m256i t)
+{
+  const __m256i inf = _mm256_set1_epi32(0x7fffffff);
+  t = _mm256_min_epi32(t, _mm256_blend_epi32(_mm256_permutevar8x32_epi32(t, _mm256_setr_epi32(0, 0, 1, 2, 3, 4, 5, 6)), inf, 0x01));
+  t = _mm256_min_epi32(t, _mm256_blend_epi32(_mm256_permutevar8x32_epi32(t, _mm256_setr_epi32(0, 0, 0, 1, 2, 3, 4, 5)), inf, 0x03));
+  return _mm256_min_epi32(t, _mm256_blend_epi32(_mm256_permutevar8x32_epi32(t, _mm256_setr_epi32(0, 0, 0, 0, 0, 1, 2, 3)), inf, 0x0f));
+}
+inline __m256i prefixMinDown(__m256i t)
+{
+  const __m256i inf = _mm256_set1_epi32(0x7fffffff);
+  t = _mm256_min_epi32(t, _mm256_blend_epi32(_mm256_permutevar8x32_epi32(t, _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 7)), inf, 0x80));
+  t = _mm256_min_epi32(t, _mm256_blend_epi32(_mm256_permutevar8x32_epi32(t, _mm256_setr_epi32(2, 3, 4, 5, 6, 7, 7, 7)), inf, 0xc0));
+  return _mm256_min_epi32(t, _mm256_blend_epi32(_mm256_permutevar8x32_epi32(t, _mm256_setr_epi32(4, 5, 6, 7, 7, 7, 7, 7)), inf, 0xf0));
+}
+}  // namespace
+#endif
+
+bool forwardRowAvx2(const unsigned char* mask, int* r, int step, int n, int far, const Weights& w)
 {
 #if defined(__AVX2__)
-  rowNeighbours(n1, n2, out, width, w);
+  const int* n1 = r - step;
+  const int* n2 = r - 2 * step;
+  const __m256i lng = _mm256_set1_epi32(w.lng), diag = _mm256_set1_epi32(w.diag), hv = _mm256_set1_epi32(w.hv);
+  const __m256i far8 = _mm256_set1_epi32(far), zero = _mm256_setzero_si256();
+  const __m256i lane_hv = _mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), hv);  // l hv
+  const __m256i lane_hv1 = _mm256_add_epi32(lane_hv, hv);                                    // (l + 1) hv
+  __m256i carry = _mm256_set1_epi32(r[-1]);
+  int x = 0;
+  for (; x + 8 <= n; x += 8)
+  {
+    const __m128i bytes = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(mask + x));
+    const __m256i is_zero = _mm256_cmpeq_epi32(_mm256_cvtepu8_epi32(bytes), zero);
+    const __m256i v = _mm256_min_epi32(_mm256_andnot_si256(is_zero, far8), neighbours8(n1, n2, x, lng, diag, hv));
+    const __m256i p = prefixMinUp(_mm256_sub_epi32(v, lane_hv));
+    const __m256i out = _mm256_min_epi32(_mm256_add_epi32(p, lane_hv), _mm256_add_epi32(carry, lane_hv1));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(r + x), out);
+    carry = _mm256_permutevar8x32_epi32(out, _mm256_set1_epi32(7));
+  }
+  int left = _mm256_extract_epi32(carry, 0);
+  for (; x < n; ++x)
+  {
+    const int a = std::min(n2[x - 1], n2[x + 1]) + w.lng, b = std::min(n1[x - 2], n1[x + 2]) + w.lng;
+    const int c = std::min(n1[x - 1], n1[x + 1]) + w.diag, d = n1[x] + w.hv;
+    const int v = std::min(mask[x] ? far : 0, std::min(std::min(a, b), std::min(c, d)));
+    left = r[x] = std::min(v, left + w.hv);
+  }
   return true;
 #else
-  (void)n1, (void)n2, (void)out, (void)width, (void)w;
+  (void)mask, (void)r, (void)step, (void)n, (void)far, (void)w;
+  return false;
+#endif
+}
+
+bool backwardRowAvx2(int* r, int step, int n, const Weights& w, int* row_max)
+{
+#if defined(__AVX2__)
+  const int* n1 = r + step;
+  const int* n2 = r + 2 * step;
+  const __m256i lng = _mm256_set1_epi32(w.lng), diag = _mm256_set1_epi32(w.diag), hv = _mm256_set1_epi32(w.hv);
+  const __m256i lane_hv = _mm256_mullo_epi32(_mm256_setr_epi32(7, 6, 5, 4, 3, 2, 1, 0), hv);  // (7 - l) hv
+  const __m256i lane_hv1 = _mm256_add_epi32(lane_hv, hv);                                    // (8 - l) hv
+  __m256i carry = _mm256_set1_epi32(r[n]);
+  __m256i best = _mm256_set1_epi32(-1);
+  int x = n;
+  for (; x >= 8; x -= 8)
+  {
+    const int at = x - 8;
+    const __m256i cur = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + at));
+    const __m256i v = _mm256_min_epi32(cur, neighbours8(n1, n2, at, lng, diag, hv));
+    const __m256i p = prefixMinDown(_mm256_sub_epi32(v, lane_hv));
+    const __m256i out = _mm256_min_epi32(_mm256_add_epi32(p, lane_hv), _mm256_add_epi32(carry, lane_hv1));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(r + at), out);
+    best = _mm256_max_epi32(best, out);
+    carry = _mm256_permutevar8x32_epi32(out, _mm256_setzero_si256());
+  }
+  int right = _mm256_extract_epi32(carry, 0);
+  int m = -1;
+  for (--x; x >= 0; --x)
+  {
+    const int a = std::min(n2[x - 1], n2[x + 1]) + w.lng, b = std::min(n1[x - 2], n1[x + 2]) + w.lng;
+    const int c = std::min(n1[x - 1], n1[x + 1]) + w.diag, d = n1[x] + w.hv;
+    const int v = std::min(r[x], std::min(std::min(a, b), std::min(c, d)));
+    right = r[x] = std::min(v, right + w.hv);
+    m = std::max(m, right);
+  }
+  __m128i h = _mm_max_epi32(_mm256_castsi256_si128(best), _mm256_extracti128_si256(best, 1));
+  h = _mm_max_epi32(h, _mm_shuffle_epi32(h, 0x4e));
+  h = _mm_max_epi32(h, _mm_shuffle_epi32(h, 0xb1));
+  *row_max = std::max(m, _mm_cvtsi128_si32(h));
+  return true;
+#else
+  (void)r, (void)step, (void)n, (void)w, (void)row_max;
   return false;
 #endif
 }

@@ -10,6 +10,10 @@
 #include <climits>
 #include <vector>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 namespace torso_tracker
 {
 namespace
@@ -35,31 +39,51 @@ void farBorder(int* t, int step, int rows)
   }
 }
 
-// chamfer_row.hpp's row step, its AVX2 build where the CPU has it.
+const chamfer_detail::Weights kWeights{kHv, kDiag, kLong};
+
+// chamfer_row.hpp's row step (the scalar passes without AVX2).
 void rowNeighbours(const int* n1, const int* n2, int* out, int width)
 {
-  static const chamfer_detail::Weights w{kHv, kDiag, kLong};
-  if (!depth_detail::avx2Available() || !chamfer_detail::rowNeighboursAvx2(n1, n2, out, width, w))
-    chamfer_detail::rowNeighbours(n1, n2, out, width, w);
+  chamfer_detail::rowNeighbours(n1, n2, out, width, kWeights);
 }
 
 // The columns [*first, *last] of a row from its first to its last non-zero pixel; empty when first > last. Outside
 // them the pixels are zero, their distance 0 in both passes, so the passes work on these columns only.
 void nonZeroSpan(const uint8_t* s, int width, int* first, int* last)
 {
-  *first = 0;
-  *last = width - 1;
-  while (*first < width && !s[*first])
-    ++*first;
-  while (*last >= *first && !s[*last])
-    --*last;
+  int i = 0;
+#ifdef __SSE2__
+  const __m128i zero = _mm_setzero_si128();
+  for (; i + 16 <= width; i += 16)
+  {
+    const int eq = _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)), zero));
+    if (eq != 0xFFFF)
+      break;
+  }
+#endif
+  while (i < width && !s[i])
+    ++i;
+  *first = i;
+  int j = width;  // s[j, width) is zero
+#ifdef __SSE2__
+  for (; j - 16 >= i; j -= 16)
+  {
+    const int eq =
+        _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + j - 16)), zero));
+    if (eq != 0xFFFF)
+      break;
+  }
+#endif
+  while (j > i && !s[j - 1])
+    --j;
+  *last = j - 1;
 }
 
 // OpenCV's forward pass into t (rows of `step` ints, kBorder rows and columns of kFar around): a zero pixel is
 // 0, another the minimum over the rows above and its left neighbour. (Its backward pass updates only values
 // above the straight weight; the minimum taken everywhere is the same, as no neighbour gives less than that.)
 // Each row's span of non-zero pixels goes to spans (first, last).
-void forwardPass(const cv::Mat& mask, int* t, int step, std::vector<cv::Vec2i>& spans)
+void forwardPass(const cv::Mat& mask, int* t, int step, std::vector<cv::Vec2i>& spans, bool avx2)
 {
   spans.resize(static_cast<size_t>(mask.rows));
   for (int y = 0; y < mask.rows; ++y)
@@ -71,6 +95,8 @@ void forwardPass(const cv::Mat& mask, int* t, int step, std::vector<cv::Vec2i>& 
     spans[static_cast<size_t>(y)] = {first, last};
     std::fill(r, r + mask.cols, 0);
     if (first > last)
+      continue;
+    if (avx2 && chamfer_detail::forwardRowAvx2(s + first, r + first, step, last - first + 1, kFar, kWeights))
       continue;
     for (int x = first; x <= last; ++x)
       r[x] = s[x] ? kFar : 0;
@@ -85,7 +111,8 @@ void forwardPass(const cv::Mat& mask, int* t, int step, std::vector<cv::Vec2i>& 
 // a row whose maximum ties the best so far moves the position up, and in that row the first column is taken
 // (a row without non-zero pixels: 0 at its column 0). Integer maxima are the float maxima while distances are
 // below 2^24 (radius 256 px), which the caller checks.
-InscribedBall backwardPass(const cv::Size& size, int* t, int step, const std::vector<cv::Vec2i>& spans, int* best)
+InscribedBall backwardPass(const cv::Size& size, int* t, int step, const std::vector<cv::Vec2i>& spans, int* best,
+                           bool avx2)
 {
   InscribedBall ball;
   *best = -1;
@@ -96,11 +123,14 @@ InscribedBall backwardPass(const cv::Size& size, int* t, int step, const std::ve
     int row_max = 0, at = 0;
     if (first <= last)
     {
-      rowNeighbours(r + step + first, r + 2 * step + first, r + first, last - first + 1);
-      int right = r[last + 1];
-      for (int x = last; x >= first; --x)
-        right = r[x] = std::min(r[x], right + kHv);
-      row_max = *std::max_element(r + first, r + last + 1);
+      if (!avx2 || !chamfer_detail::backwardRowAvx2(r + first, step, last - first + 1, kWeights, &row_max))
+      {
+        rowNeighbours(r + step + first, r + 2 * step + first, r + first, last - first + 1);
+        int right = r[last + 1];
+        for (int x = last; x >= first; --x)
+          right = r[x] = std::min(r[x], right + kHv);
+        row_max = *std::max_element(r + first, r + last + 1);
+      }
       at = static_cast<int>(std::find(r + first, r + last + 1, row_max) - r);
     }
     if (row_max >= *best)
@@ -130,8 +160,9 @@ InscribedBall inscribedBall(const cv::Mat& mask)
   if (any_zero)
   {
     thread_local std::vector<cv::Vec2i> spans;
-    forwardPass(mask, buf.data(), step, spans);
-    ball = backwardPass(mask.size(), buf.data(), step, spans, &best);
+    const bool avx2 = depth_detail::avx2Available();
+    forwardPass(mask, buf.data(), step, spans, avx2);
+    ball = backwardPass(mask.size(), buf.data(), step, spans, &best, avx2);
   }
   if (!any_zero || best >= (1 << 24))  // measured from the far border only, or floats that round: OpenCV's
   {

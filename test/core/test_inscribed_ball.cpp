@@ -53,6 +53,28 @@ TEST(InscribedBall, SameAsDistanceTransformAndMinMaxLoc)
     expectSameAsOpenCv(randomMask(rng));
 }
 
+// Spans of hundreds of columns: the AVX2 passes run many blocks of 8 and carry between them.
+TEST(InscribedBall, WideMasksSameAsDistanceTransform)
+{
+  std::mt19937 rng(18);
+  std::uniform_int_distribution<int> side(1, 420), count(1, 6);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  for (int i = 0; i < 120; ++i)
+  {
+    cv::Mat m = cv::Mat::zeros(side(rng) / (i % 3 == 0 ? 8 : 1) + 1, side(rng), CV_8UC1);
+    for (int k = count(rng); k > 0; --k)
+    {
+      const cv::Point c(static_cast<int>(u(rng) * m.cols), static_cast<int>(u(rng) * m.rows));
+      const cv::Size axes(1 + static_cast<int>(u(rng) * m.cols / 2), 1 + static_cast<int>(u(rng) * m.rows / 2));
+      cv::ellipse(m, c, axes, 360.f * u(rng), 0, 360, cv::Scalar(255), cv::FILLED);
+    }
+    if (i % 4 == 1)
+      for (int j = 0; j < m.rows * m.cols / 30; ++j)
+        m.at<uint8_t>(static_cast<int>(u(rng) * m.rows) % m.rows, static_cast<int>(u(rng) * m.cols) % m.cols) ^= 255;
+    expectSameAsOpenCv(m);
+  }
+}
+
 TEST(InscribedBall, ViewsAndMasksWithoutAZeroPixel)
 {
   std::mt19937 rng(17);
