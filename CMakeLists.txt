@@ -186,6 +186,7 @@ if(CATKIN_ENABLE_TESTING)
   # Depth (issue 18): the 3-D positions, and the depth nodelet on its own (encodings, malformed images, header).
   catkin_add_gtest(test_depth_positions test/ros/test_depth_positions.cpp)
   target_link_libraries(test_depth_positions torso_tracker_ros)
+  target_compile_definitions(test_depth_positions PRIVATE TORSO_TRACKER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_rostest(test/ros/depth_silhouette_nodelet.test)
   add_dependencies(tests torso_tracker_nodelet torso_tracker_node track_bag)
 

@@ -9,4 +9,11 @@
 # Session 9, after the box's pixels became those whose centres it holds (pixelBox) and the default torso_top 0.175
 # (training seeds 1-10, the same columns): 0.16-0.48 0.718 / 0.762, 4.4 / 12.5; 0.15-0.48 0.737, 4.6 / 12.8;
 # 0.15-0.49 0.725, 4.5 / 12.4; 0.14-0.48 0.747, 5.1 / 13.2. 0.15 keeps the median within 5 cm.
-torso_top: 0.15
+# Session 10 (issue 18; config/depth_position.yaml now places the 3-D centre's row in this box, so the box is
+# chosen for its IoU): the depth-made figure lacks ~3.5 % of its top (hair, edge holes), so the default's
+# fractions rescaled to the shorter figure are (0.175 - 0.035) / 0.965 = 0.145 and (0.48 - 0.035) / 0.965 =
+# 0.461. Training seeds 1-10, box IoU depth (perfect 0.762): 0.15-0.48 0.737; 0.15-0.47 0.745; 0.15-0.46 0.745;
+# 0.16-0.47 0.726; 0.14-0.48 0.747; 0.14-0.47 0.756; 0.14-0.46 0.756; 0.13-0.48 0.742; 0.13-0.47 0.751.
+# 0.14-0.47 (0.14-0.46 costs the 3-D centre more: 4.8 / 13.0 cm against 4.5 / 12.5 at centre_row 0.46).
+torso_top: 0.14
+torso_bottom: 0.47

@@ -9,6 +9,8 @@
   <arg name="silhouette" default="/depth_silhouette" doc="topic between the two nodelets (mono8 silhouettes)"/>
   <arg name="tracker_params" default="$(find torso_tracker)/config/depth.yaml"
        doc="YAML file with the torso tracker's parameters (depth.yaml: the box of depth-made figures)"/>
+  <arg name="position_params" default="$(find torso_tracker)/config/depth_position.yaml"
+       doc="YAML file with the torso_position nodelet's parameters (keys of cfg/TorsoPosition.cfg)"/>
   <arg name="respawn" default="false" doc="restart the nodelets (and the own manager) when they die"/>
 
   <arg name="own_manager" value="$(eval arg('manager') == '')"/>
@@ -45,5 +47,6 @@
     <remap from="torso_3d" to="/torso_3d"/>
     <remap from="torsos_3d" to="/torsos_3d"/>
     <remap from="torso_markers" to="/torso_markers"/>
+    <rosparam command="load" file="$(arg position_params)"/>
   </node>
 </launch>

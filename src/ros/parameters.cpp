@@ -631,6 +631,11 @@ std::vector<std::string> readParamServer(const ros::NodeHandle& nh, TorsoPositio
   return readServer(nh, config);
 }
 
+std::string loadPositionConfigFile(const std::string& path, TorsoPositionConfig* config)
+{
+  return loadYaml(path, config);
+}
+
 TorsoPositionParams toTorsoPositionParams(const TorsoPositionConfig& config)
 {
   TorsoPositionParams params;

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
 namespace torso_tracker
 {
 namespace
@@ -96,6 +99,42 @@ TEST(DepthPositions, TheTableRowsReachTheCoreAndItsDefaultsAreTheCores)
   EXPECT_DOUBLE_EQ(p.centroid_weight, 0.75);
   EXPECT_DOUBLE_EQ(p.depth_band, 1.5);
   EXPECT_DOUBLE_EQ(p.cluster_width, 0.3);
+}
+
+// config/depth.yaml raises the depth path's box (torso_top); config/depth_position.yaml moves the centre's row
+// down in it, so the centre stays at the figure height where the cfg's centre_row put it on the box it was
+// fitted on (0.18-0.48): otherwise raising the box for its IoU lifts the 3-D centre (issue 18's p95 tail).
+TEST(DepthPositions, DepthPositionYamlKeepsTheCentreAtItsFigureHeightInTheRaisedDepthBox)
+{
+  const std::string dir = std::string(TORSO_TRACKER_SOURCE_DIR) + "/config/";
+  TorsoPositionConfig position = TorsoPositionConfig::__getDefault__();
+  ASSERT_EQ(loadPositionConfigFile(dir + "depth_position.yaml", &position), "");
+  TorsoTrackerConfig tracker = defaultConfig();
+  ASSERT_EQ(loadConfigFile(dir + "depth.yaml", &tracker), "");
+  const double fitted = 0.18 + TorsoPositionConfig::__getDefault__().centre_row * (0.48 - 0.18);
+  EXPECT_LT(tracker.torso_top, 0.18);
+  EXPECT_GT(position.centre_row, TorsoPositionConfig::__getDefault__().centre_row);
+  EXPECT_NEAR(tracker.torso_top + position.centre_row * (tracker.torso_bottom - tracker.torso_top), fitted, 0.01);
+  // The file reaches the centre: its row in a 40 px box from row 100, on a flat torso at 2 m.
+  cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(2000));
+  const cv::Rect box(140, 100, 30, 40);
+  const TorsoPosition at = torsoPosition(depth, cv::Mat(), {}, box, PinholeIntrinsics{200, 200, 159.5, 119.5},
+                                         toTorsoPositionParams(position));
+  ASSERT_TRUE(at.valid);
+  EXPECT_NEAR(at.centre.y, (100 + position.centre_row * 40 - 119.5) * at.centre.z / 200.0, 1e-9);
+}
+
+TEST(DepthPositions, APositionFileWithABadValueIsRejectedAndLeavesTheConfigAlone)
+{
+  const std::string path = ::testing::TempDir() + "bad_position.yaml";
+  FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs("centre_row: 0.5\ndepth_band: 9.0\n", f);
+  std::fclose(f);
+  TorsoPositionConfig config = TorsoPositionConfig::__getDefault__();
+  const std::string error = loadPositionConfigFile(path, &config);
+  EXPECT_NE(error.find("depth_band"), std::string::npos) << error;
+  EXPECT_DOUBLE_EQ(config.centre_row, TorsoPositionConfig::__getDefault__().centre_row);
 }
 }  // namespace
 }  // namespace torso_tracker

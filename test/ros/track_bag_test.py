@@ -619,6 +619,38 @@ class TrackBag(unittest.TestCase):
         self.assert_no_output(out)
         self.assertLess(maxrss, 250000, 'track_bag used %d kB: the claimed data was allocated' % maxrss)
 
+    def test_position_params_move_the_3d_centre_and_a_bad_file_or_one_without_depth_is_refused(self):
+        # --position-params (default config/depth_position.yaml, as depth_pipeline.launch) reaches torsoPosition:
+        # a lower centre_row gives a higher centre (optical y points down) for the same boxes.
+        path = os.path.join(self.tmp, 'depth_rows.bag')
+        bag_test_utils.write_depth_bag(path, frames=12)
+        ys = {}
+        for row in ('0.2', '0.8'):
+            params = os.path.join(self.tmp, 'row_%s.yaml' % row)
+            with open(params, 'w') as f:
+                f.write('centre_row: %s\n' % row)
+            out = os.path.join(self.tmp, 'rows_%s.bag' % row)
+            r = self.run_tool('--input', path, '--output', out, '--depth-topic', '/camera/depth/image_raw',
+                              '--camera-info-topic', '/camera/depth/camera_info', '--position-params', params)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            ys[row] = {m.header.stamp.to_nsec(): m.position.y for _, m, _ in self.read(out, '/torso') if m.has_position}
+        both = set(ys['0.2']) & set(ys['0.8'])
+        self.assertTrue(both, 'no frame with a 3-D position')
+        for stamp in both:
+            self.assertLess(ys['0.2'][stamp], ys['0.8'][stamp])
+        bad = os.path.join(self.tmp, 'bad_position.yaml')
+        with open(bad, 'w') as f:
+            f.write('centre_row: 7\n')
+        out = os.path.join(self.tmp, 'bad_rows.bag')
+        r = self.run_tool('--input', path, '--output', out, '--depth-topic', '/camera/depth/image_raw',
+                          '--camera-info-topic', '/camera/depth/camera_info', '--position-params', bad)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn('centre_row', r.stderr)
+        self.assert_no_output(out)
+        r = self.run_tool('--input', path, '--output', out, '--position-params', bad)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn('--position-params needs --depth-topic', r.stderr)
+
     def test_depth_bag_camera_info_whose_d_claims_4gb_is_named_without_allocating_it(self):
         # Issue 19: depth_input.cpp read --camera-info-topic with instantiate<CameraInfo>; ros::serialization
         # resizes D (float64[]) to its claimed length before checking the message holds it.

@@ -89,5 +89,8 @@ DepthSilhouetteParams toDepthSilhouetteParams(const DepthSilhouetteConfig& confi
 /// The torso in 3-D's table (cfg/TorsoPosition.cfg), read once at the start of torso_position.
 std::vector<std::string> readParamServer(const ros::NodeHandle& nh, TorsoPositionConfig* config);
 TorsoPositionParams toTorsoPositionParams(const TorsoPositionConfig& config);
+/// A YAML map of the TorsoPosition.cfg keys into *config (the same checks as loadConfigFile; *config is left
+/// alone on an error): config/depth_position.yaml, the depth path's values (track_bag --depth-topic).
+std::string loadPositionConfigFile(const std::string& path, TorsoPositionConfig* config);
 
 }  // namespace torso_tracker

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <torso_tracker/depth_silhouette.hpp>
+#include <torso_tracker/torso_position.hpp>
 
 #include <ros/time.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -24,6 +25,7 @@ struct DepthInput
   torso_tracker::DepthSilhouette model;
   std::vector<sensor_msgs::CameraInfoConstPtr> infos;  ///< in stamp order
   cv::Mat silhouette;
+  torso_tracker::TorsoPositionParams position;  ///< --position-params, else config/depth_position.yaml
   uint64_t without_info = 0;
 
   /// Reads every CameraInfo on `topic` (each through BagMessageReader, bag_guard.hpp); empty or the error (a

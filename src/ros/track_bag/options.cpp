@@ -72,6 +72,8 @@ const char* const kUsage =
     "                    and /torso_markers the rviz boxes (visualization_msgs/MarkerArray)\n"
     "  --camera-info-topic C  the depth camera's sensor_msgs/CameraInfo in the same bag (nearest stamp, within\n"
     "                    50 ms); needed with --depth-topic\n"
+    "  --position-params F.yaml  the torso in 3-D's parameters (keys of cfg/TorsoPosition.cfg; default\n"
+    "                    config/depth_position.yaml, as depth_pipeline.launch); needs --depth-topic\n"
     "  --quiet           no progress on stderr\n"
     "  --help            this text\n"
     "\n"
@@ -173,9 +175,10 @@ std::string parseArgs(int argc, char** argv, Options* opt)
       opt->camera = true;
     else if (arg == "--keep-partial")
       opt->keep_partial = true;
-    else if (arg == "--depth-topic" || arg == "--camera-info-topic")
+    else if (arg == "--depth-topic" || arg == "--camera-info-topic" || arg == "--position-params")
     {
-      if (!value(arg == "--depth-topic" ? &opt->depth_topic : &opt->camera_info_topic))
+      if (!value(arg == "--depth-topic"         ? &opt->depth_topic :
+                 arg == "--camera-info-topic" ? &opt->camera_info_topic : &opt->position_params))
         return arg + " needs a value";
     }
     else if (arg == "--features" || arg == "--confidence-model")
@@ -221,6 +224,8 @@ std::string parseArgs(int argc, char** argv, Options* opt)
     opt->topic = "/camera/image_raw";
   if (opt->depth_topic.empty() != opt->camera_info_topic.empty())
     return "--depth-topic and --camera-info-topic go together";
+  if (opt->depth_topic.empty() && !opt->position_params.empty())
+    return "--position-params needs --depth-topic";
   if (!opt->depth_topic.empty())
   {
     if (opt->camera || opt->topic_given)

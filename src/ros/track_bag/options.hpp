@@ -15,7 +15,7 @@ struct Options
 {
   std::string input, output, topic = "/silhouette", params, frame_id = "camera", silhouette_params;
   std::string features, confidence_model;  // issue 14
-  std::string depth_topic, camera_info_topic;  // issue 18
+  std::string depth_topic, camera_info_topic, position_params;  // issue 18
   double fps = 30.0, start = 0.0;
   bool fps_given = false, start_given = false, topic_given = false;
   bool debug = false, quiet = false, help = false, camera = false, keep_partial = false;

@@ -195,7 +195,7 @@ void writePositions(const Frame& frame, const cv::Mat& depth, RunState* st, tors
                 << ": " << error << "; no 3-D position" << std::endl;
     return;
   }
-  torso_tracker::fillPositions(depth, st->depth->silhouette, k, &result->torso, &result->torsos);
+  torso_tracker::fillPositions(depth, st->depth->silhouette, k, &result->torso, &result->torsos, st->depth->position);
   out->write("/torso_markers", frame.receive_time,
              torso_tracker::torsoMarkers(result->torsos, frame.image->header.frame_id));
 }
@@ -362,6 +362,16 @@ int configureDepth(const Options& opt, InputKind kind, DepthInput* depth_input, 
     return 0;
   if (kind != InputKind::Bag)
     return usageFail("--depth-topic needs a bag as --input");
+  // The torso in 3-D: as depth_pipeline.launch, config/depth_position.yaml unless given (a bad file: exit 2).
+  const std::string position = frontEndDefault(opt, opt.position_params, "", "depth_position.yaml");
+  torso_tracker::TorsoPositionConfig config = torso_tracker::TorsoPositionConfig::__getDefault__();
+  if (!position.empty())
+  {
+    const std::string bad = torso_tracker::loadPositionConfigFile(position, &config);
+    if (!bad.empty())
+      return usageFail(bad);
+  }
+  depth_input->position = torso_tracker::toTorsoPositionParams(config);
   const std::string error = depth_input->load(opt.input, opt.camera_info_topic);
   if (!error.empty())
     return fail(error);
