@@ -14,4 +14,13 @@ namespace torso_tracker
 /// False, and `out` empty, when mask is all zero or has a non-zero pixel on its first or last row or column
 /// (the trace reads every neighbour of the border without bounds checks).
 bool outerContour(const cv::Mat& mask, std::vector<cv::Point>& out);
+
+/// cv::findContours(binary, out, RETR_EXTERNAL, CHAIN_APPROX_NONE, offset) of a CV_8UC1 image (non-zero = figure):
+/// the same contours, points and order (issue 16: pre-processing's scan, without OpenCV's bordered copy, its
+/// threshold and its pixel-by-pixel scan). Suzuki's scan as OpenCV 4.6 runs it in that mode: a bordered copy of
+/// 0/1 bytes, border pixels marked 2 or -126 (the pixel's right neighbour is background) by each trace, a new outer
+/// border started only where the last marked pixel left of it on its row is not positive (not inside a traced
+/// figure), holes not traced; the contours in the reverse order of their start pixels in raster order (OpenCV puts
+/// each one first among its siblings).
+void externalContours(const cv::Mat& binary, std::vector<std::vector<cv::Point>>& out, cv::Point offset = cv::Point());
 }  // namespace torso_tracker

@@ -2,6 +2,7 @@
 
 #include <torso_tracker/binary_morphology.hpp>
 #include <torso_tracker/fixed_gaussian.hpp>
+#include <torso_tracker/outer_contour.hpp>
 #include <torso_tracker/work_buffers.hpp>
 
 #include <opencv2/imgproc.hpp>
@@ -229,7 +230,7 @@ void cutBridges(std::vector<std::vector<cv::Point>>& contours, const std::vector
       continue;
     }
     std::vector<std::vector<cv::Point>> pieces;
-    cv::findContours(mask, pieces, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl());
+    externalContours(mask, pieces, box.tl());  // cv::findContours(RETR_EXTERNAL, CHAIN_APPROX_NONE)
     for (auto& piece : pieces)
       out.push_back(std::move(piece));
   }
@@ -255,7 +256,7 @@ std::vector<PreprocessResult> preprocessFigures(const cv::Mat& silhouette, const
   cv::Mat binary = cleanRoi(silhouette, roi, p);
 
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, roi.tl());
+  externalContours(binary, contours, roi.tl());  // cv::findContours(RETR_EXTERNAL, CHAIN_APPROX_NONE)
   binary.release();
   work_buffers.capAfterFrame();
   if (people.size() >= 2 && max_bridge > 0.0)

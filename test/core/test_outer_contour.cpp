@@ -104,5 +104,57 @@ TEST(OuterContour, FalseWhenEmptyOrTouchingTheBorder)
   EXPECT_FALSE(outerContour(m, out));
   EXPECT_FALSE(outerContour(cv::Mat::ones(2, 2, CV_8UC1), out));
 }
+
+void expectSameExternalContours(const cv::Mat& m, const cv::Point& offset)
+{
+  std::vector<std::vector<cv::Point>> expected, out{{cv::Point(1, 2)}};
+  cv::findContours(m, expected, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, offset);
+  externalContours(m, out, offset);
+  ASSERT_EQ(expected, out) << m.size() << " offset " << offset;
+}
+
+// Rings inside rings (a figure in a hole: not external; one whose wall is a pixel thick: OpenCV's marks decide),
+// and every shape randomShapes draws, touching the image's edge too.
+cv::Mat nestedRings(std::mt19937& rng)
+{
+  std::uniform_int_distribution<int> side(8, 120);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  cv::Mat m = cv::Mat::zeros(side(rng), side(rng), CV_8UC1);
+  const cv::Point c(static_cast<int>(u(rng) * m.cols), static_cast<int>(u(rng) * m.rows));
+  for (int r = std::max(m.cols, m.rows) / 2; r > 0; r -= 1 + static_cast<int>(u(rng) * 6.f))
+    cv::circle(m, c + cv::Point(static_cast<int>(u(rng) * 3.f), 0), r, cv::Scalar(u(rng) < 0.5f ? 0 : 255),
+               u(rng) < 0.3f ? cv::FILLED : 1 + static_cast<int>(u(rng) * 2.f));
+  return m;
+}
 }  // namespace
+
+TEST(ExternalContours, SameAsFindContoursExternalNone)
+{
+  std::mt19937 rng(161);
+  std::uniform_int_distribution<int> shift(-40, 40);
+  for (int i = 0; i < 4000; ++i)
+  {
+    const cv::Mat m = i % 3 == 2 ? nestedRings(rng) : randomShapes(rng);
+    expectSameExternalContours(m, i % 2 ? cv::Point(shift(rng), shift(rng)) : cv::Point());
+    if (m.rows > 4 && m.cols > 4)
+      expectSameExternalContours(m(cv::Rect(1, 2, m.cols - 3, m.rows - 4)), cv::Point(3, -1));  // a view
+  }
+}
+
+TEST(ExternalContours, EdgeCases)
+{
+  expectSameExternalContours(cv::Mat::zeros(1, 1, CV_8UC1), cv::Point());
+  expectSameExternalContours(cv::Mat::ones(1, 1, CV_8UC1), cv::Point());
+  expectSameExternalContours(cv::Mat(1, 40, CV_8UC1, cv::Scalar(3)), cv::Point(5, 5));
+  expectSameExternalContours(cv::Mat(37, 1, CV_8UC1, cv::Scalar(255)), cv::Point());
+  expectSameExternalContours(cv::Mat(20, 33, CV_8UC1, cv::Scalar(255)), cv::Point());
+  cv::Mat checker(17, 35, CV_8UC1);
+  for (int y = 0; y < checker.rows; ++y)
+    for (int x = 0; x < checker.cols; ++x)
+      checker.at<uint8_t>(y, x) = (x + y) % 2 ? 255 : 0;
+  expectSameExternalContours(checker, cv::Point());
+  std::vector<std::vector<cv::Point>> out{{cv::Point()}};
+  externalContours(cv::Mat(), out);
+  EXPECT_TRUE(out.empty());
+}
 }  // namespace torso_tracker
