@@ -63,6 +63,29 @@ int lastNonZero(const uchar* p, int n)
   return -1;
 }
 
+// Whether p[0, n) is all zero: 64 bytes a step (OR of four loads), then 16, then bytes.
+bool allZero(const uchar* p, int n)
+{
+  int i = 0;
+#ifdef __SSE2__
+  const __m128i zero = _mm_setzero_si128();
+  const auto at = [p](int k) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + k)); };
+  for (; i + 64 <= n; i += 64)
+  {
+    const __m128i v = _mm_or_si128(_mm_or_si128(at(i), at(i + 16)), _mm_or_si128(at(i + 32), at(i + 48)));
+    if (_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)) != 0xFFFF)
+      return false;
+  }
+  for (; i + 16 <= n; i += 16)
+    if (_mm_movemask_epi8(_mm_cmpeq_epi8(at(i), zero)) != 0xFFFF)
+      return false;
+#endif
+  for (; i < n; ++i)
+    if (p[i])
+      return false;
+  return true;
+}
+
 // Per-thread work buffers: the ROI changes size every frame, views into these keep the hot path free of
 // image allocations once the largest ROI has been seen; after a run of much smaller ROIs they are released.
 struct WorkBuffers
@@ -301,12 +324,12 @@ cv::Rect nonZeroBounds(const cv::Mat& image)
   CV_Assert(image.type() == CV_8UC1);
   const int rows = image.rows, cols = image.cols;
   int top = 0;
-  while (top < rows && firstNonZero(image.ptr<uchar>(top), cols) == cols)
+  while (top < rows && allZero(image.ptr<uchar>(top), cols))
     ++top;
   if (top == rows)
     return cv::Rect();
   int bottom = rows - 1;
-  while (firstNonZero(image.ptr<uchar>(bottom), cols) == cols)
+  while (allZero(image.ptr<uchar>(bottom), cols))
     --bottom;
   int left = cols, right = -1;
   for (int y = top; y <= bottom; ++y)
