@@ -42,9 +42,10 @@ std::vector<cv::Point2f> centroidsOf(const FlowDiscretization& f)
   return g;
 }
 
-double hop(const FlowDiscretization& f, int a, int b)
+// The distance between the centroids g of triangles a and b.
+double hop(const std::vector<cv::Point2f>& g, int a, int b)
 {
-  return cv::norm(centroid(f.triangles[a]) - centroid(f.triangles[b]));
+  return cv::norm(g[a] - g[b]);
 }
 
 // The root is the thickest maximum (the torso's ball in every pose the evaluation has).
@@ -62,8 +63,8 @@ int thickestMaximum(const FlowDiscretization& f)
   return best;
 }
 
-// Breadth-first spanning tree, subtree areas and the longest paths down and up (rerooting).
-Tree spanningTree(const FlowDiscretization& f, int root)
+// Breadth-first spanning tree, subtree areas and the longest paths down and up (rerooting); g: the centroids.
+Tree spanningTree(const FlowDiscretization& f, int root, const std::vector<cv::Point2f>& g)
 {
   const int n = static_cast<int>(f.triangles.size());
   Tree t{std::vector<int>(n, -1), {}, std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
@@ -85,15 +86,14 @@ Tree spanningTree(const FlowDiscretization& f, int root)
   {
     const int c = *it;
     t.sub[c] += f.triangles[c].area;
-    const cv::Point2f g = centroid(f.triangles[c]);
-    t.moment[c] += cv::Point2d(g.x, g.y) * f.triangles[c].area;
+    t.moment[c] += cv::Point2d(g[c].x, g[c].y) * f.triangles[c].area;
     t.down[c] = best1[c];
     const int u = t.parent[c];
     if (u < 0)
       continue;
     t.sub[u] += t.sub[c];
     t.moment[u] += t.moment[c];
-    const double len = hop(f, u, c) + t.down[c];
+    const double len = hop(g, u, c) + t.down[c];
     if (len > best1[u])
     {
       best2[u] = best1[u];
@@ -107,7 +107,7 @@ Tree spanningTree(const FlowDiscretization& f, int root)
   {
     const int u = t.parent[c];
     if (u >= 0)
-      t.up[c] = hop(f, u, c) + std::max(t.up[u], best_child[u] == c ? best2[u] : best1[u]);
+      t.up[c] = hop(g, u, c) + std::max(t.up[u], best_child[u] == c ? best2[u] : best1[u]);
   }
   return t;
 }
@@ -128,10 +128,13 @@ struct SideIndex
   {
     static const float dir[kDirs][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
     std::vector<int> size(g.size(), 1), next(g.size(), 0);
+    std::vector<std::array<float, kDirs>> along(g.size());  // each centroid's projection on each direction
     for (int c : t.order)
     {
       extreme[c].fill(c);
       box[c] = {g[c].x, g[c].y, g[c].x, g[c].y};
+      for (int d = 0; d < kDirs; ++d)
+        along[c][d] = dir[d][0] * g[c].x + dir[d][1] * g[c].y;
     }
     for (auto it = t.order.rbegin(); it != t.order.rend(); ++it)
     {
@@ -140,11 +143,8 @@ struct SideIndex
         continue;
       size[u] += size[c];
       for (int d = 0; d < kDirs; ++d)
-      {
-        const cv::Point2f a = g[extreme[c][d]], b = g[extreme[u][d]];
-        if (dir[d][0] * a.x + dir[d][1] * a.y > dir[d][0] * b.x + dir[d][1] * b.y)
+        if (along[extreme[c][d]][d] > along[extreme[u][d]][d])
           extreme[u][d] = extreme[c][d];
-      }
       box[u] = {std::min(box[u][0], box[c][0]), std::min(box[u][1], box[c][1]), std::max(box[u][2], box[c][2]),
                 std::max(box[u][3], box[c][3])};
     }
@@ -165,10 +165,27 @@ class Cutter
 {
 public:
   Cutter(const FlowDiscretization& f, const NarrowingParams& p)
-    : f_(f), p_(p), tree_(spanningTree(f, thickestMaximum(f))), total_(tree_.sub[tree_.order.front()]),
-      max_width_(2.0 * p.limb_width * f.triangles[tree_.order.front()].radius), centroid_(centroidsOf(f)),
+    : f_(f), p_(p), centroid_(centroidsOf(f)), tree_(spanningTree(f, thickestMaximum(f), centroid_)),
+      total_(tree_.sub[tree_.order.front()]), max_width_(2.0 * p.limb_width * f.triangles[tree_.order.front()].radius),
       index_(tree_, centroid_)
   {
+    // Every tree chord's length and midpoint (from its parent triangle, as length() and midpoint() give them) and
+    // every triangle's count of inside neighbours, read by the searches again and again: computed once.
+    const int n = static_cast<int>(f.triangles.size());
+    chord_length_.assign(static_cast<size_t>(n), 0.0);
+    chord_mid_.assign(static_cast<size_t>(n), cv::Point2f());
+    degree_.resize(static_cast<size_t>(n));
+    for (int c = 0; c < n; ++c)
+    {
+      const int u = tree_.parent[c];
+      if (u >= 0)
+      {
+        chord_length_[c] = length(u, c);
+        chord_mid_[c] = midpoint(u, c);
+      }
+      degree_[c] = static_cast<int>(std::count_if(f.triangles[c].neighbor.begin(), f.triangles[c].neighbor.end(),
+                                                  [](int j) { return j >= 0; }));
+    }
     // A triangle's median edge, read by widestBehind for every chord near it: computed once.
     median_edge_.reserve(f.triangles.size());
     for (const FlowTriangle& tr : f.triangles)
@@ -210,13 +227,16 @@ private:
   static constexpr float kAxisElongation = 1.5f;  // below: the thick part has no direction; the image's up
   const FlowDiscretization& f_;
   const NarrowingParams& p_;
+  std::vector<cv::Point2f> centroid_;   // per triangle, read by every search from a chord: computed once
   Tree tree_;
   double total_, max_width_;
   cv::Point2f up_;
   int hip_cut_ = -1;
   std::vector<char> cut_, suppressed_;  // per child triangle: its parent edge is cut / may not be cut
   std::vector<double> median_edge_;     // per triangle
-  std::vector<cv::Point2f> centroid_;   // per triangle, read by every search from a chord: computed once
+  std::vector<double> chord_length_;    // per child triangle: length(parent, child)
+  std::vector<cv::Point2f> chord_mid_;  // per child triangle: midpoint(parent, child)
+  std::vector<int> degree_;             // per triangle: its inside neighbours
   SideIndex index_;
   mutable std::vector<std::pair<int, int>> stack_;  // (triangle, where from) of reaches and widestBehind
 
@@ -239,6 +259,9 @@ private:
     const int e = edgeIndex(a, b);
     return cv::norm(t.p[(e + 1) % 3] - t.p[(e + 2) % 3]);
   }
+  // length() and midpoint() of the chord between u and c, from the cache when it is the tree edge c -> u.
+  double chordLength(int u, int c) const { return tree_.parent[c] == u ? chord_length_[c] : length(u, c); }
+  cv::Point2f chordMid(int u, int c) const { return tree_.parent[c] == u ? chord_mid_[c] : midpoint(u, c); }
   // The other inside neighbour of a sleeve triangle (two inside neighbours), coming from `prev`.
   int nextInSleeve(int cur, int prev) const
   {
@@ -248,17 +271,13 @@ private:
         nxt = j;
     return nxt;
   }
-  int degree(int t) const
-  {
-    return static_cast<int>(std::count_if(f_.triangles[t].neighbor.begin(), f_.triangles[t].neighbor.end(),
-                                          [](int j) { return j >= 0; }));
-  }
+  int degree(int t) const { return degree_[static_cast<size_t>(t)]; }
 
   // Does a triangle centroid of the side of edge (u, c) that holds `side` lie at least `target` from the
   // chord's midpoint? Stops at the first one (only the comparison is used, not the farthest distance).
   bool reaches(int u, int c, int side, double target) const
   {
-    const cv::Point2f m = midpoint(u, c);
+    const cv::Point2f m = chordMid(u, c);
     const int known = quickReach(c, side == c, m, target);
     if (known >= 0)
       return known == 1;
@@ -297,12 +316,12 @@ private:
   bool limb(int u, int c, int side, bool width_test = true) const
   {
     const double area = side == c ? tree_.sub[c] : total_ - tree_.sub[c];
-    const double len = length(u, c);
+    const double len = chordLength(u, c);
     if (area < p_.min_part_fraction * total_ || area > p_.max_part_fraction * total_ ||
         (width_test && len > max_width_))
       return false;
     // Cheap bound first: the longest centroid path is at least the straight distance.
-    const double m = cv::norm(midpoint(u, c) - centroid_[side]);
+    const double m = cv::norm(chordMid(u, c) - centroid_[side]);
     const double hop_uc = cv::norm(centroid_[u] - centroid_[c]);  // hop(f_, u, c)
     const double path = m + (side == c ? tree_.down[c] : tree_.up[c] - hop_uc);
     return path >= p_.elongation * len && reaches(u, c, side, p_.elongation * len);
@@ -362,11 +381,11 @@ private:
       if (!limb(u, c, side))
         continue;
       const int behind = side == c ? u : c;
-      const double len = length(u, c);
-      const double widest = widestBehind(behind, side, midpoint(u, c), len);
+      const double len = chordLength(u, c);
+      const double widest = widestBehind(behind, side, chordMid(u, c), len);
       const double score = widest / std::max(len, 1e-6);
       const bool narrowing = len <= p_.neck_ratio * widest;
-      const bool branching = !narrowing && siblingLimb(behind, side, midpoint(u, c), len);
+      const bool branching = !narrowing && siblingLimb(behind, side, chordMid(u, c), len);
       if (narrowing || branching)
         out.push_back(Candidate{u, c, narrowing ? score : 1.0 / p_.neck_ratio, side});
     }
@@ -379,7 +398,7 @@ private:
     const cv::Point2d m =
         c.limb_side == c.child ? tree_.moment[c.child] : tree_.moment[tree_.order.front()] - tree_.moment[c.child];
     const cv::Point2f d = cv::Point2f(static_cast<float>(m.x / area), static_cast<float>(m.y / area)) -
-                          midpoint(c.parent, c.child);
+                          chordMid(c.parent, c.child);
     const float n = static_cast<float>(cv::norm(d));
     return n > 0.f ? d / n : cv::Point2f(0.f, 1.f);
   }
@@ -399,8 +418,8 @@ private:
     };
     Candidate best = c;
     float best_across = across(c.parent, c.child);
-    const cv::Point2f m = midpoint(c.parent, c.child);
-    const double reach = length(c.parent, c.child);
+    const cv::Point2f m = chordMid(c.parent, c.child);
+    const double reach = chordLength(c.parent, c.child);
     int prev = c.limb_side == c.child ? c.parent : c.child, cur = c.limb_side;
     while (degree(cur) == 2)
     {
@@ -426,8 +445,8 @@ private:
     const Candidate c = straightened(original);
     suppressed_[original.child] = 1;
     cut_[c.child] = 1;
-    const cv::Point2f m = midpoint(c.parent, c.child);
-    const double reach = 1.5 * length(c.parent, c.child);
+    const cv::Point2f m = chordMid(c.parent, c.child);
+    const double reach = 1.5 * chordLength(c.parent, c.child);
     for (const int start : {c.parent, c.child})
     {
       int prev = start == c.parent ? c.child : c.parent, cur = start;
@@ -473,7 +492,7 @@ private:
       const FlowTriangle& t = f_.triangles[u];
       const int e = edgeIndex(u, c);
       const cv::Point2f d = t.p[(e + 1) % 3] - t.p[(e + 2) % 3];
-      const float dy = std::abs(midpoint(u, c).y - y_cut);
+      const float dy = std::abs(chordMid(u, c).y - y_cut);
       if (std::abs(d.x) >= std::abs(d.y) && dy < best_dy && tree_.sub[c] >= p_.min_part_fraction * total_ &&
           reaches(u, c, c, p_.elongation * cv::norm(d)))
       {
@@ -510,7 +529,7 @@ private:
       if (c < 0)
         continue;
       const cv::Point2f g = centroid_[i];
-      reach[r] = std::max(reach[r], static_cast<double>(cv::norm(g - midpoint(tree_.parent[c], c))));
+      reach[r] = std::max(reach[r], static_cast<double>(cv::norm(g - chordMid(tree_.parent[c], c))));
       area[r] += f_.triangles[i].area;
       moment[r] += cv::Point2d(g.x, g.y) * f_.triangles[i].area;
     }
@@ -520,7 +539,7 @@ private:
       const int c = top[r];
       if (c < 0 || children[r] < 2 || region[tree_.parent[c]] != region[root] || !(area[r] > 0.0))
         continue;
-      const double chord = length(tree_.parent[c], c);
+      const double chord = chordLength(tree_.parent[c], c);
       const cv::Point2f g(static_cast<float>(moment[r].x / area[r]), static_cast<float>(moment[r].y / area[r]));
       if ((g - ball).dot(up_) < 0.f && reach[r] < p_.elongation * chord)
         cut_[c] = 0;
