@@ -17,3 +17,13 @@
 # 0.14-0.47 (0.14-0.46 costs the 3-D centre more: 4.8 / 13.0 cm against 4.5 / 12.5 at centre_row 0.46).
 torso_top: 0.14
 torso_bottom: 0.47
+# Session 11 (issue 18): held out (seeds 1000-1013) the committed settings missed the 95th percentile (12.8 cm,
+# target 12), so the bend and the lean were tuned further on the training seeds 1-10 only (3-D median / p95 cm,
+# box IoU depth; perfect 0.762): the defaults 0.04 / 25 4.71 / 11.55, 0.756. A depth-made figure loses its feet'
+# pixels at the floor (edge holes), so its lowest point jitters more than a bend_tolerance of 0.04 allows:
+# bend_tolerance 0.06 4.69 / 11.65; 0.08 4.73 / 11.14, 0.759; 0.12 4.67 / 11.17; lean_min_angle 15 4.67 / 11.41;
+# 20 4.67 / 11.31; 35 4.73 / 11.89. Together: 0.08 with 17.5 4.68 / 11.14, with 20 4.69 / 10.91, 0.760, with
+# 22.5 4.71 / 11.04; 0.10 with 20 4.67 / 11.25; 0.12 with 20 4.65 / 10.91. 0.08 / 20 lowered the tail on both
+# halves (seeds 1-5 10.71 -> 9.22, 6-10 12.78 -> 11.56; dance 22.8 -> 18.7, squat 12.4 -> 11.2).
+bend_tolerance: 0.08
+lean_min_angle: 20.0
