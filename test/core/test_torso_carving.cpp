@@ -49,6 +49,21 @@ Segment outlineOf(const cv::Mat& mask, const std::string& label)
 // runs along the torso's sides: no flank strip is cut off.
 const cv::Rect2f kTorsoAt60(75, 60, 50, 60);
 
+// A torso segment of 40 x 60 px at (80, 60) that also holds `extra` (a piece the flow left it), and a head segment
+// of radius 9 px centred at head_at.
+Segmentation torsoAndHead(const cv::Rect& extra, const cv::Point& head_at)
+{
+  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
+  cv::rectangle(torso, cv::Rect(80, 60, 40, 60), 255, cv::FILLED);
+  cv::rectangle(torso, extra, 255, cv::FILLED);
+  cv::circle(head, head_at, 9, 255, cv::FILLED);
+  Segmentation seg;
+  seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
+  seg.segments[1].ball_radius = 9.f;
+  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
+  return seg;
+}
+
 int countLabel(const Segmentation& seg, const std::string& label)
 {
   int n = 0;
@@ -179,15 +194,7 @@ TEST(TorsoCarving, AForearmRaisedBesideTheHeadFromTheTorsoIsAnArmNotASecondHead)
   // The torso segment carries a forearm that rises from its right shoulder past the head; the head is a segment
   // of its own. The torso's cut calls the forearm (above the box) "head": beside the box's central columns and
   // thinner than the head, it is an arm.
-  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
-  cv::rectangle(torso, cv::Rect(80, 60, 40, 60), 255, cv::FILLED);
-  cv::rectangle(torso, cv::Rect(110, 10, 10, 50), 255, cv::FILLED);
-  cv::circle(head, cv::Point(100, 48), 9, 255, cv::FILLED);
-  Segmentation seg;
-  seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
-  seg.segments[1].ball_radius = 9.f;
-  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
-  const CarvedTorso c = carveTorso(seg, 0, kTorsoAt60, 0.01, true);
+  const CarvedTorso c = carveTorso(torsoAndHead(cv::Rect(110, 10, 10, 50), cv::Point(100, 48)), 0, kTorsoAt60, 0.01, true);
   ASSERT_EQ(countLabel(c.segmentation, "head"), 1);
   ASSERT_EQ(countLabel(c.segmentation, "arm"), 1);
   for (const Segment& s : c.segmentation.segments)
@@ -207,15 +214,7 @@ TEST(TorsoCarving, ANeckAboveTheBoxUnderTheHeadStaysHead)
 {
   // The torso's cut leaves the neck above the box, under a head segment of its own: both are head (the neck lies
   // over the box's central columns).
-  cv::Mat torso = cv::Mat::zeros(200, 200, CV_8UC1), head = torso.clone();
-  cv::rectangle(torso, cv::Rect(80, 60, 40, 60), 255, cv::FILLED);
-  cv::rectangle(torso, cv::Rect(95, 45, 10, 15), 255, cv::FILLED);
-  cv::circle(head, cv::Point(100, 36), 9, 255, cv::FILLED);
-  Segmentation seg;
-  seg.segments = {outlineOf(torso, "torso"), outlineOf(head, "head")};
-  seg.segments[1].ball_radius = 9.f;
-  seg.figure_area = seg.segments[0].area + seg.segments[1].area;
-  const CarvedTorso c = carveTorso(seg, 0, kTorsoAt60, 0.01, true);
+  const CarvedTorso c = carveTorso(torsoAndHead(cv::Rect(95, 45, 10, 15), cv::Point(100, 36)), 0, kTorsoAt60, 0.01, true);
   EXPECT_EQ(countLabel(c.segmentation, "head"), 2);
   EXPECT_EQ(countLabel(c.segmentation, "arm"), 0);
 }
