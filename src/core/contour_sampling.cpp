@@ -22,11 +22,27 @@ std::vector<cv::Point2f> smoothLoop(const std::vector<cv::Point2f>& pts, double 
   for (float& v : w)
     v /= sum;
   std::vector<cv::Point2f> out(n);
+  const int taps = 2 * half + 1;
   for (int i = 0; i < n; ++i)
   {
+    // The window pts[i - half .. i + half] around the loop: the same products, summed in the same order, with the
+    // index wrapped only where the window crosses the loop's start.
     cv::Point2f acc(0.f, 0.f);
-    for (int k = -half; k <= half; ++k)
-      acc += w[k + half] * pts[(i + k + n) % n];
+    if (i >= half && i + half < n)
+    {
+      const cv::Point2f* q = pts.data() + (i - half);
+      for (int k = 0; k < taps; ++k)
+        acc += w[k] * q[k];
+    }
+    else
+    {
+      int j = i - half < 0 ? i - half + n : i - half;
+      for (int k = 0; k < taps; ++k)
+      {
+        acc += w[k] * pts[j];
+        j = j + 1 == n ? 0 : j + 1;
+      }
+    }
     out[i] = acc;
   }
   return out;
@@ -41,7 +57,7 @@ std::vector<cv::Point2f> resampleLoop(const std::vector<cv::Point2f>& loop, doub
   std::vector<double> cum(n + 1, 0.0);
   for (int i = 0; i < n; ++i)
   {
-    const cv::Point2f d = loop[(i + 1) % n] - loop[i];
+    const cv::Point2f d = loop[i + 1 < n ? i + 1 : 0] - loop[i];
     cum[i + 1] = cum[i] + std::sqrt(static_cast<double>(d.dot(d)));
   }
   const double length = cum[n];
