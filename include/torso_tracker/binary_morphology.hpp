@@ -49,7 +49,6 @@ private:
 struct MorphScratch
 {
   std::vector<BitImage> horizontal;
-  std::vector<uint64_t> pad;  ///< one row with a zero guard word on either side
   std::vector<const BitImage*> rows_of;  ///< per kernel run, the image its rows come from
 };
 

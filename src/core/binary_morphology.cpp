@@ -109,28 +109,22 @@ void BitImage::toMask(cv::Mat& mask) const
 
 namespace
 {
-// Word w of a row shifted so that bit c holds bit c + x (|x| < 64); p[-1] and p[n] are 0 guard words.
-inline uint64_t shifted(const uint64_t* p, int w, int x)
-{
-  if (x > 0)
-    return (p[w] >> x) | (p[w + 1] << (64 - x));
-  if (x < 0)
-    return (p[w] << -x) | (p[w - 1] >> (64 + x));
-  return p[w];
-}
-
-// dst row = OR (Dilate) or AND over x in x0..x1 of the src row shifted by x; `pad` holds n + 2 words.
+// dst row = OR (Dilate) or AND over x in x0..x1 (|x| < 64) of the src row shifted so that bit c holds bit c + x,
+// the words outside the row 0.
 template <bool Dilate>
-void horizontalRow(const uint64_t* src, uint64_t* dst, int n, int x0, int x1, uint64_t* pad)
+void horizontalRow(const uint64_t* src, uint64_t* dst, int n, int x0, int x1)
 {
-  pad[0] = pad[n + 1] = 0;
-  std::memcpy(pad + 1, src, static_cast<size_t>(n) * sizeof(uint64_t));
-  const uint64_t* p = pad + 1;
   for (int w = 0; w < n; ++w)
-    dst[w] = shifted(p, w, x0);
-  for (int x = x0 + 1; x <= x1; ++x)
-    for (int w = 0; w < n; ++w)
-      dst[w] = Dilate ? dst[w] | shifted(p, w, x) : dst[w] & shifted(p, w, x);
+  {
+    const uint64_t here = src[w], before = w > 0 ? src[w - 1] : 0, after = w + 1 < n ? src[w + 1] : 0;
+    uint64_t acc = Dilate ? uint64_t(0) : ~uint64_t(0);
+    for (int x = x0; x <= x1; ++x)
+    {
+      const uint64_t v = x > 0 ? (here >> x) | (after << (64 - x)) : x < 0 ? (here << -x) | (before >> (64 + x)) : here;
+      acc = Dilate ? acc | v : acc & v;
+    }
+    dst[w] = acc;
+  }
 }
 
 template <bool Dilate>
@@ -138,6 +132,19 @@ void verticalRow(uint64_t* out, const uint64_t* in, int n)
 {
   for (int w = 0; w < n; ++w)
     out[w] = Dilate ? out[w] | in[w] : out[w] & in[w];
+}
+}  // namespace
+
+namespace
+{
+// Every run of the kernel the same columns, on consecutive rows (a rectangle, as the closing's square).
+bool rectangle(const KernelRuns& kernel)
+{
+  const auto& runs = kernel.runs;
+  for (size_t i = 1; i < runs.size(); ++i)
+    if (runs[i].x0 != runs[0].x0 || runs[i].x1 != runs[0].x1 || runs[i].dy != runs[0].dy + static_cast<int>(i))
+      return false;
+  return !runs.empty();
 }
 }  // namespace
 
@@ -170,14 +177,45 @@ void morphBits(const BitImage& src, BitImage& dst, const KernelRuns& kernel, boo
     BitImage& h = scratch.horizontal[used++];
     if (h.size() != size)
       h.create(size);
-    scratch.pad.resize(static_cast<size_t>(n) + 2);
     for (int r = 0; r < size.height; ++r)  // a branch, not a function pointer: the rows inline
       if (dilate)
-        horizontalRow<true>(src.row(r), h.row(r), n, run.x0, run.x1, scratch.pad.data());
+        horizontalRow<true>(src.row(r), h.row(r), n, run.x0, run.x1);
       else
-        horizontalRow<false>(src.row(r), h.row(r), n, run.x0, run.x1, scratch.pad.data());
+        horizontalRow<false>(src.row(r), h.row(r), n, run.x0, run.x1);
     h.clearTail();
     rows_of[i] = &h;
+  }
+  if (rectangle(kernel))
+  {
+    // Every run the same columns on consecutive rows: each output row the OR (AND) of the rows dy0..dy1 around it
+    // of the one horizontal image, as the loop below takes them (the AND is 0 where a row is outside).
+    const int dy0 = kernel.runs.front().dy, dy1 = kernel.runs.back().dy, rows = size.height;
+    const BitImage& h = *rows_of.front();
+    for (int r = 0; r < rows; ++r)
+    {
+      uint64_t* out = dst.row(r);
+      const int lo = std::max(r + dy0, 0), hi = std::min(r + dy1, rows - 1);
+      if ((!dilate && (r + dy0 < 0 || r + dy1 >= rows)) || lo > hi)
+      {
+        std::fill(out, out + n, uint64_t(0));
+        continue;
+      }
+      if (hi - lo == 2)
+      {
+        const uint64_t *a = h.row(lo), *b = h.row(lo + 1), *c = h.row(hi);
+        for (int w = 0; w < n; ++w)
+          out[w] = dilate ? a[w] | b[w] | c[w] : a[w] & b[w] & c[w];
+        continue;
+      }
+      std::copy(h.row(lo), h.row(lo) + n, out);
+      for (int k = lo + 1; k <= hi; ++k)
+        if (dilate)
+          verticalRow<true>(out, h.row(k), n);
+        else
+          verticalRow<false>(out, h.row(k), n);
+    }
+    dst.clearTail();
+    return;
   }
   for (int r = 0; r < size.height; ++r)
   {

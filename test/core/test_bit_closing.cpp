@@ -64,5 +64,37 @@ TEST(BitClosing, ViewsAndImagesWithOtherValues)
   EXPECT_FALSE(closeZeroOr255(grey, out, runs, work));
   EXPECT_EQ(cv::countNonZero(out != 7), 0);  // untouched
 }
+
+// morphBits' two paths: a rectangle (one horizontal image, consecutive rows) and any other kernel of runs.
+TEST(BitMorphology, DilateAndErodeSameAsOpenCvForRectanglesAndOtherShapes)
+{
+  std::mt19937 rng(18);
+  std::uniform_int_distribution<int> side(1, 9);
+  MorphScratch scratch;
+  for (int i = 0; i < 300; ++i)
+  {
+    const cv::Mat src = randomSilhouette(rng);
+    const int shape = i % 3 == 0 ? cv::MORPH_RECT : i % 3 == 1 ? cv::MORPH_ELLIPSE : cv::MORPH_CROSS;
+    const cv::Mat element = cv::getStructuringElement(shape, cv::Size(side(rng), side(rng)));
+    KernelRuns runs;
+    if (!kernelRuns(element, &runs))
+      continue;
+    BitImage bits, out;
+    bits.create(src.size());
+    bits.fromMask(src);
+    for (const bool dilate : {true, false})
+    {
+      cv::Mat expected, got(src.size(), CV_8UC1);
+      if (dilate)
+        cv::dilate(src, expected, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+      else
+        cv::erode(src, expected, element, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+      morphBits(bits, out, runs, dilate, scratch);
+      out.toMask(got);
+      ASSERT_EQ(0, cv::norm(expected, got, cv::NORM_INF)) << i << " " << src.size() << " " << element.size()
+                                                          << " shape " << shape << " dilate " << dilate;
+    }
+  }
+}
 }  // namespace
 }  // namespace torso_tracker
