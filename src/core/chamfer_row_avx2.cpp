@@ -1,6 +1,8 @@
 // The inscribed ball's row step compiled with -mavx2 (CMakeLists.txt); chosen at run time.
 #include "chamfer_row.hpp"
 
+#include <cstdint>
+
 #if defined(__AVX2__)
 #include <immintrin.h>
 #endif
@@ -62,13 +64,22 @@ bool forwardRowAvx2(const unsigned char* mask, int* r, int step, int n, int far,
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(r + x), out);
     carry = _mm256_permutevar8x32_epi32(out, _mm256_set1_epi32(7));
   }
-  int left = _mm256_extract_epi32(carry, 0);
-  for (; x < n; ++x)
+  if (x < n)
   {
-    const int a = std::min(n2[x - 1], n2[x + 1]) + w.lng, b = std::min(n1[x - 2], n1[x + 2]) + w.lng;
-    const int c = std::min(n1[x - 1], n1[x + 1]) + w.diag, d = n1[x] + w.hv;
-    const int v = std::min(mask[x] ? far : 0, std::min(std::min(a, b), std::min(c, d)));
-    left = r[x] = std::min(v, left + w.hv);
+    // The last 1-7 columns as one block: its lanes past n read the buffer beyond the span (the rows' borders,
+    // the next row's first ints: inside the buffer), which only lanes past n depend on (the prefix runs upwards);
+    // those lanes are not stored. The mask's bytes are copied, not read past its row.
+    const int rem = n - x;
+    uint64_t bytes = 0;
+    for (int k = 0; k < rem; ++k)
+      bytes |= static_cast<uint64_t>(mask[x + k]) << (8 * k);
+    const __m256i is_zero =
+        _mm256_cmpeq_epi32(_mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(bytes))), zero);
+    const __m256i v = _mm256_min_epi32(_mm256_andnot_si256(is_zero, far8), neighbours8(n1, n2, x, lng, diag, hv));
+    const __m256i p = prefixMinUp(_mm256_sub_epi32(v, lane_hv));
+    const __m256i out = _mm256_min_epi32(_mm256_add_epi32(p, lane_hv), _mm256_add_epi32(carry, lane_hv1));
+    const __m256i keep = _mm256_cmpgt_epi32(_mm256_set1_epi32(rem), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    _mm256_maskstore_epi32(r + x, keep, out);
   }
   return true;
 #else
@@ -99,20 +110,23 @@ bool backwardRowAvx2(int* r, int step, int n, const Weights& w, int* row_max)
     best = _mm256_max_epi32(best, out);
     carry = _mm256_permutevar8x32_epi32(out, _mm256_setzero_si256());
   }
-  int right = _mm256_extract_epi32(carry, 0);
-  int m = -1;
-  for (--x; x >= 0; --x)
+  if (x > 0)
   {
-    const int a = std::min(n2[x - 1], n2[x + 1]) + w.lng, b = std::min(n1[x - 2], n1[x + 2]) + w.lng;
-    const int c = std::min(n1[x - 1], n1[x + 1]) + w.diag, d = n1[x] + w.hv;
-    const int v = std::min(r[x], std::min(std::min(a, b), std::min(c, d)));
-    right = r[x] = std::min(v, right + w.hv);
-    m = std::max(m, right);
+    // The first 1-7 columns as the block ending at x: its lanes before the span read the buffer there (inside
+    // it), which only those lanes depend on (the suffix runs downwards); they are neither stored nor in the max.
+    const int at = x - 8;
+    const __m256i keep = _mm256_cmpgt_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(-at - 1));
+    const __m256i cur = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r + at));
+    const __m256i v = _mm256_min_epi32(cur, neighbours8(n1, n2, at, lng, diag, hv));
+    const __m256i p = prefixMinDown(_mm256_sub_epi32(v, lane_hv));
+    const __m256i out = _mm256_min_epi32(_mm256_add_epi32(p, lane_hv), _mm256_add_epi32(carry, lane_hv1));
+    _mm256_maskstore_epi32(r + at, keep, out);
+    best = _mm256_max_epi32(best, _mm256_blendv_epi8(_mm256_set1_epi32(-1), out, keep));
   }
   __m128i h = _mm_max_epi32(_mm256_castsi256_si128(best), _mm256_extracti128_si256(best, 1));
   h = _mm_max_epi32(h, _mm_shuffle_epi32(h, 0x4e));
   h = _mm_max_epi32(h, _mm_shuffle_epi32(h, 0xb1));
-  *row_max = std::max(m, _mm_cvtsi128_si32(h));
+  *row_max = _mm_cvtsi128_si32(h);
   return true;
 #else
   (void)r, (void)step, (void)n, (void)w, (void)row_max;
