@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#ifdef __SSE2__
+#include <xmmintrin.h>
+#endif
+
 namespace torso_tracker
 {
 namespace
@@ -27,6 +31,20 @@ std::vector<cv::Point2f> smoothLoop(const std::vector<cv::Point2f>& pts, double 
   {
     // The window pts[i - half .. i + half] around the loop: the same products, summed in the same order, with the
     // index wrapped only where the window crosses the loop's start.
+#ifdef __SSE2__
+    // Two outputs at once where neither window wraps: lanes (x, y) of i and of i + 1, each lane's products and sums
+    // the float operations of the scalar loop.
+    if (i >= half && i + 1 + half < n)
+    {
+      const float* q = reinterpret_cast<const float*>(pts.data() + (i - half));
+      __m128 acc2 = _mm_setzero_ps();
+      for (int k = 0; k < taps; ++k)
+        acc2 = _mm_add_ps(acc2, _mm_mul_ps(_mm_loadu_ps(q + 2 * k), _mm_set1_ps(w[k])));
+      _mm_storeu_ps(reinterpret_cast<float*>(out.data() + i), acc2);
+      ++i;
+      continue;
+    }
+#endif
     cv::Point2f acc(0.f, 0.f);
     if (i >= half && i + half < n)
     {
