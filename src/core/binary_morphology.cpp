@@ -146,6 +146,38 @@ bool rectangle(const KernelRuns& kernel)
       return false;
   return !runs.empty();
 }
+
+// A rectangle's rows (every run the same columns, on rows dy0..dy1): each output row the OR (AND) of those rows
+// around it of the one horizontal image h, as morphBits' loop over the runs takes them (the AND is 0 where a row
+// is outside the image).
+void verticalRectangle(const BitImage& h, BitImage& dst, int dy0, int dy1, bool dilate)
+{
+  const int rows = h.size().height, n = h.words();
+  for (int r = 0; r < rows; ++r)
+  {
+    uint64_t* out = dst.row(r);
+    const int lo = std::max(r + dy0, 0), hi = std::min(r + dy1, rows - 1);
+    if ((!dilate && (r + dy0 < 0 || r + dy1 >= rows)) || lo > hi)
+    {
+      std::fill(out, out + n, uint64_t(0));
+      continue;
+    }
+    if (hi - lo == 2)
+    {
+      const uint64_t *a = h.row(lo), *b = h.row(lo + 1), *c = h.row(hi);
+      for (int w = 0; w < n; ++w)
+        out[w] = dilate ? a[w] | b[w] | c[w] : a[w] & b[w] & c[w];
+      continue;
+    }
+    std::copy(h.row(lo), h.row(lo) + n, out);
+    for (int k = lo + 1; k <= hi; ++k)
+      if (dilate)
+        verticalRow<true>(out, h.row(k), n);
+      else
+        verticalRow<false>(out, h.row(k), n);
+  }
+  dst.clearTail();
+}
 }  // namespace
 
 void morphBits(const BitImage& src, BitImage& dst, const KernelRuns& kernel, bool dilate, MorphScratch& scratch)
@@ -187,34 +219,7 @@ void morphBits(const BitImage& src, BitImage& dst, const KernelRuns& kernel, boo
   }
   if (rectangle(kernel))
   {
-    // Every run the same columns on consecutive rows: each output row the OR (AND) of the rows dy0..dy1 around it
-    // of the one horizontal image, as the loop below takes them (the AND is 0 where a row is outside).
-    const int dy0 = kernel.runs.front().dy, dy1 = kernel.runs.back().dy, rows = size.height;
-    const BitImage& h = *rows_of.front();
-    for (int r = 0; r < rows; ++r)
-    {
-      uint64_t* out = dst.row(r);
-      const int lo = std::max(r + dy0, 0), hi = std::min(r + dy1, rows - 1);
-      if ((!dilate && (r + dy0 < 0 || r + dy1 >= rows)) || lo > hi)
-      {
-        std::fill(out, out + n, uint64_t(0));
-        continue;
-      }
-      if (hi - lo == 2)
-      {
-        const uint64_t *a = h.row(lo), *b = h.row(lo + 1), *c = h.row(hi);
-        for (int w = 0; w < n; ++w)
-          out[w] = dilate ? a[w] | b[w] | c[w] : a[w] & b[w] & c[w];
-        continue;
-      }
-      std::copy(h.row(lo), h.row(lo) + n, out);
-      for (int k = lo + 1; k <= hi; ++k)
-        if (dilate)
-          verticalRow<true>(out, h.row(k), n);
-        else
-          verticalRow<false>(out, h.row(k), n);
-    }
-    dst.clearTail();
+    verticalRectangle(*rows_of.front(), dst, kernel.runs.front().dy, kernel.runs.back().dy, dilate);
     return;
   }
   for (int r = 0; r < size.height; ++r)
