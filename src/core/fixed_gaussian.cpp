@@ -404,17 +404,30 @@ void binaryRowPass(const std::uint16_t* C, const int* k, int h_rt, int limit, in
 }
 
 // Per row the columns of its first and last non-zero pixel (first > last: none).
+// Eight bytes a step; in the first non-zero word the byte is found from its lowest (highest) set bit.
 void nonZeroSpan(const uchar* row, int cols, int& first, int& last)
 {
   first = 0;
-  while (first + 8 <= cols && load8(row + first) == 0)
-    first += 8;
-  while (first < cols && row[first] == 0)
+  bool found = false;
+  for (; first + 8 <= cols; first += 8)
+    if (const std::uint64_t v = load8(row + first))
+    {
+      first += __builtin_ctzll(v) >> 3;  // little-endian: byte i is bits 8i .. 8i + 7
+      found = true;
+      break;
+    }
+  while (!found && first < cols && row[first] == 0)
     ++first;
   last = first == cols ? -1 : cols - 1;
-  while (last >= first + 8 && load8(row + last - 7) == 0)
-    last -= 8;
-  while (last >= first && row[last] == 0)
+  found = false;
+  for (; last >= first + 8; last -= 8)
+    if (const std::uint64_t v = load8(row + last - 7))
+    {
+      last += ((63 - __builtin_clzll(v)) >> 3) - 7;
+      found = true;
+      break;
+    }
+  while (!found && last >= first && row[last] == 0)
     --last;
 }
 }  // namespace

@@ -52,29 +52,39 @@ void rowNeighbours(const int* n1, const int* n2, int* out, int width)
 void nonZeroSpan(const uint8_t* s, int width, int* first, int* last)
 {
   int i = 0;
+  bool found = false;
 #ifdef __SSE2__
   const __m128i zero = _mm_setzero_si128();
   for (; i + 16 <= width; i += 16)
   {
     const int eq = _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)), zero));
     if (eq != 0xFFFF)
+    {
+      i += __builtin_ctz(~eq & 0xFFFF);  // the first non-zero byte of the 16
+      found = true;
       break;
+    }
   }
 #endif
-  while (i < width && !s[i])
+  while (!found && i < width && !s[i])
     ++i;
   *first = i;
   int j = width;  // s[j, width) is zero
+  found = false;
 #ifdef __SSE2__
   for (; j - 16 >= i; j -= 16)
   {
     const int eq =
         _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + j - 16)), zero));
     if (eq != 0xFFFF)
+    {
+      j += (31 - __builtin_clz(~eq & 0xFFFF)) - 15;  // one past the last non-zero byte of the 16
+      found = true;
       break;
+    }
   }
 #endif
-  while (j > i && !s[j - 1])
+  while (!found && j > i && !s[j - 1])
     --j;
   *last = j - 1;
 }
