@@ -137,6 +137,13 @@ int skipEqual(const int8_t* row, int x, int end, int8_t v)
     if (eq != 0xFFFF)
       return x + __builtin_ctz(~eq & 0xFFFF);
   }
+  if (x < end && end >= 16)
+  {
+    // The last 16 bytes before end (the row's start and the border row above keep the load inside the copy),
+    // the lanes before x counted as equal.
+    const unsigned eq = static_cast<unsigned>(_mm_movemask_epi8(equal(end - 16))) | ((1u << (x - end + 16)) - 1u);
+    return eq == 0xFFFF ? end : end - 16 + __builtin_ctz(~eq & 0xFFFF);
+  }
 #endif
   while (x < end && row[x] == v)
     ++x;
@@ -165,9 +172,17 @@ void externalContours(const cv::Mat& binary, std::vector<std::vector<cv::Point>>
     int x = 0;
 #ifdef __SSE2__
     const __m128i one = _mm_set1_epi8(1);
+    const auto copy16 = [&](int at) {
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + at),
+                       _mm_min_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(src + at)), one));
+    };
     for (; x + 16 <= binary.cols; x += 16)
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + x),
-                       _mm_min_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(src + x)), one));
+      copy16(x);
+    if (x < binary.cols && binary.cols >= 16)
+    {
+      copy16(binary.cols - 16);  // the last 16 again: the same bytes where they overlap
+      x = binary.cols;
+    }
 #endif
     for (; x < binary.cols; ++x)
       dst[x] = src[x] ? 1 : 0;
