@@ -190,9 +190,9 @@ public:
     median_edge_.reserve(f.triangles.size());
     for (const FlowTriangle& tr : f.triangles)
     {
-      std::array<double, 3> e{cv::norm(tr.p[1] - tr.p[2]), cv::norm(tr.p[2] - tr.p[0]), cv::norm(tr.p[0] - tr.p[1])};
-      std::sort(e.begin(), e.end());
-      median_edge_.push_back(e[1]);
+      // The middle of the three (what sorting them puts in the middle; lengths of finite points are no NaN).
+      const double a = cv::norm(tr.p[1] - tr.p[2]), b = cv::norm(tr.p[2] - tr.p[0]), c = cv::norm(tr.p[0] - tr.p[1]);
+      median_edge_.push_back(std::max(std::min(a, b), std::min(std::max(a, b), c)));
     }
     const BodyAxis a = thickPartAxis(f);
     up_ = a.elongation >= kAxisElongation ? a.axis : cv::Point2f(0.f, -1.f);
