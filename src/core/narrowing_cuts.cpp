@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
 namespace torso_tracker
@@ -186,6 +187,24 @@ public:
       degree_[c] = static_cast<int>(std::count_if(f.triangles[c].neighbor.begin(), f.triangles[c].neighbor.end(),
                                                   [](int j) { return j >= 0; }));
     }
+    // Per triangle: which of its neighbour slots are tree edges (bit e), and a sleeve triangle's two neighbours.
+    tree_edge_.assign(static_cast<size_t>(n), 0);
+    sleeve_.assign(static_cast<size_t>(n), {-1, -1});
+    for (int c = 0; c < n; ++c)
+    {
+      int k = 0;
+      for (int e = 0; e < 3; ++e)
+      {
+        const int j = f.triangles[c].neighbor[e];
+        if (j < 0)
+          continue;
+        if (tree_.parent[j] == c || tree_.parent[c] == j)
+          tree_edge_[c] = static_cast<uint8_t>(tree_edge_[c] | 1 << e);
+        if (k < 2)
+          sleeve_[c][k] = j;
+        ++k;
+      }
+    }
     // A triangle's median edge, read by widestBehind for every chord near it: computed once.
     median_edge_.reserve(f.triangles.size());
     for (const FlowTriangle& tr : f.triangles)
@@ -237,6 +256,8 @@ private:
   std::vector<double> chord_length_;    // per child triangle: length(parent, child)
   std::vector<cv::Point2f> chord_mid_;  // per child triangle: midpoint(parent, child)
   std::vector<int> degree_;             // per triangle: its inside neighbours
+  std::vector<uint8_t> tree_edge_;      // per triangle: bit e set when neighbor[e] is its parent or a child
+  std::vector<std::array<int, 2>> sleeve_;  // per triangle: its first two inside neighbours (a sleeve's both)
   SideIndex index_;
   mutable std::vector<std::pair<int, int>> stack_;  // (triangle, where from) of reaches and widestBehind
 
@@ -265,6 +286,11 @@ private:
   // The other inside neighbour of a sleeve triangle (two inside neighbours), coming from `prev`.
   int nextInSleeve(int cur, int prev) const
   {
+    if (degree_[static_cast<size_t>(cur)] == 2)  // the last inside neighbour that is not prev, as the loop below
+    {
+      const std::array<int, 2>& two = sleeve_[static_cast<size_t>(cur)];
+      return two[1] != prev ? two[1] : two[0];
+    }
     int nxt = -1;
     for (int j : f_.triangles[cur].neighbor)
       if (j >= 0 && j != prev)
@@ -288,9 +314,12 @@ private:
       stack_.pop_back();
       if (static_cast<double>(cv::norm(centroid_[t] - m)) >= target)
         return true;
-      for (int j : f_.triangles[t].neighbor)
-        if (j >= 0 && j != prev && (tree_.parent[j] == t || tree_.parent[t] == j))
+      for (int e = 0; e < 3; ++e)
+      {
+        const int j = f_.triangles[t].neighbor[e];
+        if ((tree_edge_[static_cast<size_t>(t)] >> e & 1) && j != prev)
           stack_.emplace_back(j, t);
+      }
     }
     return false;
   }
@@ -340,10 +369,12 @@ private:
       const auto [t, prev] = stack_.back();
       stack_.pop_back();
       widest = std::max(widest, median_edge_[static_cast<size_t>(t)]);
-      for (int j : f_.triangles[t].neighbor)
-        if (j >= 0 && j != prev && j != from && (tree_.parent[j] == t || tree_.parent[t] == j) &&
-            cv::norm(centroid_[j] - m) <= radius)
+      for (int e = 0; e < 3; ++e)
+      {
+        const int j = f_.triangles[t].neighbor[e];
+        if ((tree_edge_[static_cast<size_t>(t)] >> e & 1) && j != prev && j != from && cv::norm(centroid_[j] - m) <= radius)
           stack_.emplace_back(j, t);
+      }
     }
     return widest;
   }
