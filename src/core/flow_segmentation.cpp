@@ -650,11 +650,11 @@ Segmentation buildSegments(const FlowDiscretization& flow, GroupMerger& merger)
 {
   Segmentation seg;
   const Groups& g = merger.groups();
-  std::map<int, int> out_index;
+  std::vector<int> out_index(g.area.size(), -1);  // per root group: its segment
   for (int i = 0; i < static_cast<int>(g.area.size()); ++i)
     if (merger.find(i) == i)
     {
-      out_index[i] = static_cast<int>(seg.segments.size());
+      out_index[static_cast<size_t>(i)] = static_cast<int>(seg.segments.size());
       Segment s;
       const FlowTriangle& max_t = merger.ball(i);
       s.ball_center = max_t.center;
@@ -663,7 +663,7 @@ Segmentation buildSegments(const FlowDiscretization& flow, GroupMerger& merger)
     }
   std::vector<int> tri_segment(flow.triangles.size());
   for (size_t i = 0; i < flow.triangles.size(); ++i)
-    tri_segment[i] = out_index[merger.find(g.of_triangle[i])];
+    tri_segment[i] = out_index[static_cast<size_t>(merger.find(g.of_triangle[i]))];
   measureSegments(flow, tri_segment, seg);
   traceSegments(flow, tri_segment, seg);
   std::vector<int> order(seg.segments.size());
