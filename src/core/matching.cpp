@@ -129,6 +129,12 @@ void drawClosed(cv::Mat& img, const std::vector<cv::Point>& pts)
   {
     if (inside.contains(prev) && inside.contains(p))
       line8(img.data, img.step, prev, p);
+    else if ((prev.x < 0 && p.x < 0) || (prev.y < 0 && p.y < 0) || (prev.x >= img.cols && p.x >= img.cols) ||
+             (prev.y >= img.rows && p.y >= img.rows))
+    {
+      // Both ends beyond one side: every pixel of the line is (its coordinates lie between the ends'), so none
+      // is drawn (cv::LineIterator's clipLine finds no part inside).
+    }
     else
     {
       cv::LineIterator it(img, prev, p, 8, true);
