@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <utility>
@@ -183,7 +184,8 @@ void DistanceMap::build(const std::vector<std::vector<cv::Point2f>>& contours, c
   const cv::Rect view(0, 0, roi.width, roi.height);
   edges_ = edges_buf_(view);
   dist_ = dist_buf_(view);
-  edges_.setTo(255);
+  for (int r = 0; r < roi.height; ++r)  // edges_.setTo(255), row by row (a view: no cv::Mat::setTo set-up)
+    std::memset(edges_.ptr<uchar>(r), 255, static_cast<size_t>(roi.width));
 
   // Edge pixels are 0: cv::distanceTransform measures the distance to the nearest zero pixel.
   for (const auto& contour : contours)
@@ -214,7 +216,9 @@ void DistanceMap::build(const std::vector<std::vector<cv::Point2f>>& contours, c
   }
   no_edges_ = edge_cols_.empty();
   // No contour in the region: every distance is unknown, i.e. a miss.
-  dist_.setTo(no_edges_ ? kInf : std::numeric_limits<float>::quiet_NaN());
+  const float unknown = no_edges_ ? kInf : std::numeric_limits<float>::quiet_NaN();
+  for (int r = 0; r < roi.height; ++r)
+    std::fill(dist_.ptr<float>(r), dist_.ptr<float>(r) + roi.width, unknown);
 }
 
 float DistanceMap::nearest(int c, int r) const
